@@ -1,0 +1,238 @@
+//! The scene file's plain data: what a RON scene says, field by field, with units in the names.
+//!
+//! Nothing here runs physics; `scene::load` parses and validates it and `event::build` turns it
+//! into runtime state. Lengths ending in `_d` are in disk diameters.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene: the disks, the container, the drive, the collision model and the run length.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// A short name, copied into every output.
+    pub name: String,
+    /// Seed of the explicit random generator (PCG64) used for the initial state.
+    pub seed: u64,
+    /// The disks and how they start.
+    pub disks: Disks,
+    /// The box the disks live in; it moves rigidly with the plate.
+    pub container: Container,
+    /// Gravitational acceleration in m/s², pointing down (0 for a gravity-free gas).
+    #[serde(default = "default_gravity")]
+    pub gravity_m_s2: f64,
+    /// How the container moves.
+    pub drive: Drive,
+    /// The shape of the container's bottom.
+    #[serde(default)]
+    pub bottom: Bottom,
+    /// The restitution law e(v) used for normal (and, with rotation, tangential) parts.
+    pub restitution: Restitution,
+    /// Whether disks spin, and how walls treat the tangential velocity.
+    pub rotation: Rotation,
+    /// How long to run.
+    pub run: Run,
+    /// When frames are taken.
+    #[serde(default)]
+    pub sampling: Sampling,
+}
+
+/// Number, size and initial state of the (identical) disks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disks {
+    /// Number of disks (ignored by `placement: List`, which gives them one by one).
+    pub count: usize,
+    /// Diameter d in metres.
+    pub diameter_m: f64,
+    /// Mass of one disk in kg; results other than energies do not depend on it.
+    #[serde(default = "default_mass")]
+    pub mass_kg: f64,
+    /// Where the disks start.
+    pub placement: Placement,
+    /// How the disks start moving (ignored by `placement: List`).
+    #[serde(default)]
+    pub velocities: InitialVelocities,
+}
+
+/// Initial positions.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Placement {
+    /// Uniformly random, without overlap, over the whole container (random sequential addition).
+    Random,
+    /// A hexagonal lattice filled row by row from the bottom-left, at the given area fraction
+    /// (0.9069 is close packing).
+    Hexagonal(f64),
+    /// Explicit disks; `count` is ignored.
+    List(Vec<DiskStart>),
+}
+
+/// One explicitly placed disk. Positions are in diameters from the container's bottom-left
+/// corner at t = 0; velocities in m/s; spin in rad/s, counter-clockwise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiskStart {
+    /// Horizontal position of the centre, in d.
+    pub x_d: f64,
+    /// Vertical position of the centre above the plate at t = 0, in d.
+    pub z_d: f64,
+    /// Horizontal velocity in m/s.
+    #[serde(default)]
+    pub vx_m_s: f64,
+    /// Vertical velocity in m/s.
+    #[serde(default)]
+    pub vz_m_s: f64,
+    /// Angular velocity in rad/s, counter-clockwise.
+    #[serde(default)]
+    pub spin_rad_s: f64,
+}
+
+/// Initial velocities of generated placements.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub enum InitialVelocities {
+    /// All disks at rest.
+    #[default]
+    Rest,
+    /// Each disk moves with this speed (m/s) in a uniformly random direction; no spin.
+    RandomDirection(f64),
+}
+
+/// The container, in diameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Container {
+    /// Inner width W in d.
+    pub width_d: f64,
+    /// Inner height from the bottom to the lid, in d.
+    pub height_d: f64,
+    /// What bounds the container left and right.
+    #[serde(default)]
+    pub sides: Sides,
+}
+
+/// Left and right boundaries.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub enum Sides {
+    /// Hard vertical walls at x = 0 and x = W.
+    #[default]
+    Walls,
+}
+
+/// Motion of the container (bottom, walls and lid together).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Drive {
+    /// z_p(t) = A sin(2π f t) with A = Γ g / (2π f)².
+    Sine {
+        /// Frequency f in Hz.
+        frequency_hz: f64,
+        /// Dimensionless peak acceleration Γ = A ω² / g.
+        gamma: f64,
+    },
+    /// The container does not move; `period_s` is the time unit in which `run` and `sampling`
+    /// count cycles.
+    Fixed {
+        /// Length of one "cycle" in seconds.
+        period_s: f64,
+    },
+}
+
+/// Shape of the bottom.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub enum Bottom {
+    /// A flat plate.
+    #[default]
+    Flat,
+}
+
+/// The restitution law of MODEL.md, eq. 2.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Restitution {
+    /// e(v) = 1 − b v^alpha below v0 = sqrt(g d), e above (SI units).
+    Paper {
+        /// Coefficient B (SI).
+        #[serde(default = "default_b")]
+        b: f64,
+        /// Exponent α.
+        #[serde(default = "default_alpha")]
+        alpha: f64,
+        /// Restitution above v0.
+        #[serde(default = "default_e")]
+        e: f64,
+    },
+    /// The same coefficient at every speed.
+    Constant(f64),
+}
+
+/// Rotation and the tangential part of collisions.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Rotation {
+    /// Disks do not spin; collisions change only the normal velocity (smooth disks).
+    Off,
+    /// Disks spin; the tangential surface velocity follows eqs. 3–6 with this δ.
+    Rough {
+        /// Fraction of the surface-velocity change that goes into translation (I = δ/(1−δ) m r²).
+        #[serde(default = "default_delta")]
+        delta: f64,
+        /// Tangential rule at walls, plate and lid.
+        #[serde(default)]
+        walls: WallTangential,
+    },
+}
+
+/// Tangential rule at the container's surfaces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum WallTangential {
+    /// e_w = 1: the surface velocity reverses, nothing is lost tangentially (the paper, read literally).
+    #[default]
+    Reverse,
+    /// The tangential velocity and spin are untouched.
+    Smooth,
+}
+
+/// Run length in drive cycles (1/f, or `period_s` of a fixed drive).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Run {
+    /// Cycles simulated before sampling starts.
+    pub transient_cycles: f64,
+    /// Cycles simulated after the transient.
+    pub cycles: f64,
+    /// Stop early after this many events (none by default).
+    #[serde(default)]
+    pub max_events: Option<u64>,
+}
+
+/// Frame sampling: `frames_per_period` frames per sampling period of `period_cycles` drive cycles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sampling {
+    /// Frames per sampling period (the paper's N_p = 50).
+    pub frames_per_period: u32,
+    /// Drive cycles per sampling period (2: the paper's f_s = f/2).
+    pub period_cycles: u32,
+}
+
+impl Default for Sampling {
+    fn default() -> Self {
+        Sampling { frames_per_period: 50, period_cycles: 2 }
+    }
+}
+
+fn default_gravity() -> f64 {
+    9.81
+}
+fn default_mass() -> f64 {
+    // A glass sphere (2500 kg/m³) of 300 µm: only energies in joules depend on this.
+    3.534e-8
+}
+fn default_b() -> f64 {
+    2.2
+}
+fn default_alpha() -> f64 {
+    0.75
+}
+fn default_e() -> f64 {
+    0.75
+}
+fn default_delta() -> f64 {
+    0.28
+}
