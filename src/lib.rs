@@ -2,7 +2,11 @@
 //! vibrated container (Huang et al.), exact collision by collision.
 #![warn(missing_docs)]
 
+pub mod cli;
+pub mod event;
+pub mod initial;
 pub mod math;
+pub mod output;
 pub mod physics;
 pub mod predict;
 pub mod scene;

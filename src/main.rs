@@ -1,1 +1,7 @@
-fn main() {}
+//! The `vibrobed` command line: parses arguments and hands over to `vibrobed::cli`.
+
+use clap::Parser;
+
+fn main() -> std::process::ExitCode {
+    vibrobed::cli::main(vibrobed::cli::Cli::parse())
+}

@@ -8,3 +8,4 @@ pub mod disk_disk;
 pub mod disk_line;
 pub mod disk_plate;
 pub mod quadratic;
+pub mod roots;

@@ -1,6 +1,14 @@
 //! Scene files: the RON format (plain serde data), loading with file:line:col errors,
 //! `--set path=value` overrides and validation. Nothing outside this module sees RON.
 
+pub mod derived;
+pub mod error;
+pub mod load;
 pub mod model;
+pub mod overrides;
+pub mod validate;
 
+pub use derived::Derived;
+pub use error::SceneError;
+pub use load::{PAPER_SCENE, load_scene, load_scene_str};
 pub use model::Scene;

@@ -119,6 +119,7 @@ pub enum Sides {
 
 /// Motion of the container (bottom, walls and lid together).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Drive {
     /// z_p(t) = A sin(2π f t) with A = Γ g / (2π f)².
     Sine {
@@ -145,6 +146,7 @@ pub enum Bottom {
 
 /// The restitution law of MODEL.md, eq. 2.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Restitution {
     /// e(v) = 1 − b v^alpha below v0 = sqrt(g d), e above (SI units).
     Paper {
@@ -164,6 +166,7 @@ pub enum Restitution {
 
 /// Rotation and the tangential part of collisions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Rotation {
     /// Disks do not spin; collisions change only the normal velocity (smooth disks).
     Off,
@@ -235,4 +238,14 @@ fn default_e() -> f64 {
 }
 fn default_delta() -> f64 {
     0.28
+}
+
+impl Drive {
+    /// Length of one drive cycle in seconds: 1/f, or `period_s` for a fixed container.
+    pub fn period_s(&self) -> f64 {
+        match *self {
+            Drive::Sine { frequency_hz, .. } => 1.0 / frequency_hz,
+            Drive::Fixed { period_s } => period_s,
+        }
+    }
 }

@@ -1,0 +1,97 @@
+//! The cell list of the event engine: a fixed grid in the lab frame, cells at least one
+//! diameter wide, so that a disk can only touch disks in its own and the 8 surrounding cells.
+
+use crate::math::Real;
+
+/// A rectangular grid of cells over [0, width] × [bottom, top], each holding its disks.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    /// Number of columns.
+    pub columns: usize,
+    /// Number of rows.
+    pub rows: usize,
+    /// Cell width in m (≥ one diameter).
+    pub cell_width: Real,
+    /// Cell height in m (≥ one diameter).
+    pub cell_height: Real,
+    /// Height of the grid's lower edge in m.
+    pub bottom: Real,
+    members: Vec<Vec<u32>>,
+}
+
+impl Grid {
+    /// A grid over `[0, width] × [bottom, top]` with cells no smaller than `min_size`.
+    pub fn new(width: Real, bottom: Real, top: Real, min_size: Real) -> Self {
+        // Slightly larger than d, so that round-off in positions never hides a neighbour.
+        let size = min_size * (1.0 + 1e-6);
+        let columns = ((width / size).floor() as usize).max(1);
+        let rows = (((top - bottom) / size).floor() as usize).max(1);
+        Grid {
+            columns,
+            rows,
+            cell_width: width / columns as Real,
+            cell_height: (top - bottom) / rows as Real,
+            bottom,
+            members: vec![Vec::new(); columns * rows],
+        }
+    }
+
+    /// The (column, row) holding the point (x, z), clamped to the grid.
+    pub fn locate(&self, x: Real, z: Real) -> (usize, usize) {
+        let column = ((x / self.cell_width).floor().max(0.0) as usize).min(self.columns - 1);
+        let row = (((z - self.bottom) / self.cell_height).floor().max(0.0) as usize).min(self.rows - 1);
+        (column, row)
+    }
+
+    /// Index of the cell (column, row).
+    #[inline]
+    pub fn index(&self, column: usize, row: usize) -> usize {
+        row * self.columns + column
+    }
+
+    /// (column, row) of a cell index.
+    #[inline]
+    pub fn coordinates(&self, cell: usize) -> (usize, usize) {
+        (cell % self.columns, cell / self.columns)
+    }
+
+    /// The horizontal and vertical extent of a cell.
+    #[inline]
+    pub fn bounds(&self, cell: usize) -> ((Real, Real), (Real, Real)) {
+        let (column, row) = self.coordinates(cell);
+        let left = column as Real * self.cell_width;
+        let bottom = self.bottom + row as Real * self.cell_height;
+        ((left, left + self.cell_width), (bottom, bottom + self.cell_height))
+    }
+
+    /// Adds `disk` to `cell`; returns its slot there.
+    #[inline]
+    pub fn insert(&mut self, cell: usize, disk: u32) -> u32 {
+        let members = &mut self.members[cell];
+        members.push(disk);
+        (members.len() - 1) as u32
+    }
+
+    /// Removes the disk at `slot` of `cell`; returns the disk moved into that slot, if any.
+    #[inline]
+    pub fn remove(&mut self, cell: usize, slot: u32) -> Option<u32> {
+        let members = &mut self.members[cell];
+        members.swap_remove(slot as usize);
+        members.get(slot as usize).copied()
+    }
+
+    /// The disks in `cell`.
+    #[inline]
+    pub fn members(&self, cell: usize) -> &[u32] {
+        &self.members[cell]
+    }
+
+    /// The cells of the block `columns × rows` (inclusive ranges, clipped to the grid).
+    #[inline]
+    pub fn block(&self, columns: (isize, isize), rows: (isize, isize)) -> impl Iterator<Item = usize> + '_ {
+        let (c0, c1) = (columns.0.max(0) as usize, columns.1.min(self.columns as isize - 1));
+        let (r0, r1) = (rows.0.max(0) as usize, rows.1.min(self.rows as isize - 1));
+        (r0 as isize..=r1)
+            .flat_map(move |row| (c0 as isize..=c1).map(move |column| (row as usize) * self.columns + column as usize))
+    }
+}

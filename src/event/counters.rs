@@ -1,0 +1,60 @@
+//! Counts of what the engine did, by event kind, and the energy ledger.
+
+use serde::Serialize;
+
+/// Events processed, by kind. `total` counts every calendar entry handled.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Counters {
+    /// Disk–disk collisions.
+    pub disk_disk: u64,
+    /// Collisions with the left or right wall.
+    pub side_wall: u64,
+    /// Collisions with the plate (the bottom).
+    pub plate: u64,
+    /// Collisions with the lid.
+    pub lid: u64,
+    /// A disk's centre moved to a neighbouring cell.
+    pub cell_crossing: u64,
+    /// Frames taken.
+    pub sample: u64,
+    /// Calendar entries found out of date when they came up (the partner had changed).
+    pub stale: u64,
+    /// Predicted contacts found receding when they came up (round-off at grazing incidence);
+    /// no impulse is applied.
+    pub receding: u64,
+    /// Every event handled.
+    pub total: u64,
+}
+
+impl Counters {
+    /// Collisions of every kind.
+    pub fn collisions(&self) -> u64 {
+        self.disk_disk + self.side_wall + self.plate + self.lid
+    }
+}
+
+/// The energy ledger: initial + work by the walls − dissipated should equal final.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Ledger {
+    /// Kinetic (translational + rotational) plus potential energy at the start, in J.
+    pub initial_j: f64,
+    /// The same at the end, in J.
+    pub final_j: f64,
+    /// Energy dissipated by collisions, in J.
+    pub dissipated_j: f64,
+    /// Work done on the disks by the moving container, in J.
+    pub wall_work_j: f64,
+    /// |final − (initial + work − dissipated)| divided by the largest of |initial|, |final|,
+    /// |work| and dissipated: the ledger's closing error relative to the energies in play.
+    pub ledger_error_rel: f64,
+}
+
+impl Ledger {
+    /// Closes the ledger with the final energy.
+    pub fn close(&mut self, final_j: f64) {
+        self.final_j = final_j;
+        let expected = self.initial_j + self.wall_work_j - self.dissipated_j;
+        let scale = self.initial_j.abs().max(final_j.abs()).max(self.wall_work_j.abs()).max(self.dissipated_j);
+        self.ledger_error_rel = if scale > 0.0 { (final_j - expected).abs() / scale } else { 0.0 };
+    }
+}

@@ -1,0 +1,624 @@
+//! The event-driven main loop: lazy per-disk times, one calendar entry per disk, cell crossings
+//! as events, validity stamps on disk–disk predictions, and exact-time frames.
+//!
+//! A disk's stored state (position, velocity, spin at its own time `time`) changes only when it
+//! collides; between collisions its trajectory is the exact parabola of free flight, so cell
+//! crossings and frames read it without disturbing it.
+
+use super::calendar::Calendar;
+use super::cells::Grid;
+use super::counters::{Counters, Ledger};
+use super::observer::{CollisionEvent, CollisionKind, Frame, Observer};
+use super::surfaces::SurfacePredictor;
+use crate::initial::InitialDisk;
+use crate::math::{Real, Vec2};
+use crate::physics::collide::{Motion, disk_disk, disk_surface};
+use crate::physics::energy::DiskProperties;
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::predict::cell_crossing::{Face, time_to_exit};
+use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_line::time_to_vertical_wall;
+use crate::predict::disk_plate::VerticalMotion;
+
+/// One disk as the engine stores it: its state at its own last update time.
+#[derive(Debug, Clone, Copy)]
+struct Disk {
+    position: Vec2,
+    velocity: Vec2,
+    spin: Real,
+    time: Real,
+    /// Bumped at every collision; predictions that named an older stamp are stale.
+    stamp: u64,
+    cell: u32,
+    slot: u32,
+}
+
+impl Disk {
+    #[inline]
+    fn position_at(&self, t: Real, g: Real) -> Vec2 {
+        let dt = t - self.time;
+        Vec2::new(self.position.x + self.velocity.x * dt, self.position.y + (self.velocity.y - 0.5 * g * dt) * dt)
+    }
+
+    #[inline]
+    fn velocity_at(&self, t: Real, g: Real) -> Vec2 {
+        Vec2::new(self.velocity.x, self.velocity.y - g * (t - self.time))
+    }
+}
+
+/// What a disk's earliest predicted contact is with.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Contact {
+    Nothing,
+    Disk { partner: u32, stamp: u64 },
+    LeftWall,
+    RightWall,
+    Bottom,
+    Lid,
+}
+
+/// A disk's next contact and next cell crossing; the calendar holds the earlier of the two.
+#[derive(Debug, Clone, Copy)]
+struct Plan {
+    contact_time: Real,
+    contact: Contact,
+    crossing_time: Real,
+    face: Face,
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stop {
+    /// The run reached its end time.
+    Completed,
+    /// The scene's event budget was used up.
+    EventBudget(u64),
+    /// Many events passed with (almost) no simulated time: inelastic collapse or a disk
+    /// chattering on a surface, which this engine does not yet regularise.
+    Stalled {
+        /// Simulated time at which the stall was detected, in s.
+        time: Real,
+        /// Events handled in the stalled window.
+        events: u64,
+        /// Simulated time those events covered, in s.
+        span: Real,
+        /// The disk involved in the most recent collision.
+        disk: usize,
+    },
+    /// A disk was found outside the container (a bug: it should never happen).
+    Escaped {
+        /// The disk.
+        disk: usize,
+        /// When, in s.
+        time: Real,
+    },
+}
+
+impl Stop {
+    /// The `stopped` string of summary.json.
+    pub fn describe(&self) -> String {
+        match self {
+            Stop::Completed => "completed".into(),
+            Stop::EventBudget(n) => format!("event budget of {n} events used up"),
+            Stop::Stalled { time, events, span, disk } => format!(
+                "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
+                 (last collision: disk {disk}); inelastic collapse or chatter on a surface"
+            ),
+            Stop::Escaped { disk, time } => format!("disk {disk} left the container at t = {time:.9} s"),
+        }
+    }
+}
+
+/// The container and run parameters the engine needs, all SI.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup {
+    /// Disk properties.
+    pub disk: DiskProperties,
+    /// Gravity g ≥ 0 (m/s²), pointing down.
+    pub gravity: Real,
+    /// Inner width of the container.
+    pub width: Real,
+    /// Inner height of the container (bottom to lid).
+    pub height: Real,
+    /// Largest excursion of the container from its mean position (the drive's amplitude).
+    pub amplitude: Real,
+    /// Simulated time at which the run ends.
+    pub end_time: Real,
+    /// Times of the frames: the first, the spacing and the count.
+    pub frames: (Real, Real, u64),
+    /// Stop after this many events.
+    pub max_events: Option<u64>,
+    /// Events in a stall-detection window.
+    pub stall_window: u64,
+    /// A window covering less simulated time than this counts as a stall, in s.
+    pub stall_span: Real,
+    /// Check all pairs for overlap after every event (slow; for debugging).
+    pub full_checks: bool,
+}
+
+/// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
+pub struct Engine<R, T, D, C> {
+    law: R,
+    tangential: T,
+    drive: D,
+    setup: Setup,
+    disks: Vec<Disk>,
+    plans: Vec<Plan>,
+    grid: Grid,
+    calendar: C,
+    /// Rows whose disks can reach the bottom, and the first row whose disks can reach the lid.
+    bottom_rows: usize,
+    lid_row: usize,
+    now: Real,
+    frames_taken: u64,
+    last_collider: usize,
+    /// Counts by event kind.
+    pub counters: Counters,
+    /// The energy ledger (closed by `finish`).
+    pub ledger: Ledger,
+    /// Deepest overlap seen, in metres (0 if none).
+    pub max_overlap: Real,
+}
+
+impl<R, T, D, C> Engine<R, T, D, C>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    /// An engine at t = 0 with the given disks, every prediction made.
+    pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
+        let d = 2.0 * setup.disk.radius;
+        let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d);
+        let reach_bottom = setup.amplitude + setup.disk.radius;
+        let bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
+        let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
+        let lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
+        let n = initial.len();
+        let mut engine = Engine {
+            law,
+            tangential,
+            drive,
+            setup,
+            disks: Vec::with_capacity(n),
+            plans: Vec::with_capacity(n),
+            grid,
+            calendar: C::with_keys(n + 2),
+            bottom_rows,
+            lid_row,
+            now: 0.0,
+            frames_taken: 0,
+            last_collider: 0,
+            counters: Counters::default(),
+            ledger: Ledger::default(),
+            max_overlap: 0.0,
+        };
+        for (i, start) in initial.iter().enumerate() {
+            let (column, row) = engine.grid.locate(start.position.x, start.position.y);
+            let cell = engine.grid.index(column, row);
+            let slot = engine.grid.insert(cell, i as u32);
+            engine.disks.push(Disk {
+                position: start.position,
+                velocity: start.velocity,
+                spin: start.spin,
+                time: 0.0,
+                stamp: 0,
+                cell: cell as u32,
+                slot,
+            });
+            engine.plans.push(Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: Real::INFINITY, face: Face::Top });
+        }
+        for i in 0..n {
+            engine.predict(i);
+        }
+        engine.ledger.initial_j = engine.energy_at(0.0);
+        let (first_frame, _, count) = setup.frames;
+        if count > 0 {
+            engine.calendar.set(n, first_frame);
+        }
+        engine.calendar.set(n + 1, setup.end_time);
+        engine
+    }
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.disks.len()
+    }
+
+    /// Whether there are no disks.
+    pub fn is_empty(&self) -> bool {
+        self.disks.is_empty()
+    }
+
+    /// The current simulated time.
+    pub fn now(&self) -> Real {
+        self.now
+    }
+
+    /// Runs until the end time, the event budget or a stall; `tick` is called every 65 536
+    /// events with the current time (for progress display).
+    pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> Stop {
+        let n = self.disks.len();
+        let mut window_start = (0u64, 0.0);
+        loop {
+            let (key, time) = self.calendar.first();
+            debug_assert!(time >= self.now, "time went backwards: {time} < {}", self.now);
+            self.now = time;
+            if key == n + 1 {
+                return Stop::Completed;
+            }
+            self.counters.total += 1;
+            if key == n {
+                self.take_frame(observer);
+            } else {
+                let plan = self.plans[key];
+                if plan.crossing_time < plan.contact_time {
+                    if let Err(stop) = self.cross(key) {
+                        return stop;
+                    }
+                } else {
+                    self.contact(key, plan.contact, observer);
+                }
+            }
+            if self.setup.full_checks {
+                self.check_all_pairs();
+            }
+            let total = self.counters.total;
+            if Some(total) == self.setup.max_events {
+                return Stop::EventBudget(total);
+            }
+            if total - window_start.0 >= self.setup.stall_window {
+                let span = self.now - window_start.1;
+                if span < self.setup.stall_span {
+                    return Stop::Stalled { time: self.now, events: total - window_start.0, span, disk: self.last_collider };
+                }
+                window_start = (total, self.now);
+            }
+            if total & 0xFFFF == 0 {
+                tick(self.now);
+            }
+        }
+    }
+
+    /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).
+    pub fn state_at(&self, t: Real) -> Vec<(Vec2, Vec2, Real)> {
+        let g = self.setup.gravity;
+        self.disks.iter().map(|disk| (disk.position_at(t, g), disk.velocity_at(t, g), disk.spin)).collect()
+    }
+
+    /// Total kinetic plus potential energy at `t`.
+    pub fn energy_at(&self, t: Real) -> Real {
+        let g = self.setup.gravity;
+        self.disks
+            .iter()
+            .map(|disk| self.setup.disk.energy(disk.position_at(t, g).y, disk.velocity_at(t, g), disk.spin, g))
+            .sum()
+    }
+
+    /// Closes the energy ledger at the current time.
+    pub fn finish(&mut self) {
+        let final_energy = self.energy_at(self.now);
+        self.ledger.close(final_energy);
+    }
+
+    /// Remakes disk `i`'s whole plan at the current time.
+    fn predict(&mut self, i: usize) {
+        let t = self.now;
+        let g = self.setup.gravity;
+        let disk = self.disks[i];
+        let (position, velocity) = (disk.position_at(t, g), disk.velocity_at(t, g));
+        let (crossing, face) = self.crossing(disk.cell as usize, position, velocity);
+        let mut plan = Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: t + crossing, face };
+        let (column, row) = self.grid.coordinates(disk.cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        self.scan_partners(i, position, velocity, (c - 1, c + 1), (r - 1, r + 1), &mut plan);
+        self.boundaries(i, position, velocity, &mut plan);
+        self.plans[i] = plan;
+        self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
+    }
+
+    /// Time until the centre leaves `cell`, and through which face.
+    #[inline]
+    fn crossing(&self, cell: usize, position: Vec2, velocity: Vec2) -> (Real, Face) {
+        let (xs, zs) = self.grid.bounds(cell);
+        time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs)
+    }
+
+    /// Lowers `plan`'s contact to the earliest disk–disk contact with disks in the block.
+    #[inline]
+    fn scan_partners(&self, i: usize, position: Vec2, velocity: Vec2, columns: (isize, isize), rows: (isize, isize), plan: &mut Plan) {
+        let t = self.now;
+        let g = self.setup.gravity;
+        let sigma = 2.0 * self.setup.disk.radius;
+        for cell in self.grid.block(columns, rows) {
+            for &j in self.grid.members(cell) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let other = &self.disks[j];
+                let dr = other.position_at(t, g) - position;
+                let dv = other.velocity_at(t, g) - velocity;
+                if let Some(tau) = time_to_contact(dr, dv, sigma) {
+                    let when = t + tau;
+                    if when < plan.contact_time {
+                        plan.contact_time = when;
+                        plan.contact = Contact::Disk { partner: j as u32, stamp: other.stamp };
+                    }
+                }
+            }
+        }
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
+    /// disk's cell can reach before its next crossing.
+    #[inline]
+    fn boundaries(&self, i: usize, position: Vec2, velocity: Vec2, plan: &mut Plan) {
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let consider = |tau: Option<Real>, contact: Contact, plan: &mut Plan| {
+            if let Some(tau) = tau {
+                if t + tau < plan.contact_time {
+                    plan.contact_time = t + tau;
+                    plan.contact = contact;
+                }
+            }
+        };
+        if column == 0 {
+            consider(time_to_vertical_wall(position.x, velocity.x, r, 0.0, true), Contact::LeftWall, plan);
+        }
+        if column + 1 == self.grid.columns {
+            consider(time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false), Contact::RightWall, plan);
+        }
+        let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
+        if row < self.bottom_rows {
+            let horizon = plan.contact_time.min(plan.crossing_time) - t;
+            consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan);
+        }
+        if row >= self.lid_row {
+            let horizon = plan.contact_time.min(plan.crossing_time) - t;
+            consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
+        }
+    }
+
+    /// Moves disk `i` into the neighbouring cell its plan names and updates its plan: a still
+    /// valid contact is kept, and only the newly adjacent cells and the boundaries are scanned.
+    fn cross(&mut self, i: usize) -> Result<(), Stop> {
+        self.counters.cell_crossing += 1;
+        let disk = self.disks[i];
+        let plan = self.plans[i];
+        let crossed = plan.face;
+        let (column, row) = self.grid.coordinates(disk.cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let (nc, nr) = match plan.face {
+            Face::Left => (c - 1, r),
+            Face::Right => (c + 1, r),
+            Face::Bottom => (c, r - 1),
+            Face::Top => (c, r + 1),
+        };
+        if nc < 0 || nr < 0 || nc >= self.grid.columns as isize || nr >= self.grid.rows as isize {
+            return Err(Stop::Escaped { disk: i, time: self.now });
+        }
+        if let Some(moved) = self.grid.remove(disk.cell as usize, disk.slot) {
+            self.disks[moved as usize].slot = disk.slot;
+        }
+        let cell = self.grid.index(nc as usize, nr as usize);
+        self.disks[i].slot = self.grid.insert(cell, i as u32);
+        self.disks[i].cell = cell as u32;
+        if let Contact::Disk { partner, stamp } = plan.contact {
+            if self.disks[partner as usize].stamp != stamp {
+                self.predict(i);
+                return Ok(());
+            }
+        }
+        let t = self.now;
+        let g = self.setup.gravity;
+        let (position, velocity) = (self.disks[i].position_at(t, g), self.disks[i].velocity_at(t, g));
+        let (crossing, face) = self.crossing(cell, position, velocity);
+        let mut plan = Plan { crossing_time: t + crossing, face, ..plan };
+        let (columns, rows) = match newly_adjacent(crossed, nc, nr) {
+            Strip::Column(x) => ((x, x), (nr - 1, nr + 1)),
+            Strip::Row(z) => ((nc - 1, nc + 1), (z, z)),
+        };
+        self.scan_partners(i, position, velocity, columns, rows, &mut plan);
+        self.boundaries(i, position, velocity, &mut plan);
+        self.plans[i] = plan;
+        self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
+        Ok(())
+    }
+
+    /// Handles disk `i`'s predicted contact, or remakes its plan if the prediction is stale.
+    fn contact(&mut self, i: usize, contact: Contact, observer: &mut dyn Observer) {
+        match contact {
+            Contact::Nothing => self.predict(i),
+            Contact::Disk { partner, stamp } => {
+                let j = partner as usize;
+                if self.disks[j].stamp == stamp {
+                    self.collide_pair(i, j, observer);
+                } else {
+                    self.counters.stale += 1;
+                    self.predict(i);
+                }
+            }
+            surface => self.collide_surface(i, surface, observer),
+        }
+    }
+
+    /// Brings disk `i` to the current time (its stored state becomes its state now).
+    #[inline]
+    fn bring_to_now(&mut self, i: usize) -> Motion {
+        let t = self.now;
+        let g = self.setup.gravity;
+        let disk = &mut self.disks[i];
+        disk.position = disk.position_at(t, g);
+        disk.velocity = disk.velocity_at(t, g);
+        disk.time = t;
+        Motion { velocity: disk.velocity, spin: disk.spin }
+    }
+
+    fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) {
+        let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
+        let dr = self.disks[j].position - self.disks[i].position;
+        let distance = dr.norm();
+        self.record_overlap(2.0 * self.setup.disk.radius - distance);
+        let n = dr / distance;
+        let outcome = disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b);
+        if outcome.normal_speed <= 0.0 {
+            self.counters.receding += 1;
+        } else {
+            let (a, b) = outcome.apply(a, b);
+            self.set_motion(i, a);
+            self.set_motion(j, b);
+            self.counters.disk_disk += 1;
+            self.ledger.dissipated_j += outcome.dissipated;
+            self.last_collider = i;
+            observer.collision(&CollisionEvent {
+                time: self.now,
+                kind: CollisionKind::Pair(i, j),
+                normal_speed: outcome.normal_speed,
+                dissipated: outcome.dissipated,
+                work: 0.0,
+            });
+        }
+        self.predict(i);
+        self.predict(j);
+    }
+
+    fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) {
+        let a = self.bring_to_now(i);
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let p = self.disks[i].position;
+        let plate = self.drive.height(t);
+        let (n, gap, kind) = match surface {
+            Contact::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r, CollisionKind::LeftWall(i)),
+            Contact::RightWall => (Vec2::new(1.0, 0.0), self.setup.width - p.x - r, CollisionKind::RightWall(i)),
+            Contact::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate, CollisionKind::Bottom(i)),
+            Contact::Lid => (Vec2::new(0.0, 1.0), plate + self.setup.height - p.y - r, CollisionKind::Lid(i)),
+            Contact::Nothing | Contact::Disk { .. } => unreachable!("not a surface contact"),
+        };
+        self.record_overlap(-gap);
+        let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
+        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a);
+        if outcome.normal_speed <= 0.0 {
+            self.counters.receding += 1;
+        } else {
+            self.set_motion(i, outcome.apply(a));
+            match surface {
+                Contact::Bottom => self.counters.plate += 1,
+                Contact::Lid => self.counters.lid += 1,
+                _ => self.counters.side_wall += 1,
+            }
+            self.ledger.dissipated_j += outcome.dissipated;
+            self.ledger.wall_work_j += outcome.work;
+            self.last_collider = i;
+            observer.collision(&CollisionEvent {
+                time: t,
+                kind,
+                normal_speed: outcome.normal_speed,
+                dissipated: outcome.dissipated,
+                work: outcome.work,
+            });
+        }
+        self.predict(i);
+    }
+
+    #[inline]
+    fn set_motion(&mut self, i: usize, motion: Motion) {
+        let disk = &mut self.disks[i];
+        disk.velocity = motion.velocity;
+        disk.spin = motion.spin;
+        disk.stamp += 1;
+    }
+
+    #[inline]
+    fn record_overlap(&mut self, depth: Real) {
+        if depth > self.max_overlap {
+            self.max_overlap = depth;
+        }
+    }
+
+    /// Hands the observer a frame at the current time and checks it for overlaps (cheap: the
+    /// cell list gives each disk's neighbours).
+    fn take_frame(&mut self, observer: &mut dyn Observer) {
+        let t = self.now;
+        let state = self.state_at(t);
+        let positions: Vec<Vec2> = state.iter().map(|s| s.0).collect();
+        let velocities: Vec<Vec2> = state.iter().map(|s| s.1).collect();
+        let spins: Vec<Real> = state.iter().map(|s| s.2).collect();
+        self.record_overlap(self.deepest_overlap_in_cells(&positions));
+        observer.frame(&Frame {
+            time: t,
+            plate_height: self.drive.height(t),
+            plate_velocity: self.drive.velocity(t),
+            positions: &positions,
+            velocities: &velocities,
+            spins: &spins,
+        });
+        self.counters.sample += 1;
+        self.frames_taken += 1;
+        let (first, spacing, count) = self.setup.frames;
+        let next = if self.frames_taken < count { first + spacing * self.frames_taken as Real } else { Real::INFINITY };
+        self.calendar.set(self.disks.len(), next);
+    }
+
+    /// Deepest disk–disk or disk–container overlap among `positions`, using the cell list.
+    fn deepest_overlap_in_cells(&self, positions: &[Vec2]) -> Real {
+        let sigma = 2.0 * self.setup.disk.radius;
+        let mut deepest: Real = 0.0;
+        for (i, disk) in self.disks.iter().enumerate() {
+            let (column, row) = self.grid.coordinates(disk.cell as usize);
+            let (c, r) = (column as isize, row as isize);
+            for cell in self.grid.block((c - 1, c + 1), (r - 1, r + 1)) {
+                for &j in self.grid.members(cell) {
+                    if (j as usize) > i {
+                        deepest = deepest.max(sigma - (positions[j as usize] - positions[i]).norm());
+                    }
+                }
+            }
+            deepest = deepest.max(self.container_overlap(positions[i]));
+        }
+        deepest
+    }
+
+    /// How deep a disk at `p` reaches into a wall, the bottom or the lid now (≤ 0 if not).
+    fn container_overlap(&self, p: Vec2) -> Real {
+        let r = self.setup.disk.radius;
+        let plate = self.drive.height(self.now);
+        (r - p.x).max(p.x + r - self.setup.width).max(plate + r - p.y).max(p.y + r - plate - self.setup.height)
+    }
+
+    /// The debugging check: every pair and every disk against the container, now.
+    fn check_all_pairs(&mut self) {
+        let positions: Vec<Vec2> = self.state_at(self.now).iter().map(|s| s.0).collect();
+        let sigma = 2.0 * self.setup.disk.radius;
+        let mut deepest: Real = 0.0;
+        for i in 0..positions.len() {
+            deepest = deepest.max(self.container_overlap(positions[i]));
+            for j in i + 1..positions.len() {
+                deepest = deepest.max(sigma - (positions[j] - positions[i]).norm());
+            }
+        }
+        self.record_overlap(deepest);
+    }
+}
+
+/// The strip of cells that becomes adjacent after a crossing.
+enum Strip {
+    Column(isize),
+    Row(isize),
+}
+
+/// The strip newly adjacent to cell (nc, nr) after crossing through `face`.
+#[inline]
+fn newly_adjacent(face: Face, nc: isize, nr: isize) -> Strip {
+    match face {
+        Face::Left => Strip::Column(nc - 1),
+        Face::Right => Strip::Column(nc + 1),
+        Face::Bottom => Strip::Row(nr - 1),
+        Face::Top => Strip::Row(nr + 1),
+    }
+}

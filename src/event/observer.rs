@@ -1,0 +1,64 @@
+//! What the engine tells the outside world: every collision (an outcome record) and every frame.
+//! Observers only read; they never change the simulation.
+
+use crate::math::{Real, Vec2};
+
+/// What a disk collided with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CollisionKind {
+    /// Disks i and j (i's prediction triggered the collision).
+    Pair(usize, usize),
+    /// A disk and the left wall.
+    LeftWall(usize),
+    /// A disk and the right wall.
+    RightWall(usize),
+    /// A disk and the bottom.
+    Bottom(usize),
+    /// A disk and the lid.
+    Lid(usize),
+}
+
+/// One collision as it happened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CollisionEvent {
+    /// Simulated time in s.
+    pub time: Real,
+    /// Who collided.
+    pub kind: CollisionKind,
+    /// Normal approach speed before the collision, in m/s.
+    pub normal_speed: Real,
+    /// Energy dissipated, in J.
+    pub dissipated: Real,
+    /// Work done by the moving container, in J.
+    pub work: Real,
+}
+
+/// The state of every disk at one exact time.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Simulated time in s.
+    pub time: Real,
+    /// Height of the plate above its mean position, in m.
+    pub plate_height: Real,
+    /// Vertical velocity of the plate, in m/s.
+    pub plate_velocity: Real,
+    /// Centre of each disk (lab frame), in m.
+    pub positions: &'a [Vec2],
+    /// Velocity of each disk, in m/s.
+    pub velocities: &'a [Vec2],
+    /// Spin of each disk, in rad/s.
+    pub spins: &'a [Real],
+}
+
+/// Receives collisions and frames; both default to doing nothing.
+pub trait Observer {
+    /// Called after each collision.
+    fn collision(&mut self, _event: &CollisionEvent) {}
+    /// Called at each sample time.
+    fn frame(&mut self, _frame: &Frame<'_>) {}
+}
+
+/// An observer that ignores everything.
+pub struct Silent;
+
+impl Observer for Silent {}
