@@ -1,1 +1,66 @@
-fn main() {}
+//! Events per second of the event-driven engine: an elastic gas (N = 10⁴, area fraction 0.5,
+//! no gravity), the same gas with each effect switched on, and the paper's scene.
+//!
+//! Run with `cargo bench --bench engine`; the collisions/events ratio of each case is printed
+//! once before it is measured, so collisions per second = events per second × that ratio.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+use vibrobed::event::observer::Silent;
+use vibrobed::event::{Options, simulate};
+use vibrobed::scene::load::load_scene;
+use vibrobed::scene::model::*;
+
+const EVENTS: u64 = 1_000_000;
+
+fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
+    Scene {
+        name: "elastic-gas".into(),
+        seed: 3,
+        disks: Disks {
+            count: 10_000,
+            diameter_m: 3.0e-4,
+            mass_kg: 1e-8,
+            placement: Placement::Hexagonal(0.5),
+            velocities: InitialVelocities::RandomDirection(1.0),
+        },
+        container: Container { width_d: 133.0, height_d: 119.0, sides: Sides::Walls },
+        gravity_m_s2: 0.0,
+        drive: Drive::Fixed { period_s: 1.0 },
+        bottom: Bottom::Flat,
+        restitution,
+        rotation,
+        run: Run { transient_cycles: 0.0, cycles: 1e9, max_events: Some(EVENTS) },
+        sampling: Sampling { frames_per_period: 1, period_cycles: 1 },
+    }
+}
+
+fn measure(c: &mut Criterion, name: &str, scene: &Scene) {
+    let report = simulate(scene, &Options::default(), &mut Silent);
+    println!(
+        "{name}: {} events, {} collisions ({:.3} per event), {}",
+        report.counters.total,
+        report.counters.collisions(),
+        report.counters.collisions() as f64 / report.counters.total as f64,
+        report.stop.describe()
+    );
+    let mut group = c.benchmark_group("engine");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(report.counters.total));
+    group.bench_function(name, |b| b.iter(|| black_box(simulate(scene, &Options::default(), &mut Silent))));
+    group.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    let rough = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse };
+    let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75 };
+    measure(c, "elastic gas N=1e4 phi=0.5", &gas(Restitution::Constant(1.0), Rotation::Off));
+    measure(c, "gas + rotation", &gas(Restitution::Constant(1.0), rough));
+    measure(c, "gas + rotation + paper restitution", &gas(paper, rough));
+    let mut scene = load_scene(None, &[]).expect("built-in scene");
+    scene.run = Run { transient_cycles: 0.0, cycles: 4.0, max_events: Some(EVENTS) };
+    measure(c, "paper scene (first 1e6 events)", &scene);
+}
+
+criterion_group!(engine, benches);
+criterion_main!(engine);

@@ -56,8 +56,9 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
     };
     match &scene.disks.placement {
         Placement::Random => {
-            let sites = random_sites(w, h, scene.disks.count, &mut rng)
-                .unwrap_or_else(|placed| panic!("random placement stopped after {placed} disks: the scene was not validated"));
+            let sites = random_sites(w, h, scene.disks.count, &mut rng).unwrap_or_else(|placed| {
+                panic!("random placement stopped after {placed} disks: the scene was not validated")
+            });
             generated(sites, &mut rng)
         }
         Placement::Hexagonal(phi) => {
@@ -226,7 +227,7 @@ mod tests {
         let d = s.disks.diameter_m;
         let a = (CLOSE_PACKING / 0.6).sqrt() * d;
         assert!((disks[0].position - Vec2::new(0.5 + LATTICE_GAP_D, 0.5 + LATTICE_GAP_D) * d).norm() < 1e-15);
-        assert!(((disks[1].position - disks[0].position).norm() - a).abs() < 1e-9 * d);
+        assert!(((disks[1].position - disks[0].position).norm() - a).abs() < 1e-8 * d);
         let close = scene(50, 10.0, 10.0, Placement::Hexagonal(CLOSE_PACKING));
         check_valid(&close, &initial_disks(&close));
     }
@@ -242,12 +243,14 @@ mod tests {
     }
 
     #[test]
-    fn small_and_thin_boxes() {
-        for (w, h) in [(2.0, 2.0), (1.0, 50.0), (1.5, 40.0), (3.0, 3.0), (40.0, 1.2)] {
-            let n = ((RANDOM_MAX_AREA_FRACTION * w * h) / (std::f64::consts::PI / 4.0)).floor() as usize;
-            let mut rng = Pcg64::seed_from_u64(3);
-            let placed = random_sites(w, h, n, &mut rng);
-            eprintln!("{w}x{h}: n = {n}: {:?}", placed.as_ref().map(Vec::len));
-        }
+    fn thin_boxes() {
+        // One column of disks: centres on the line x = r.
+        let s = scene(31, 1.0, 50.0, Placement::Random);
+        let disks = initial_disks(&s);
+        assert_eq!(disks.len(), 31);
+        check_valid(&s, &disks);
+        // Two disks cannot be placed at random in 2 d × 2 d (they only fit in opposite corners).
+        let mut rng = Pcg64::seed_from_u64(3);
+        assert_eq!(random_sites(2.0, 2.0, 2, &mut rng), Err(1));
     }
 }

@@ -39,12 +39,20 @@ pub fn summary(scene: &Scene) -> String {
         InitialVelocities::Rest => "at rest".to_string(),
         InitialVelocities::RandomDirection(v) => format!("{v} m/s in random directions"),
     };
-    line("disks", format!("N = {}, d = {} m ({} µm), m = {} kg", x.disk_count, d, d * 1e6, scene.disks.mass_kg));
+    line("disks", format!("N = {}, d = {} m ({} µm), m = {:e} kg", x.disk_count, d, d * 1e6, scene.disks.mass_kg));
     line("initial state", format!("{placement}, {velocities}"));
     let c = &scene.container;
     line(
         "container",
-        format!("{} d × {} d = {:.4} m × {:.4} m, sides {:?}, bottom {:?}", c.width_d, c.height_d, c.width_d * d, c.height_d * d, c.sides, scene.bottom),
+        format!(
+            "{} d × {} d = {:.4} m × {:.4} m, sides {:?}, bottom {:?}",
+            c.width_d,
+            c.height_d,
+            c.width_d * d,
+            c.height_d * d,
+            c.sides,
+            scene.bottom
+        ),
     );
     line("gravity", format!("{} m/s²", scene.gravity_m_s2));
     line(
@@ -98,10 +106,15 @@ pub fn summary(scene: &Scene) -> String {
             _ => "none (Γ ≤ 1 or fixed container)".to_string(),
         },
     );
-    line("cycle", format!("{} s", x.period_s));
-    line("sampling period", format!("{} s", x.sampling_period_s));
-    line("transient", format!("{} s", x.transient_s));
-    line("total time", format!("{} s", x.total_time_s));
+    line("cycle", format!("{} s", round(x.period_s)));
+    line("sampling period", format!("{} s", round(x.sampling_period_s)));
+    line("transient", format!("{} s", round(x.transient_s)));
+    line("total time", format!("{} s", round(x.total_time_s)));
     line("frames", format!("{}", x.frames));
     out
+}
+
+/// `x` rounded to 12 significant digits, so that 3 × 0.1 prints as 0.3.
+fn round(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
 }

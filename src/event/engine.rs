@@ -208,7 +208,12 @@ where
                 cell: cell as u32,
                 slot,
             });
-            engine.plans.push(Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: Real::INFINITY, face: Face::Top });
+            engine.plans.push(Plan {
+                contact_time: Real::INFINITY,
+                contact: Contact::Nothing,
+                crossing_time: Real::INFINITY,
+                face: Face::Top,
+            });
         }
         for i in 0..n {
             engine.predict(i);
@@ -272,7 +277,12 @@ where
             if total - window_start.0 >= self.setup.stall_window {
                 let span = self.now - window_start.1;
                 if span < self.setup.stall_span {
-                    return Stop::Stalled { time: self.now, events: total - window_start.0, span, disk: self.last_collider };
+                    return Stop::Stalled {
+                        time: self.now,
+                        events: total - window_start.0,
+                        span,
+                        disk: self.last_collider,
+                    };
                 }
                 window_start = (total, self.now);
             }
@@ -310,7 +320,8 @@ where
         let disk = self.disks[i];
         let (position, velocity) = (disk.position_at(t, g), disk.velocity_at(t, g));
         let (crossing, face) = self.crossing(disk.cell as usize, position, velocity);
-        let mut plan = Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: t + crossing, face };
+        let mut plan =
+            Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: t + crossing, face };
         let (column, row) = self.grid.coordinates(disk.cell as usize);
         let (c, r) = (column as isize, row as isize);
         self.scan_partners(i, position, velocity, (c - 1, c + 1), (r - 1, r + 1), &mut plan);
@@ -328,7 +339,15 @@ where
 
     /// Lowers `plan`'s contact to the earliest disk–disk contact with disks in the block.
     #[inline]
-    fn scan_partners(&self, i: usize, position: Vec2, velocity: Vec2, columns: (isize, isize), rows: (isize, isize), plan: &mut Plan) {
+    fn scan_partners(
+        &self,
+        i: usize,
+        position: Vec2,
+        velocity: Vec2,
+        columns: (isize, isize),
+        rows: (isize, isize),
+        plan: &mut Plan,
+    ) {
         let t = self.now;
         let g = self.setup.gravity;
         let sigma = 2.0 * self.setup.disk.radius;
@@ -360,18 +379,22 @@ where
         let r = self.setup.disk.radius;
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
         let consider = |tau: Option<Real>, contact: Contact, plan: &mut Plan| {
-            if let Some(tau) = tau {
-                if t + tau < plan.contact_time {
-                    plan.contact_time = t + tau;
-                    plan.contact = contact;
-                }
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
             }
         };
         if column == 0 {
             consider(time_to_vertical_wall(position.x, velocity.x, r, 0.0, true), Contact::LeftWall, plan);
         }
         if column + 1 == self.grid.columns {
-            consider(time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false), Contact::RightWall, plan);
+            consider(
+                time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false),
+                Contact::RightWall,
+                plan,
+            );
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
         if row < self.bottom_rows {
@@ -408,11 +431,11 @@ where
         let cell = self.grid.index(nc as usize, nr as usize);
         self.disks[i].slot = self.grid.insert(cell, i as u32);
         self.disks[i].cell = cell as u32;
-        if let Contact::Disk { partner, stamp } = plan.contact {
-            if self.disks[partner as usize].stamp != stamp {
-                self.predict(i);
-                return Ok(());
-            }
+        if let Contact::Disk { partner, stamp } = plan.contact
+            && self.disks[partner as usize].stamp != stamp
+        {
+            self.predict(i);
+            return Ok(());
         }
         let t = self.now;
         let g = self.setup.gravity;

@@ -14,6 +14,7 @@ use crate::physics::drive::{FixedDrive, SineDrive};
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
 use crate::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
+use crate::scene::Derived;
 use crate::scene::model::{self, Scene, WallTangential};
 use calendar::{Calendar, HeapCalendar};
 use counters::{Counters, Ledger};
@@ -114,7 +115,6 @@ impl Run<'_> {
         let period = scene.drive.period_s();
         let sampling = &scene.sampling;
         let frame_spacing = period * sampling.period_cycles as Real / sampling.frames_per_period as Real;
-        let sampling_periods = (scene.run.cycles / sampling.period_cycles as Real).floor() as u64;
         let setup = Setup {
             disk: DiskProperties::new(d, scene.disks.mass_kg, delta),
             gravity: scene.gravity_m_s2,
@@ -122,7 +122,7 @@ impl Run<'_> {
             height: scene.container.height_d * d,
             amplitude,
             end_time: (scene.run.transient_cycles + scene.run.cycles) * period,
-            frames: (scene.run.transient_cycles * period, frame_spacing, sampling_periods * sampling.frames_per_period as u64),
+            frames: (scene.run.transient_cycles * period, frame_spacing, Derived::of(scene).frames),
             max_events: scene.run.max_events,
             stall_window: 1 << 20,
             stall_span: 1e-9 * period,

@@ -31,7 +31,14 @@ impl SineDrive {
 
 impl SurfacePredictor for SineDrive {
     #[inline]
-    fn time_to_bottom(&self, now: Real, disk: VerticalMotion, radius: Real, level: Real, horizon: Real) -> Option<Real> {
+    fn time_to_bottom(
+        &self,
+        now: Real,
+        disk: VerticalMotion,
+        radius: Real,
+        level: Real,
+        horizon: Real,
+    ) -> Option<Real> {
         time_to_surface_from_above(&self.surface(now, level), &disk, radius, horizon)
     }
     #[inline]
@@ -42,7 +49,14 @@ impl SurfacePredictor for SineDrive {
 
 impl SurfacePredictor for FixedDrive {
     #[inline]
-    fn time_to_bottom(&self, _now: Real, disk: VerticalMotion, radius: Real, level: Real, horizon: Real) -> Option<Real> {
+    fn time_to_bottom(
+        &self,
+        _now: Real,
+        disk: VerticalMotion,
+        radius: Real,
+        level: Real,
+        horizon: Real,
+    ) -> Option<Real> {
         let tau = time_to_fixed_floor(disk.z - radius - level, disk.vz, disk.g);
         (tau <= horizon).then_some(tau)
     }

@@ -61,9 +61,8 @@ impl Derived {
             Drive::Fixed { period_s } => (period_s, 0.0, 0.0, None),
         };
         let sampling = &scene.sampling;
-        let frames = (scene.run.cycles * f64::from(sampling.frames_per_period)
-            / f64::from(sampling.period_cycles))
-        .floor();
+        let frames =
+            (scene.run.cycles * f64::from(sampling.frames_per_period) / f64::from(sampling.period_cycles)).floor();
         Derived {
             disk_count: n,
             omega_rad_s: omega,

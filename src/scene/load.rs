@@ -30,10 +30,8 @@ pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<Scene, Sc
         None => load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, overrides),
         Some(path) => {
             let origin = path.display().to_string();
-            let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
-                origin: origin.clone(),
-                message: e.to_string(),
-            })?;
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| SceneError::Read { origin: origin.clone(), message: e.to_string() })?;
             load_scene_str(&origin, &text, overrides)
         }
     }
@@ -57,9 +55,7 @@ pub(crate) fn ron_options() -> ron::Options {
 
 /// Parses RON text into a scene (no validation), mapping ron's errors to field paths.
 fn parse_scene(origin: &str, text: &str, map: &SourceMap) -> Result<Scene, SceneError> {
-    ron_options()
-        .from_str::<Scene>(text)
-        .map_err(|e| ron_error(origin, map, &e))
+    ron_options().from_str::<Scene>(text).map_err(|e| ron_error(origin, map, &e))
 }
 
 /// Turns ron's spanned error into a [`SceneError::At`] naming the field found at its position.
@@ -80,17 +76,14 @@ pub(crate) fn ron_error(origin: &str, map: &SourceMap, e: &ron::error::SpannedEr
 
 /// Places a validation issue: at the last `--set` that touched one of its fields, else in the text.
 fn issue_error(origin: &str, map: &SourceMap, applied: &[Applied], issue: Issue) -> SceneError {
-    let touched = applied.iter().rev().find(|a| {
-        std::iter::once(&issue.path)
-            .chain(issue.related.iter())
-            .any(|p| paths_related(&a.path, p))
-    });
+    let touched = applied
+        .iter()
+        .rev()
+        .find(|a| std::iter::once(&issue.path).chain(issue.related.iter()).any(|p| paths_related(&a.path, p)));
     match touched {
-        Some(a) => SceneError::Override {
-            arg: a.arg.clone(),
-            field: display_path(&issue.path),
-            message: issue.message,
-        },
+        Some(a) => {
+            SceneError::Override { arg: a.arg.clone(), field: display_path(&issue.path), message: issue.message }
+        }
         None => {
             let pos = map.locate_nearest(&issue.path);
             SceneError::At {
@@ -109,8 +102,7 @@ fn paths_related(a: &str, b: &str) -> bool {
     let inside = |outer: &str, inner: &str| {
         outer.is_empty()
             || inner == outer
-            || (inner.starts_with(outer)
-                && matches!(inner.as_bytes().get(outer.len()), Some(b'.') | Some(b'[')))
+            || (inner.starts_with(outer) && matches!(inner.as_bytes().get(outer.len()), Some(b'.') | Some(b'[')))
     };
     inside(a, b) || inside(b, a)
 }
@@ -186,7 +178,7 @@ impl SourceMap {
     /// Scans `text`.
     pub fn new(text: &str) -> Self {
         let tokens = tokenize(text);
-        let mut parser = Parser { text, tokens: &tokens, i: 0, nodes: Vec::new() };
+        let mut parser = Parser { text, tokens: &tokens, i: 0, nodes: Vec::new(), closers: Vec::new() };
         parser.value("", None);
         SourceMap { nodes: parser.nodes }
     }
@@ -235,6 +227,8 @@ struct Parser<'a> {
     tokens: &'a [Token],
     i: usize,
     nodes: Vec<Node>,
+    /// Closers expected by the groups being scanned, innermost last.
+    closers: Vec<char>,
 }
 
 impl Parser<'_> {
@@ -276,22 +270,37 @@ impl Parser<'_> {
         };
         self.i += 1;
         let mut index = 0;
+        self.closers.push(close);
         loop {
             match self.kind(0) {
-                None => return,
-                Some(Kind::Close(c)) => {
-                    if c == close {
-                        self.i += 1;
-                    }
-                    return; // a mismatched closer belongs to an outer group
+                None => break,
+                Some(Kind::Close(c)) if c == close => {
+                    self.i += 1;
+                    break;
                 }
+                // A mismatched closer ends this group if an outer group expects it; else it is
+                // a stray and skipped.
+                Some(Kind::Close(c)) if self.closers.contains(&c) => break,
+                Some(Kind::Close(_)) => self.i += 1,
                 Some(Kind::Comma) | Some(Kind::Colon) => self.i += 1,
                 Some(Kind::Ident) if open == '(' && self.kind(1) == Some(Kind::Colon) => {
                     let key = &self.tokens[self.i];
                     let (name, key_start) = (self.text[key.bytes.clone()].to_string(), key.start);
+                    let (key_end, key_bytes) = (key.end, key.bytes.clone());
                     self.i += 2;
                     let field = join(path, &name);
+                    let after_colon = self.i;
                     self.value(&field, Some(key_start));
+                    if self.i == after_colon {
+                        // `key:` without a value: the key stands for the field.
+                        self.nodes.push(Node {
+                            path: field,
+                            start: key_start,
+                            value_start: key_start,
+                            end: key_end,
+                            bytes: key_bytes,
+                        });
+                    }
                 }
                 Some(_) => {
                     let before = self.i;
@@ -309,6 +318,7 @@ impl Parser<'_> {
                 }
             }
         }
+        self.closers.pop();
     }
 }
 
@@ -448,9 +458,7 @@ fn skip_raw_string(chars: &[(usize, char)], mut k: usize) -> usize {
     }
     k += 1; // the opening quote
     while k < chars.len() {
-        if chars[k].1 == '"'
-            && (1..=hashes).all(|h| chars.get(k + h).is_some_and(|&(_, c)| c == '#'))
-        {
+        if chars[k].1 == '"' && (1..=hashes).all(|h| chars.get(k + h).is_some_and(|&(_, c)| c == '#')) {
             return k + 1 + hashes;
         }
         k += 1;
@@ -472,13 +480,13 @@ mod tests {
     fn locates_fields() {
         let map = SourceMap::new(TEXT);
         assert_eq!(map.locate("name"), Some(pos(3, 11)));
-        assert_eq!(map.locate("disks.count"), Some(pos(4, 21)));
-        assert_eq!(map.locate("disks.placement"), Some(pos(4, 35)));
-        assert_eq!(map.locate("disks.placement[0].z_d"), Some(pos(4, 55)));
-        assert_eq!(map.locate("disks.placement[1]"), Some(pos(4, 59)));
-        assert_eq!(map.locate("disks.placement[1].x_d"), Some(pos(4, 65)));
+        assert_eq!(map.locate("disks.count"), Some(pos(4, 20)));
+        assert_eq!(map.locate("disks.placement"), Some(pos(4, 34)));
+        assert_eq!(map.locate("disks.placement[0].z_d"), Some(pos(4, 54)));
+        assert_eq!(map.locate("disks.placement[1]"), Some(pos(4, 58)));
+        assert_eq!(map.locate("disks.placement[1].x_d"), Some(pos(4, 64)));
         assert_eq!(map.locate("drive"), Some(pos(5, 12)));
-        assert_eq!(map.locate("drive.gamma"), Some(pos(5, 45)));
+        assert_eq!(map.locate("drive.gamma"), Some(pos(5, 44)));
         assert_eq!(map.locate("restitution"), Some(pos(6, 34)));
         assert_eq!(map.locate("run.max_events"), Some(pos(7, 23)));
         assert_eq!(map.locate("drive.phase"), None);
@@ -490,10 +498,10 @@ mod tests {
     fn paths_at_positions() {
         let map = SourceMap::new(TEXT);
         assert_eq!(map.path_at(pos(4, 14)), "disks.count"); // on the key
-        assert_eq!(map.path_at(pos(4, 21)), "disks.count"); // on the value
-        assert_eq!(map.path_at(pos(4, 56)), "disks.placement[0]"); // its closing paren
-        assert_eq!(map.path_at(pos(5, 45)), "drive.gamma");
-        assert_eq!(map.path_at(pos(5, 46)), "drive");
+        assert_eq!(map.path_at(pos(4, 20)), "disks.count"); // on the value
+        assert_eq!(map.path_at(pos(4, 55)), "disks.placement[0]"); // its closing paren
+        assert_eq!(map.path_at(pos(5, 44)), "drive.gamma");
+        assert_eq!(map.path_at(pos(5, 45)), "drive");
         assert_eq!(map.path_at(pos(8, 1)), "");
         assert_eq!(map.path_at(pos(1, 5)), "");
     }
@@ -502,8 +510,9 @@ mod tests {
     fn lenient_on_broken_text() {
         let map = SourceMap::new("Scene(\n  disks: (count: 4 diameter_m: ]\n  drive: Sine(gamma");
         assert_eq!(map.locate("disks.count"), Some(pos(2, 18)));
-        assert_eq!(map.locate("disks.diameter_m"), None);
-        assert_eq!(map.path_at(pos(3, 15)), "drive");
+        assert_eq!(map.path_at(pos(2, 22)), "disks.diameter_m");
+        // `disks` is never closed, so `drive` reads as a field of it.
+        assert_eq!(map.path_at(pos(3, 15)), "disks.drive");
         let _ = SourceMap::new("r#\"unterminated");
         let _ = SourceMap::new("/* unterminated");
         let _ = SourceMap::new(")))]]]:::,,,");
@@ -529,16 +538,16 @@ mod tests {
         let good = PAPER_SCENE;
         let bad = good.replace("count: 2500", "count: 2500, colour: 3");
         let e = error(&bad, &[]);
-        assert!(e.starts_with("s.ron:9:30: field `disks.colour`: "), "{e}");
+        assert!(e.starts_with("s.ron:8:26: field `disks.colour`: "), "{e}");
         let bad = good.replace("gamma: 4.0", "gamma: -4.0");
         let e = error(&bad, &[]);
-        assert!(e.starts_with("s.ron:12:41: field `drive.gamma`: must be >= 0"), "{e}");
+        assert!(e.starts_with("s.ron:11:44: field `drive.gamma`: must be >= 0"), "{e}");
         let bad = good.replace("count: 2500, ", "");
         let e = error(&bad, &[]);
         assert!(e.contains("field `disks.count`") && e.contains("missing"), "{e}");
         let bad = good.replace("Sine(", "Sin(");
         let e = error(&bad, &[]);
-        assert!(e.starts_with("s.ron:12:12: field `drive`:"), "{e}");
+        assert!(e.starts_with("s.ron:11:12: field `drive`:"), "{e}");
         let bad = good.replace("delta: 0.28", "delta: 0.28, q: 1");
         assert!(error(&bad, &[]).contains("field `rotation.q`"));
         let e = error(good, &["drive.gamma=-1"]);

@@ -26,10 +26,7 @@ pub struct Applied {
 }
 
 /// Applies `path=value` overrides in order; returns the new scene and what was changed.
-pub fn apply_overrides(
-    mut scene: Scene,
-    overrides: &[String],
-) -> Result<(Scene, Vec<Applied>), SceneError> {
+pub fn apply_overrides(mut scene: Scene, overrides: &[String]) -> Result<(Scene, Vec<Applied>), SceneError> {
     let mut applied = Vec::with_capacity(overrides.len());
     for arg in overrides {
         let (next, path) = apply_one(&scene, arg)?;
@@ -46,11 +43,8 @@ enum Segment {
 }
 
 fn apply_one(scene: &Scene, arg: &str) -> Result<(Scene, String), SceneError> {
-    let error = |field: &str, message: String| SceneError::Override {
-        arg: arg.to_string(),
-        field: field.to_string(),
-        message,
-    };
+    let error =
+        |field: &str, message: String| SceneError::Override { arg: arg.to_string(), field: field.to_string(), message };
     let Some((path_text, value_text)) = arg.split_once('=') else {
         return Err(error(arg, "expected PATH=VALUE, e.g. `--set drive.gamma=3`".into()));
     };
@@ -62,9 +56,7 @@ fn apply_one(scene: &Scene, arg: &str) -> Result<(Scene, String), SceneError> {
 
     let parsed = serde_json::from_str::<Value>(value_text).ok();
     let is_json = parsed.is_some();
-    let leaf = json
-        .pointer_mut(&target.pointer)
-        .expect("the pointer was just resolved in this value");
+    let leaf = json.pointer_mut(&target.pointer).expect("the pointer was just resolved in this value");
     *leaf = parsed.unwrap_or_else(|| Value::String(value_text.to_string()));
     let json_error = match serde_json::from_value::<Scene>(json) {
         Ok(next) => return Ok((next, target.canonical)),
@@ -198,13 +190,9 @@ fn short(value: &Value) -> String {
 fn splice_ron(scene: &Scene, path: &str, value_text: &str) -> Result<Scene, String> {
     let text = ron::ser::to_string(scene).map_err(|e| e.to_string())?;
     let map = SourceMap::new(&text);
-    let range = map
-        .value_bytes(path)
-        .ok_or_else(|| format!("`{path}` not found in the written scene"))?;
+    let range = map.value_bytes(path).ok_or_else(|| format!("`{path}` not found in the written scene"))?;
     let spliced = format!("{}{}{}", &text[..range.start], value_text, &text[range.end..]);
-    ron_options()
-        .from_str::<Scene>(&spliced)
-        .map_err(|e| e.code.to_string())
+    ron_options().from_str::<Scene>(&spliced).map_err(|e| e.code.to_string())
 }
 
 #[cfg(test)]
@@ -250,18 +238,12 @@ mod tests {
     fn variants_by_name_and_as_ron() {
         assert_eq!(set(&["rotation=Off"]).unwrap().rotation, Rotation::Off);
         assert_eq!(set(&["restitution=Constant(0.9)"]).unwrap().restitution, Restitution::Constant(0.9));
-        assert_eq!(
-            set(&["disks.placement=Hexagonal(0.6)"]).unwrap().disks.placement,
-            Placement::Hexagonal(0.6)
-        );
-        assert_eq!(
-            set(&["drive=Fixed(period_s: 0.05)"]).unwrap().drive,
-            Drive::Fixed { period_s: 0.05 }
-        );
+        assert_eq!(set(&["disks.placement=Hexagonal(0.6)"]).unwrap().disks.placement, Placement::Hexagonal(0.6));
+        assert_eq!(set(&["drive=Fixed(period_s: 0.05)"]).unwrap().drive, Drive::Fixed { period_s: 0.05 });
         assert_eq!(set(&["drive.Sine.gamma=2"]).unwrap().drive, Drive::Sine { frequency_hz: 20.0, gamma: 2.0 });
         assert_eq!(set(&["name=other run"]).unwrap().name, "other run");
-        let list = set(&["disks.placement=List([(x_d: 1, z_d: 1), (x_d: 3, z_d: 1)])", "disks.placement[1].z_d=2"])
-            .unwrap();
+        let list =
+            set(&["disks.placement=List([(x_d: 1, z_d: 1), (x_d: 3, z_d: 1)])", "disks.placement[1].z_d=2"]).unwrap();
         assert!(matches!(&list.disks.placement, Placement::List(v) if v[1].z_d == 2.0 && v[0].x_d == 1.0));
     }
 

@@ -192,7 +192,9 @@ impl Checker {
                     for (f, x) in [("vx_m_s", s.vx_m_s), ("vz_m_s", s.vz_m_s), ("spin_rad_s", s.spin_rad_s)] {
                         self.finite(&at(f), x);
                     }
-                    for (f, x, top, what) in [("x_d", s.x_d, w, "the side walls"), ("z_d", s.z_d, h, "the floor and the lid")] {
+                    for (f, x, top, what) in
+                        [("x_d", s.x_d, w, "the side walls"), ("z_d", s.z_d, h, "the floor and the lid")]
+                    {
                         if !self.finite(&at(f), x) {
                             ok = false;
                         } else if !(0.5..=top - 0.5).contains(&x) {
@@ -279,6 +281,13 @@ mod tests {
         let issue = first(&s).unwrap();
         assert_eq!(issue.path, "disks.placement");
         assert!(issue.message.contains("0.5"), "{}", issue.message);
+        s.container.width_d = 3.0;
+        s.container.height_d = 3.0;
+        s.disks.count = 5; // area fraction 0.44, but random addition jams in so small a box
+        assert!(first(&s).unwrap().message.contains("placed only"));
+        s.container.width_d = 200.0;
+        s.container.height_d = 100.0;
+        s.disks.count = 20_000;
         s.disks.placement = Placement::Hexagonal(0.8);
         assert_eq!(first(&s), None);
         s.disks.placement = Placement::Hexagonal(0.95);
