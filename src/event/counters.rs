@@ -19,6 +19,8 @@ pub struct Counters {
     pub sample: u64,
     /// Calendar entries found out of date when they came up (the partner had changed).
     pub stale: u64,
+    /// Plans remade because they saw nothing within one drive cycle.
+    pub replan: u64,
     /// Predicted contacts found receding when they came up (round-off at grazing incidence);
     /// no impulse is applied.
     pub receding: u64,

@@ -127,6 +127,9 @@ pub struct Setup {
     pub end_time: Real,
     /// Times of the frames: the first, the spacing and the count.
     pub frames: (Real, Real, u64),
+    /// Longest time a plan may look ahead: a disk whose plan finds nothing sooner is re-planned
+    /// then, so a search cut short by its horizon is always resumed (one drive cycle).
+    pub replan_interval: Real,
     /// Stop after this many events.
     pub max_events: Option<u64>,
     /// Events in a stall-detection window.
@@ -326,6 +329,18 @@ where
         let (c, r) = (column as isize, row as isize);
         self.scan_partners(i, position, velocity, (c - 1, c + 1), (r - 1, r + 1), &mut plan);
         self.boundaries(i, position, velocity, &mut plan);
+        self.schedule(i, plan);
+    }
+
+    /// Stores disk `i`'s plan and puts its earlier event in the calendar; a plan that sees
+    /// nothing within the re-planning interval gets a re-planning event instead.
+    #[inline]
+    fn schedule(&mut self, i: usize, mut plan: Plan) {
+        let replan = self.now + self.setup.replan_interval;
+        if plan.contact_time.min(plan.crossing_time) > replan {
+            plan.contact_time = replan;
+            plan.contact = Contact::Nothing;
+        }
         self.plans[i] = plan;
         self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
     }
@@ -372,7 +387,7 @@ where
     }
 
     /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
-    /// disk's cell can reach before its next crossing.
+    /// disk's cell can reach before its next crossing (and within the re-planning interval).
     #[inline]
     fn boundaries(&self, i: usize, position: Vec2, velocity: Vec2, plan: &mut Plan) {
         let t = self.now;
@@ -398,11 +413,11 @@ where
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
         if row < self.bottom_rows {
-            let horizon = plan.contact_time.min(plan.crossing_time) - t;
+            let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
             consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan);
         }
         if row >= self.lid_row {
-            let horizon = plan.contact_time.min(plan.crossing_time) - t;
+            let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
             consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
         }
     }
@@ -448,15 +463,17 @@ where
         };
         self.scan_partners(i, position, velocity, columns, rows, &mut plan);
         self.boundaries(i, position, velocity, &mut plan);
-        self.plans[i] = plan;
-        self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
+        self.schedule(i, plan);
         Ok(())
     }
 
     /// Handles disk `i`'s predicted contact, or remakes its plan if the prediction is stale.
     fn contact(&mut self, i: usize, contact: Contact, observer: &mut dyn Observer) {
         match contact {
-            Contact::Nothing => self.predict(i),
+            Contact::Nothing => {
+                self.counters.replan += 1;
+                self.predict(i);
+            }
             Contact::Disk { partner, stamp } => {
                 let j = partner as usize;
                 if self.disks[j].stamp == stamp {

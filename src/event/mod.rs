@@ -123,6 +123,7 @@ impl Run<'_> {
             amplitude,
             end_time: (scene.run.transient_cycles + scene.run.cycles) * period,
             frames: (scene.run.transient_cycles * period, frame_spacing, Derived::of(scene).frames),
+            replan_interval: period,
             max_events: scene.run.max_events,
             stall_window: 1 << 20,
             stall_span: 1e-9 * period,

@@ -22,6 +22,8 @@ pub struct EventCounts {
     pub sample: u64,
     /// Out-of-date calendar entries met.
     pub stale: u64,
+    /// Plans remade because they saw nothing within one drive cycle.
+    pub replan: u64,
     /// Predicted contacts found receding when they came up (no impulse applied).
     pub receding: u64,
     /// All events.
@@ -38,6 +40,7 @@ impl From<&Counters> for EventCounts {
             cell_crossing: c.cell_crossing,
             sample: c.sample,
             stale: c.stale,
+            replan: c.replan,
             receding: c.receding,
             total: c.total,
         }

@@ -3,7 +3,7 @@
 //!
 //! The gap h(τ) between the disk's rim and the surface has bounded curvature and jerk
 //! (gravity plus the surface's sinusoidal acceleration), which is what
-//! [`roots::earliest_approach_root`](super::roots::earliest_approach_root) needs.
+//! [`roots::earliest_approach_root`] needs.
 
 use super::roots::{self, DerivativeBounds, Jet, RootSearch};
 use crate::math::Real;
@@ -100,16 +100,9 @@ fn search_gap(
     let aw2 = aw * w;
     let aw3 = (aw2 * w).abs();
     // h'' = σ(−g + A ω² sin θ) ≥ −σ g − A ω²;  |h'''| = A |ω|³ |cos θ| ≤ A |ω|³.
-    let bounds = DerivativeBounds {
-        curvature_min: acc - aw2.abs(),
-        jerk_max: aw3,
-    };
+    let bounds = DerivativeBounds { curvature_min: acc - aw2.abs(), jerk_max: aw3 };
     if a == 0.0 {
-        let gap = move |t: Real| Jet {
-            h: h0 + (v + 0.5 * acc * t) * t - sign * a,
-            dh: v + acc * t,
-            d2h: acc,
-        };
+        let gap = move |t: Real| Jet { h: h0 + (v + 0.5 * acc * t) * t - sign * a, dh: v + acc * t, d2h: acc };
         return roots::search_earliest_approach(gap, bounds, horizon);
     }
     let sa = sign * a;
@@ -118,11 +111,7 @@ fn search_gap(
     let phase = surface.phase;
     let gap = move |t: Real| {
         let (sin, cos) = (w * t + phase).sin_cos();
-        Jet {
-            h: h0 + (v + 0.5 * acc * t) * t - sa * sin,
-            dh: v + acc * t - saw * cos,
-            d2h: acc + saw2 * sin,
-        }
+        Jet { h: h0 + (v + 0.5 * acc * t) * t - sa * sin, dh: v + acc * t - saw * cos, d2h: acc + saw2 * sin }
     };
     roots::search_earliest_approach(gap, bounds, horizon)
 }
@@ -136,23 +125,14 @@ mod tests {
 
     fn plate(gamma: Real, phase: Real) -> OscillatingSurface {
         let omega = 2.0 * std::f64::consts::PI * 20.0;
-        OscillatingSurface {
-            level: 0.0,
-            amplitude: gamma * G / (omega * omega),
-            omega,
-            phase,
-        }
+        OscillatingSurface { level: 0.0, amplitude: gamma * G / (omega * omega), omega, phase }
     }
 
     #[test]
     fn fixed_floor_closed_form() {
         let s = plate(0.0, 0.3);
         let (h0, vz) = (2e-3, 0.3);
-        let disk = VerticalMotion {
-            z: R + h0,
-            vz,
-            g: G,
-        };
+        let disk = VerticalMotion { z: R + h0, vz, g: G };
         let t = time_to_surface_from_above(&s, &disk, R, 1.0).unwrap();
         let want = (vz + (vz * vz + 2.0 * G * h0).sqrt()) / G;
         assert!((t - want).abs() < 1e-15, "{t} vs {want}");
@@ -160,12 +140,7 @@ mod tests {
 
     #[test]
     fn fixed_lid_reached_or_not() {
-        let lid = OscillatingSurface {
-            level: 1e-2,
-            amplitude: 0.0,
-            omega: 100.0,
-            phase: 0.0,
-        };
+        let lid = OscillatingSurface { level: 1e-2, amplitude: 0.0, omega: 100.0, phase: 0.0 };
         let up = |vz| VerticalMotion { z: 5e-3, vz, g: G };
         // Needs v² ≥ 2 g (h) with h = 1e-2 − 5e-3 − r.
         assert!(time_to_surface_from_below(&lid, &up(0.2), R, 1.0).is_none());
@@ -180,11 +155,7 @@ mod tests {
         let s = plate(3.0, 1.0);
         let z = s.level + s.amplitude * s.phase.sin() + R;
         let v_plate = s.amplitude * s.omega * s.phase.cos();
-        let disk = VerticalMotion {
-            z,
-            vz: v_plate + 0.2,
-            g: G,
-        };
+        let disk = VerticalMotion { z, vz: v_plate + 0.2, g: G };
         let t = time_to_surface_from_above(&s, &disk, R, 0.2).unwrap();
         assert!(t > 1e-3, "{t}");
     }

@@ -64,34 +64,23 @@ pub const MAX_ITERATIONS: u32 = 10_000;
 /// root) or until h starts approaching while still ≤ 0 (that time is returned). A root
 /// where h' > 0 is never returned; tangential touches (h' = 0 to round-off) may be.
 ///
-/// If [`MAX_ITERATIONS`] is hit (only for pathological near-grazing or huge horizons) the
-/// current τ is returned: h(τ) ≥ 0 there and no root was skipped before it, so the caller
-/// can treat it as a re-check event and predict again from there.
+/// If [`MAX_ITERATIONS`] is hit (pathological near-grazing, or a huge horizon such as +∞
+/// with a gap that grows without bound) the current τ is returned: no approach was skipped
+/// before it and h(τ) ≥ 0 (or the initial receding overlap persists), so the caller can
+/// treat it as a re-check event and predict again from there.
 #[inline]
-pub fn earliest_approach_root<F: Fn(Real) -> Jet>(
-    f: F,
-    bounds: DerivativeBounds,
-    horizon: Real,
-) -> Option<Real> {
+pub fn earliest_approach_root<F: Fn(Real) -> Jet>(f: F, bounds: DerivativeBounds, horizon: Real) -> Option<Real> {
     search_earliest_approach(f, bounds, horizon).time
 }
 
 /// [`earliest_approach_root`] reporting its iteration count and whether the cap was hit.
-pub fn search_earliest_approach<F: Fn(Real) -> Jet>(
-    f: F,
-    bounds: DerivativeBounds,
-    horizon: Real,
-) -> RootSearch {
+pub fn search_earliest_approach<F: Fn(Real) -> Jet>(f: F, bounds: DerivativeBounds, horizon: Real) -> RootSearch {
     let c = bounds.curvature_min;
     let j = bounds.jerk_max;
-    let done = |time, iterations| RootSearch {
-        time,
-        iterations,
-        capped: false,
-    };
+    let done = |time, iterations| RootSearch { time, iterations, capped: false };
     let mut tau: Real = 0.0;
     let mut s = f(tau);
-    if !(horizon >= 0.0) || s.h.is_nan() || s.dh.is_nan() {
+    if horizon.is_nan() || horizon < 0.0 || s.h.is_nan() || s.dh.is_nan() {
         return done(None, 0);
     }
     if s.h <= 0.0 && s.dh < 0.0 {
@@ -105,8 +94,8 @@ pub fn search_earliest_approach<F: Fn(Real) -> Jet>(
             rising_step(s, c, j)
         };
         let next = tau + step;
-        if !(next <= horizon) {
-            // Beyond the horizon, infinite (never) or NaN.
+        if next.is_nan() || next > horizon || next == Real::INFINITY {
+            // Beyond the horizon, never (infinite step) or NaN.
             return done(None, iteration - 1);
         }
         if next == tau {
@@ -123,11 +112,7 @@ pub fn search_earliest_approach<F: Fn(Real) -> Jet>(
             return done(Some(tau), iteration);
         }
     }
-    RootSearch {
-        time: Some(tau),
-        iterations: MAX_ITERATIONS,
-        capped: true,
-    }
+    RootSearch { time: Some(tau), iterations: MAX_ITERATIONS, capped: true }
 }
 
 /// First root u > 0 of h + dh u + ½ m u² given h ≥ 0, or +∞ if it stays positive.
@@ -135,22 +120,14 @@ pub fn search_earliest_approach<F: Fn(Real) -> Jet>(
 fn first_root(h: Real, dh: Real, m: Real) -> Real {
     if m < 0.0 {
         let d = (dh * dh - 2.0 * m * h).sqrt();
-        if dh < 0.0 {
-            2.0 * h / (d - dh)
-        } else {
-            (dh + d) / -m
-        }
+        if dh < 0.0 { 2.0 * h / (d - dh) } else { (dh + d) / -m }
     } else if dh >= 0.0 {
         Real::INFINITY
     } else if m == 0.0 {
         h / -dh
     } else {
         let disc = dh * dh - 2.0 * m * h;
-        if disc < 0.0 {
-            Real::INFINITY
-        } else {
-            2.0 * h / (disc.sqrt() - dh)
-        }
+        if disc < 0.0 { Real::INFINITY } else { 2.0 * h / (disc.sqrt() - dh) }
     }
 }
 
@@ -175,11 +152,7 @@ fn safe_step(s: Jet, c: Real, j: Real) -> Real {
         } else {
             // Today's parabola stays positive (d2h > m_crit). Any curvature above m_crit
             // keeps it positive: hold d2h − J T halfway between.
-            let m_crit = if s.dh < 0.0 {
-                s.dh * s.dh / (2.0 * s.h)
-            } else {
-                0.0
-            };
+            let m_crit = if s.dh < 0.0 { s.dh * s.dh / (2.0 * s.h) } else { 0.0 };
             let t_half = (s.d2h - m_crit) / (2.0 * j);
             step = step.max(t_half);
             if s.dh < 0.0 {
@@ -207,17 +180,10 @@ mod tests {
     use super::*;
 
     fn parabola(h0: Real, v: Real, a: Real) -> impl Fn(Real) -> Jet {
-        move |t| Jet {
-            h: h0 + v * t + 0.5 * a * t * t,
-            dh: v + a * t,
-            d2h: a,
-        }
+        move |t| Jet { h: h0 + v * t + 0.5 * a * t * t, dh: v + a * t, d2h: a }
     }
 
-    const FLAT: DerivativeBounds = DerivativeBounds {
-        curvature_min: -9.81,
-        jerk_max: 0.0,
-    };
+    const FLAT: DerivativeBounds = DerivativeBounds { curvature_min: -9.81, jerk_max: 0.0 };
 
     #[test]
     fn exact_parabola_in_few_steps() {
@@ -230,28 +196,19 @@ mod tests {
 
     #[test]
     fn horizon_and_convex_miss() {
-        assert_eq!(
-            earliest_approach_root(parabola(1e-3, 0.2, -9.81), FLAT, 0.01),
-            None
-        );
-        let convex = DerivativeBounds {
-            curvature_min: 9.81,
-            jerk_max: 0.0,
-        };
-        assert_eq!(
-            earliest_approach_root(parabola(1e-3, -0.1, 9.81), convex, 1.0),
-            None
-        );
+        assert_eq!(earliest_approach_root(parabola(1e-3, 0.2, -9.81), FLAT, 0.01), None);
+        let convex = DerivativeBounds { curvature_min: 9.81, jerk_max: 0.0 };
+        assert_eq!(earliest_approach_root(parabola(1e-3, -0.1, 9.81), convex, 1.0), None);
         assert!(earliest_approach_root(parabola(1e-3, -0.2, 9.81), convex, 1.0).is_some());
+        // Never, even with an infinite horizon.
+        let never = parabola(1e-3, 0.1, 9.81);
+        assert_eq!(earliest_approach_root(never, convex, Real::INFINITY), None);
     }
 
     #[test]
     fn stable_detection_rules() {
         // Overlapping and approaching: now.
-        assert_eq!(
-            earliest_approach_root(parabola(-1e-18, -1e-3, -9.81), FLAT, 1.0),
-            Some(0.0)
-        );
+        assert_eq!(earliest_approach_root(parabola(-1e-18, -1e-3, -9.81), FLAT, 1.0), Some(0.0));
         // Overlapping and receding: the next landing.
         let t = earliest_approach_root(parabola(-1e-18, 0.1, -9.81), FLAT, 1.0).unwrap();
         assert!((t - 0.2 / 9.81).abs() < 1e-12, "{t}");
