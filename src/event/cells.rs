@@ -4,7 +4,10 @@
 use crate::math::Real;
 
 /// A rectangular grid of cells over [0, width] × [bottom, top], each holding its disks.
-#[derive(Debug, Clone)]
+///
+/// Members are stored inline, `capacity` slots per cell, so that scanning a row of cells reads
+/// contiguous memory. The capacity is the most disks whose centres can lie in one cell without
+/// overlapping (square sub-cells of diagonal below d hold one centre each), plus one.
 pub struct Grid {
     /// Number of columns.
     pub columns: usize,
@@ -16,7 +19,9 @@ pub struct Grid {
     pub cell_height: Real,
     /// Height of the grid's lower edge in m.
     pub bottom: Real,
-    members: Vec<Vec<u32>>,
+    capacity: usize,
+    slots: Vec<u32>,
+    counts: Vec<u32>,
 }
 
 impl Grid {
@@ -26,13 +31,18 @@ impl Grid {
         let size = min_size * (1.0 + 1e-6);
         let columns = ((width / size).floor() as usize).max(1);
         let rows = (((top - bottom) / size).floor() as usize).max(1);
+        let (cell_width, cell_height) = (width / columns as Real, (top - bottom) / rows as Real);
+        let per_side = |length: Real| (length * std::f64::consts::SQRT_2 / min_size).ceil() as usize;
+        let capacity = per_side(cell_width) * per_side(cell_height) + 1;
         Grid {
             columns,
             rows,
-            cell_width: width / columns as Real,
-            cell_height: (top - bottom) / rows as Real,
+            cell_width,
+            cell_height,
             bottom,
-            members: vec![Vec::new(); columns * rows],
+            capacity,
+            slots: vec![u32::MAX; columns * rows * capacity],
+            counts: vec![0; columns * rows],
         }
     }
 
@@ -64,26 +74,34 @@ impl Grid {
         ((left, left + self.cell_width), (bottom, bottom + self.cell_height))
     }
 
-    /// Adds `disk` to `cell`; returns its slot there.
+    /// Adds `disk` to `cell`; returns its slot there, or None if the cell is full, which only
+    /// disks overlapping by far more than round-off can cause.
     #[inline]
-    pub fn insert(&mut self, cell: usize, disk: u32) -> u32 {
-        let members = &mut self.members[cell];
-        members.push(disk);
-        (members.len() - 1) as u32
+    pub fn insert(&mut self, cell: usize, disk: u32) -> Option<u32> {
+        let count = self.counts[cell] as usize;
+        if count == self.capacity {
+            return None;
+        }
+        self.slots[cell * self.capacity + count] = disk;
+        self.counts[cell] += 1;
+        Some(count as u32)
     }
 
     /// Removes the disk at `slot` of `cell`; returns the disk moved into that slot, if any.
     #[inline]
     pub fn remove(&mut self, cell: usize, slot: u32) -> Option<u32> {
-        let members = &mut self.members[cell];
-        members.swap_remove(slot as usize);
-        members.get(slot as usize).copied()
+        let base = cell * self.capacity;
+        let last = self.counts[cell] as usize - 1;
+        self.counts[cell] -= 1;
+        self.slots.swap(base + slot as usize, base + last);
+        (slot as usize != last).then(|| self.slots[base + slot as usize])
     }
 
     /// The disks in `cell`.
     #[inline]
     pub fn members(&self, cell: usize) -> &[u32] {
-        &self.members[cell]
+        let base = cell * self.capacity;
+        &self.slots[base..base + self.counts[cell] as usize]
     }
 
     /// The cells of the block `columns × rows` (inclusive ranges, clipped to the grid).

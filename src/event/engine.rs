@@ -21,8 +21,9 @@ use crate::predict::disk_disk::time_to_contact;
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::VerticalMotion;
 
-/// One disk as the engine stores it: its state at its own last update time.
+/// One disk as the engine stores it: its state at its own last update time (one cache line).
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
 struct Disk {
     position: Vec2,
     velocity: Vec2,
@@ -86,6 +87,14 @@ pub enum Stop {
         /// The disk involved in the most recent collision.
         disk: usize,
     },
+    /// A disk entered a cell already holding as many disks as fit without overlap (a bug:
+    /// it should never happen).
+    Crowded {
+        /// The disk.
+        disk: usize,
+        /// When, in s.
+        time: Real,
+    },
     /// A disk was found outside the container (a bug: it should never happen).
     Escaped {
         /// The disk.
@@ -105,6 +114,9 @@ impl Stop {
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
                  (last collision: disk {disk}); inelastic collapse or chatter on a surface"
             ),
+            Stop::Crowded { disk, time } => {
+                format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
+            }
             Stop::Escaped { disk, time } => format!("disk {disk} left the container at t = {time:.9} s"),
         }
     }
@@ -201,7 +213,7 @@ where
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
             let cell = engine.grid.index(column, row);
-            let slot = engine.grid.insert(cell, i as u32);
+            let slot = engine.grid.insert(cell, i as u32).expect("validated initial disks do not overlap");
             engine.disks.push(Disk {
                 position: start.position,
                 velocity: start.velocity,
@@ -444,7 +456,7 @@ where
             self.disks[moved as usize].slot = disk.slot;
         }
         let cell = self.grid.index(nc as usize, nr as usize);
-        self.disks[i].slot = self.grid.insert(cell, i as u32);
+        self.disks[i].slot = self.grid.insert(cell, i as u32).ok_or(Stop::Crowded { disk: i, time: self.now })?;
         self.disks[i].cell = cell as u32;
         if let Contact::Disk { partner, stamp } = plan.contact
             && self.disks[partner as usize].stamp != stamp

@@ -16,7 +16,7 @@ use crate::physics::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
 use crate::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
 use crate::scene::Derived;
 use crate::scene::model::{self, Scene, WallTangential};
-use calendar::{Calendar, HeapCalendar};
+use calendar::{Calendar, TreeCalendar};
 use counters::{Counters, Ledger};
 use engine::{Engine, Setup, Stop};
 use observer::Observer;
@@ -55,7 +55,7 @@ pub struct Report {
 
 /// Runs `scene` with the production calendar.
 pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
-    simulate_with::<HeapCalendar>(scene, options, observer)
+    simulate_with::<TreeCalendar>(scene, options, observer)
 }
 
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
