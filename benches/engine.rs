@@ -1,13 +1,15 @@
 //! Events per second of the event-driven engine: an elastic gas (N = 10⁴, area fraction 0.5,
-//! no gravity), the same gas with each effect switched on, and the paper's scene.
+//! no gravity) with each calendar, the same gas with each effect switched on, and the paper's
+//! scene.
 //!
 //! Run with `cargo bench --bench engine`; the collisions/events ratio of each case is printed
 //! once before it is measured, so collisions per second = events per second × that ratio.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
+use vibrobed::event::calendar::{Calendar, HeapCalendar, TreeCalendar};
 use vibrobed::event::observer::Silent;
-use vibrobed::event::{Options, simulate};
+use vibrobed::event::{Options, simulate_with};
 use vibrobed::scene::load::load_scene;
 use vibrobed::scene::model::*;
 
@@ -35,8 +37,8 @@ fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
     }
 }
 
-fn measure(c: &mut Criterion, name: &str, scene: &Scene) {
-    let report = simulate(scene, &Options::default(), &mut Silent);
+fn measure<C: Calendar>(c: &mut Criterion, name: &str, scene: &Scene) {
+    let report = simulate_with::<C>(scene, &Options::default(), &mut Silent);
     println!(
         "{name}: {} events, {} collisions ({:.3} per event), {}",
         report.counters.total,
@@ -47,19 +49,21 @@ fn measure(c: &mut Criterion, name: &str, scene: &Scene) {
     let mut group = c.benchmark_group("engine");
     group.sample_size(10);
     group.throughput(Throughput::Elements(report.counters.total));
-    group.bench_function(name, |b| b.iter(|| black_box(simulate(scene, &Options::default(), &mut Silent))));
+    group.bench_function(name, |b| b.iter(|| black_box(simulate_with::<C>(scene, &Options::default(), &mut Silent))));
     group.finish();
 }
 
 fn benches(c: &mut Criterion) {
     let rough = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse };
     let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75 };
-    measure(c, "elastic gas N=1e4 phi=0.5", &gas(Restitution::Constant(1.0), Rotation::Off));
-    measure(c, "gas + rotation", &gas(Restitution::Constant(1.0), rough));
-    measure(c, "gas + rotation + paper restitution", &gas(paper, rough));
+    let elastic = gas(Restitution::Constant(1.0), Rotation::Off);
+    measure::<TreeCalendar>(c, "elastic gas N=1e4 phi=0.5", &elastic);
+    measure::<HeapCalendar>(c, "elastic gas, priority-queue calendar", &elastic);
+    measure::<TreeCalendar>(c, "gas + rotation", &gas(Restitution::Constant(1.0), rough));
+    measure::<TreeCalendar>(c, "gas + rotation + paper restitution", &gas(paper, rough));
     let mut scene = load_scene(None, &[]).expect("built-in scene");
     scene.run = Run { transient_cycles: 0.0, cycles: 4.0, max_events: Some(EVENTS) };
-    measure(c, "paper scene (first 1e6 events)", &scene);
+    measure::<TreeCalendar>(c, "paper scene (first 1e6 events)", &scene);
 }
 
 criterion_group!(engine, benches);

@@ -1,0 +1,6 @@
+//! Helpers shared by the integration tests. Each test binary compiles this module on its own,
+//! so helpers one binary does not use are allowed to be dead there.
+
+#![allow(dead_code)]
+
+pub mod reference;
