@@ -7,6 +7,7 @@
 
 use super::calendar::Calendar;
 use super::cells::Grid;
+use super::collapse::{CollapseLog, CollapseRules, Episode};
 use super::counters::{Counters, Ledger};
 use super::observer::{CollisionEvent, CollisionKind, Frame, Observer};
 use super::surfaces::SurfacePredictor;
@@ -14,8 +15,8 @@ use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::energy::DiskProperties;
-use crate::physics::restitution::RestitutionLaw;
-use crate::physics::tangential::Tangential;
+use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
+use crate::physics::tangential::{Frictionless, Tangential};
 use crate::predict::cell_crossing::{Face, time_to_exit};
 use crate::predict::disk_disk::time_to_contact;
 use crate::predict::disk_line::time_to_vertical_wall;
@@ -87,6 +88,8 @@ pub enum Stop {
         /// The disk involved in the most recent collision.
         disk: usize,
     },
+    /// A collapse episode, with the scene's response set to stop.
+    Collapse(Episode),
     /// A disk entered a cell already holding as many disks as fit without overlap (a bug:
     /// it should never happen).
     Crowded {
@@ -113,6 +116,11 @@ impl Stop {
             Stop::Stalled { time, events, span, disk } => format!(
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
                  (last collision: disk {disk}); inelastic collapse or chatter on a surface"
+            ),
+            Stop::Collapse(e) => format!(
+                "inelastic collapse at t = {:.9} s: disk {} made {} consecutive rapid collisions at \
+                 x = {:.3} d, z = {:.3} d",
+                e.time_s, e.disks[0], e.collisions, e.x_d, e.z_d
             ),
             Stop::Crowded { disk, time } => {
                 format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
@@ -150,6 +158,8 @@ pub struct Setup {
     pub stall_span: Real,
     /// Check all pairs for overlap after every event (slow; for debugging).
     pub full_checks: bool,
+    /// Collapse detection and the TC rule.
+    pub collapse: CollapseRules,
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -174,6 +184,8 @@ pub struct Engine<R, T, D, C> {
     pub ledger: Ledger,
     /// Deepest overlap seen, in metres (0 if none).
     pub max_overlap: Real,
+    /// Collapse episodes and TC collisions.
+    pub collapse: CollapseLog,
 }
 
 impl<R, T, D, C> Engine<R, T, D, C>
@@ -209,6 +221,7 @@ where
             counters: Counters::default(),
             ledger: Ledger::default(),
             max_overlap: 0.0,
+            collapse: CollapseLog::new(setup.collapse, n),
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
@@ -278,8 +291,8 @@ where
                     if let Err(stop) = self.cross(key) {
                         return stop;
                     }
-                } else {
-                    self.contact(key, plan.contact, observer);
+                } else if let Err(stop) = self.contact(key, plan.contact, observer) {
+                    return stop;
                 }
             }
             if self.setup.full_checks {
@@ -480,22 +493,63 @@ where
     }
 
     /// Handles disk `i`'s predicted contact, or remakes its plan if the prediction is stale.
-    fn contact(&mut self, i: usize, contact: Contact, observer: &mut dyn Observer) {
+    fn contact(&mut self, i: usize, contact: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
         match contact {
             Contact::Nothing => {
                 self.counters.replan += 1;
                 self.predict(i);
+                Ok(())
             }
             Contact::Disk { partner, stamp } => {
                 let j = partner as usize;
                 if self.disks[j].stamp == stamp {
-                    self.collide_pair(i, j, observer);
+                    self.collide_pair(i, j, observer)
                 } else {
                     self.counters.stale += 1;
                     self.predict(i);
+                    Ok(())
                 }
             }
             surface => self.collide_surface(i, surface, observer),
+        }
+    }
+
+    /// Books a collision of the given disks for collapse detection; an episode is filed, and
+    /// stops the run if the scene says so.
+    fn watch_collapse(&mut self, disks: &[usize]) -> Result<(), Stop> {
+        let now = self.now;
+        for &i in disks {
+            if self.collapse.record(i, now) {
+                let episode = self.episode(i);
+                self.collapse.file(episode.clone());
+                if self.collapse.rules().stop {
+                    return Err(Stop::Collapse(episode));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The episode completed by disk `i` now: it and its neighbours that are in a burst too.
+    fn episode(&self, i: usize) -> Episode {
+        let d = 2.0 * self.setup.disk.radius;
+        let position = self.disks[i].position_at(self.now, self.setup.gravity);
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let mut disks = vec![i];
+        for cell in self.grid.block((c - 1, c + 1), (r - 1, r + 1)) {
+            for &j in self.grid.members(cell) {
+                if j as usize != i && self.collapse.rapid(j as usize) > 0 {
+                    disks.push(j as usize);
+                }
+            }
+        }
+        Episode {
+            time_s: self.now,
+            disks,
+            x_d: position.x / d,
+            z_d: position.y / d,
+            collisions: self.collapse.rules().max_rapid,
         }
     }
 
@@ -511,13 +565,19 @@ where
         Motion { velocity: disk.velocity, spin: disk.spin }
     }
 
-    fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) {
+    fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
         let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
         let dr = self.disks[j].position - self.disks[i].position;
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
-        let outcome = disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b);
+        let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
+        let outcome = if tc {
+            self.collapse.tc_collisions += 1;
+            disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, a, b)
+        } else {
+            disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
+        };
         if outcome.normal_speed <= 0.0 {
             self.counters.receding += 1;
         } else {
@@ -537,9 +597,10 @@ where
         }
         self.predict(i);
         self.predict(j);
+        if outcome.normal_speed > 0.0 { self.watch_collapse(&[i, j]) } else { Ok(()) }
     }
 
-    fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) {
+    fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
         let a = self.bring_to_now(i);
         let t = self.now;
         let r = self.setup.disk.radius;
@@ -554,7 +615,12 @@ where
         };
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
-        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a);
+        let outcome = if self.collapse.in_contact(i, t) {
+            self.collapse.tc_collisions += 1;
+            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
+        } else {
+            disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
+        };
         if outcome.normal_speed <= 0.0 {
             self.counters.receding += 1;
         } else {
@@ -576,6 +642,7 @@ where
             });
         }
         self.predict(i);
+        if outcome.normal_speed > 0.0 { self.watch_collapse(&[i]) } else { Ok(()) }
     }
 
     #[inline]

@@ -3,6 +3,7 @@
 
 pub mod calendar;
 pub mod cells;
+pub mod collapse;
 pub mod counters;
 pub mod engine;
 pub mod observer;
@@ -17,6 +18,7 @@ use crate::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWal
 use crate::scene::Derived;
 use crate::scene::model::{self, Scene, WallTangential};
 use calendar::{Calendar, TreeCalendar};
+use collapse::{CollapseLog, CollapseRules};
 use counters::{Counters, Ledger};
 use engine::{Engine, Setup, Stop};
 use observer::Observer;
@@ -49,6 +51,8 @@ pub struct Report {
     pub max_overlap_d: Real,
     /// Why the run ended.
     pub stop: Stop,
+    /// Collapse episodes and TC collisions.
+    pub collapse: CollapseLog,
     /// Position, velocity and spin of every disk at the end.
     pub final_state: Vec<(Vec2, Vec2, Real)>,
 }
@@ -128,6 +132,15 @@ impl Run<'_> {
             stall_window: 1 << 20,
             stall_span: 1e-9 * period,
             full_checks: self.options.full_checks,
+            collapse: CollapseRules {
+                contact_time: match scene.collapse.response {
+                    model::CollapseResponse::Stop => 0.0,
+                    model::CollapseResponse::Tc { contact_s } => contact_s,
+                },
+                rapid_interval: scene.collapse.rapid_s,
+                max_rapid: scene.collapse.max_rapid,
+                stop: scene.collapse.response == model::CollapseResponse::Stop,
+            },
         };
         let initial = initial_disks(scene);
         let mut engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
@@ -148,6 +161,7 @@ impl Run<'_> {
             ledger: engine.ledger,
             max_overlap_d: engine.max_overlap / d,
             stop,
+            collapse: engine.collapse.clone(),
             final_state: engine.state_at(engine.now()),
         }
     }

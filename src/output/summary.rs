@@ -1,6 +1,7 @@
 //! summary.json: what a run did, in a form other tools rely on (README lists the keys).
 
 use crate::event::Report;
+use crate::event::collapse::{CollapseLog, Episode};
 use crate::event::counters::{Counters, Ledger};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
@@ -47,6 +48,39 @@ impl From<&Counters> for EventCounts {
     }
 }
 
+/// The `collapse` object of summary.json.
+#[derive(Debug, Serialize)]
+pub struct CollapseSummary {
+    /// Whether any episode was detected.
+    pub detected: bool,
+    /// Episodes detected.
+    pub episodes: u64,
+    /// The first episode (time, disks, where, collisions), if any.
+    pub first: Option<Episode>,
+    /// The latest episode, if any.
+    pub latest: Option<Episode>,
+    /// The response in force: "stop" or "tc".
+    pub response: &'static str,
+    /// TC contact duration t_c in s (0 when the response is "stop").
+    pub tc_contact_s: f64,
+    /// Collisions made elastic and smooth by the TC rule.
+    pub tc_collisions: u64,
+}
+
+impl From<&CollapseLog> for CollapseSummary {
+    fn from(log: &CollapseLog) -> Self {
+        CollapseSummary {
+            detected: log.episodes > 0,
+            episodes: log.episodes,
+            first: log.first.clone(),
+            latest: log.latest.clone(),
+            response: if log.rules().stop { "stop" } else { "tc" },
+            tc_contact_s: log.rules().contact_time,
+            tc_collisions: log.tc_collisions,
+        }
+    }
+}
+
 /// The whole summary.json.
 #[derive(Debug, Serialize)]
 pub struct Summary {
@@ -72,6 +106,8 @@ pub struct Summary {
     pub max_overlap_d: f64,
     /// The energy ledger.
     pub energy: Ledger,
+    /// Collapse episodes and what was done about them.
+    pub collapse: CollapseSummary,
     /// "completed", or why the run ended early.
     pub stopped: String,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
@@ -94,6 +130,7 @@ impl Summary {
             collisions_per_second: per_second(report.counters.collisions()),
             max_overlap_d: report.max_overlap_d,
             energy: report.ledger,
+            collapse: CollapseSummary::from(&report.collapse),
             stopped: report.stop.describe(),
             state_sha256: state_hash(report),
         }

@@ -34,6 +34,54 @@ pub struct Scene {
     /// When frames are taken.
     #[serde(default)]
     pub sampling: Sampling,
+    /// How inelastic collapse is detected and what is done about it.
+    #[serde(default)]
+    pub collapse: Collapse,
+}
+
+/// Inelastic-collapse detection and response.
+///
+/// A collision that comes less than `rapid_s` after the disk's previous collision is rapid;
+/// `max_rapid` consecutive rapid collisions of one disk make a collapse episode.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Collapse {
+    /// Longest interval (s) between two collisions of a disk that counts as rapid.
+    #[serde(default = "default_rapid_s")]
+    pub rapid_s: f64,
+    /// Consecutive rapid collisions of one disk that make an episode.
+    #[serde(default = "default_max_rapid")]
+    pub max_rapid: u32,
+    /// What the engine does about collapse.
+    #[serde(default)]
+    pub response: CollapseResponse,
+}
+
+impl Default for Collapse {
+    fn default() -> Self {
+        Collapse { rapid_s: default_rapid_s(), max_rapid: default_max_rapid(), response: CollapseResponse::default() }
+    }
+}
+
+/// The response to inelastic collapse.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum CollapseResponse {
+    /// Stop the run at the first episode and report it.
+    Stop,
+    /// The TC model (Luding & McNamara 1998), always in force: a collision is elastic and
+    /// leaves the tangential motion alone when either disk collided less than `contact_s` ago.
+    /// Episodes are still detected and reported, and the run goes on.
+    Tc {
+        /// The contact duration t_c in seconds.
+        contact_s: f64,
+    },
+}
+
+impl Default for CollapseResponse {
+    fn default() -> Self {
+        CollapseResponse::Tc { contact_s: 1e-9 }
+    }
 }
 
 /// Number, size and initial state of the (identical) disks.
@@ -235,6 +283,12 @@ fn default_alpha() -> f64 {
 }
 fn default_e() -> f64 {
     0.75
+}
+fn default_rapid_s() -> f64 {
+    1e-6
+}
+fn default_max_rapid() -> u32 {
+    1000
 }
 fn default_delta() -> f64 {
     0.28

@@ -3,7 +3,7 @@
 //! Each problem is an [`Issue`] naming the field by its dotted path (variants stepped through,
 //! as in `--set`); `load` turns the first one into a positioned [`super::SceneError`].
 
-use super::model::{Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
+use super::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
 use crate::initial::{CLOSE_PACKING, RANDOM_MAX_AREA_FRACTION, hexagonal_sites, random_sites};
 use rand::SeedableRng;
 use std::f64::consts::PI;
@@ -34,6 +34,13 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
     v.positive("disks.mass_kg", disks.mass_kg);
     if let InitialVelocities::RandomDirection(speed) = disks.velocities {
         v.at_least("disks.velocities", speed, 0.0);
+    }
+    v.positive("collapse.rapid_s", scene.collapse.rapid_s);
+    if scene.collapse.max_rapid < 2 {
+        v.issue("collapse.max_rapid", "must be at least 2");
+    }
+    if let CollapseResponse::Tc { contact_s } = scene.collapse.response {
+        v.at_least("collapse.response.contact_s", contact_s, 0.0);
     }
     let c = &scene.container;
     let width_ok = v.at_least("container.width_d", c.width_d, 1.0);
