@@ -35,6 +35,7 @@ fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
         run: Run { transient_cycles: 0.0, cycles: 1e9, max_events: Some(EVENTS) },
         sampling: Sampling { frames_per_period: 1, period_cycles: 1 },
         collapse: Collapse::default(),
+        resting: Resting::default(),
     }
 }
 

@@ -23,6 +23,7 @@ fn base_scene(disks: Disks, width_d: f64, height_d: f64) -> Scene {
         run: Run { transient_cycles: 0.0, cycles: 30.0, max_events: None },
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         collapse: Collapse::default(),
+        resting: Resting::default(),
     }
 }
 

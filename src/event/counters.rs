@@ -21,6 +21,10 @@ pub struct Counters {
     pub stale: u64,
     /// Plans remade because they saw nothing within one drive cycle.
     pub replan: u64,
+    /// Landings on the bottom slow enough to rest on it (resting contact begins).
+    pub landing: u64,
+    /// Resting disks leaving the bottom as its acceleration falls below −g.
+    pub takeoff: u64,
     /// Predicted contacts found receding when they came up (round-off at grazing incidence);
     /// no impulse is applied.
     pub receding: u64,

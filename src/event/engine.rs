@@ -20,7 +20,8 @@ use crate::physics::tangential::{Frictionless, Tangential};
 use crate::predict::cell_crossing::{Face, time_to_exit};
 use crate::predict::disk_disk::time_to_contact;
 use crate::predict::disk_line::time_to_vertical_wall;
-use crate::predict::disk_plate::VerticalMotion;
+use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
+use crate::predict::disk_rider::{Rider, time_to_contact_with_rider};
 
 /// One disk as the engine stores it: its state at its own last update time (one cache line).
 #[derive(Debug, Clone, Copy)]
@@ -31,18 +32,23 @@ struct Disk {
     spin: Real,
     time: Real,
     /// Bumped at every collision; predictions that named an older stamp are stale.
-    stamp: u64,
+    stamp: u32,
     cell: u32,
     slot: u32,
+    /// Resting on the bottom: the centre's height follows the bottom, and the stored vertical
+    /// position and velocity are unused.
+    riding: bool,
 }
 
 impl Disk {
+    /// Position at `t` in free flight.
     #[inline]
     fn position_at(&self, t: Real, g: Real) -> Vec2 {
         let dt = t - self.time;
         Vec2::new(self.position.x + self.velocity.x * dt, self.position.y + (self.velocity.y - 0.5 * g * dt) * dt)
     }
 
+    /// Velocity at `t` in free flight.
     #[inline]
     fn velocity_at(&self, t: Real, g: Real) -> Vec2 {
         Vec2::new(self.velocity.x, self.velocity.y - g * (t - self.time))
@@ -53,7 +59,12 @@ impl Disk {
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Contact {
     Nothing,
-    Disk { partner: u32, stamp: u64 },
+    Disk {
+        partner: u32,
+        stamp: u32,
+    },
+    /// A disk resting on the bottom leaves it (the bottom's acceleration falls below −g).
+    Takeoff,
     LeftWall,
     RightWall,
     Bottom,
@@ -160,6 +171,8 @@ pub struct Setup {
     pub full_checks: bool,
     /// Collapse detection and the TC rule.
     pub collapse: CollapseRules,
+    /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
+    pub resting_speed: Real,
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -235,6 +248,7 @@ where
                 stamp: 0,
                 cell: cell as u32,
                 slot,
+                riding: false,
             });
             engine.plans.push(Plan {
                 contact_time: Real::INFINITY,
@@ -320,10 +334,32 @@ where
         }
     }
 
+    /// Position of `disk` at `t`: free flight, or riding the bottom.
+    #[inline]
+    fn position_of(&self, disk: &Disk, t: Real) -> Vec2 {
+        if disk.riding {
+            Vec2::new(
+                disk.position.x + disk.velocity.x * (t - disk.time),
+                self.drive.height(t) + self.setup.disk.radius,
+            )
+        } else {
+            disk.position_at(t, self.setup.gravity)
+        }
+    }
+
+    /// Velocity of `disk` at `t`: free flight, or riding the bottom.
+    #[inline]
+    fn velocity_of(&self, disk: &Disk, t: Real) -> Vec2 {
+        if disk.riding {
+            Vec2::new(disk.velocity.x, self.drive.velocity(t))
+        } else {
+            disk.velocity_at(t, self.setup.gravity)
+        }
+    }
+
     /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).
     pub fn state_at(&self, t: Real) -> Vec<(Vec2, Vec2, Real)> {
-        let g = self.setup.gravity;
-        self.disks.iter().map(|disk| (disk.position_at(t, g), disk.velocity_at(t, g), disk.spin)).collect()
+        self.disks.iter().map(|disk| (self.position_of(disk, t), self.velocity_of(disk, t), disk.spin)).collect()
     }
 
     /// Total kinetic plus potential energy at `t`.
@@ -331,23 +367,37 @@ where
         let g = self.setup.gravity;
         self.disks
             .iter()
-            .map(|disk| self.setup.disk.energy(disk.position_at(t, g).y, disk.velocity_at(t, g), disk.spin, g))
+            .map(|disk| self.setup.disk.energy(self.position_of(disk, t).y, self.velocity_of(disk, t), disk.spin, g))
             .sum()
     }
 
     /// Closes the energy ledger at the current time.
     pub fn finish(&mut self) {
-        let final_energy = self.energy_at(self.now);
+        let t = self.now;
+        let riding_work: Real =
+            self.disks.iter().filter(|disk| disk.riding).map(|disk| self.riding_work(disk, t)).sum();
+        self.ledger.wall_work_j += riding_work;
+        let final_energy = self.energy_at(t);
         self.ledger.close(final_energy);
+    }
+
+    /// Work done by the bottom on a disk riding it from the disk's own time to `t`: the change
+    /// of its vertical kinetic and potential energy (its horizontal motion is untouched).
+    fn riding_work(&self, disk: &Disk, t: Real) -> Real {
+        let (m, g, r) = (self.setup.disk.mass, self.setup.gravity, self.setup.disk.radius);
+        let vertical = |time: Real| {
+            let speed = self.drive.velocity(time);
+            0.5 * m * speed * speed + m * g * (self.drive.height(time) + r)
+        };
+        vertical(t) - vertical(disk.time)
     }
 
     /// Remakes disk `i`'s whole plan at the current time.
     fn predict(&mut self, i: usize) {
         let t = self.now;
-        let g = self.setup.gravity;
         let disk = self.disks[i];
-        let (position, velocity) = (disk.position_at(t, g), disk.velocity_at(t, g));
-        let (crossing, face) = self.crossing(disk.cell as usize, position, velocity);
+        let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
+        let (crossing, face) = self.crossing(&disk, position, velocity);
         let mut plan =
             Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: t + crossing, face };
         let (column, row) = self.grid.coordinates(disk.cell as usize);
@@ -370,11 +420,29 @@ where
         self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
     }
 
-    /// Time until the centre leaves `cell`, and through which face.
+    /// Time until the disk's centre (now at `position`) leaves its cell, and through which face.
     #[inline]
-    fn crossing(&self, cell: usize, position: Vec2, velocity: Vec2) -> (Real, Face) {
-        let (xs, zs) = self.grid.bounds(cell);
-        time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs)
+    fn crossing(&self, disk: &Disk, position: Vec2, velocity: Vec2) -> (Real, Face) {
+        let (xs, zs) = self.grid.bounds(disk.cell as usize);
+        if !disk.riding {
+            return time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs);
+        }
+        // Riding: horizontally linear; vertically the bottom carries the centre through a face.
+        let mut exit = time_to_exit(position.x, position.y, velocity.x, 0.0, 0.0, xs, zs);
+        let carrier = self.drive.surface(self.now, self.setup.disk.radius);
+        let horizon = exit.0.min(self.setup.replan_interval);
+        let face_at = |z| VerticalMotion { z, vz: 0.0, g: 0.0 };
+        if let Some(up) = time_to_surface_from_above(&carrier, &face_at(zs.1), 0.0, horizon)
+            && up < exit.0
+        {
+            exit = (up, Face::Top);
+        }
+        if let Some(down) = time_to_surface_from_below(&carrier, &face_at(zs.0), 0.0, horizon)
+            && down < exit.0
+        {
+            exit = (down, Face::Bottom);
+        }
+        exit
     }
 
     /// Lowers `plan`'s contact to the earliest disk–disk contact with disks in the block.
@@ -389,8 +457,8 @@ where
         plan: &mut Plan,
     ) {
         let t = self.now;
-        let g = self.setup.gravity;
         let sigma = 2.0 * self.setup.disk.radius;
+        let riding = self.disks[i].riding;
         for cell in self.grid.block(columns, rows) {
             for &j in self.grid.members(cell) {
                 let j = j as usize;
@@ -398,9 +466,21 @@ where
                     continue;
                 }
                 let other = &self.disks[j];
-                let dr = other.position_at(t, g) - position;
-                let dv = other.velocity_at(t, g) - velocity;
-                if let Some(tau) = time_to_contact(dr, dv, sigma) {
+                let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
+                let contact = if riding == other.riding {
+                    // Both free, or both riding the same bottom: relative motion is linear.
+                    time_to_contact(other_position - position, other_velocity - velocity, sigma)
+                } else {
+                    let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
+                    let ((free_p, free_v), rider) = if riding {
+                        ((other_position, other_velocity), Rider { x: position.x, vx: velocity.x })
+                    } else {
+                        ((position, velocity), Rider { x: other_position.x, vx: other_velocity.x })
+                    };
+                    let carrier = self.drive.surface(t, self.setup.disk.radius);
+                    time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
+                };
+                if let Some(tau) = contact {
                     let when = t + tau;
                     if when < plan.contact_time {
                         plan.contact_time = when;
@@ -435,6 +515,11 @@ where
                 Contact::RightWall,
                 plan,
             );
+        }
+        if self.disks[i].riding {
+            let takeoff = self.drive.takeoff_after(t, self.setup.gravity);
+            consider(Some(takeoff - t), Contact::Takeoff, plan);
+            return;
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
         if row < self.bottom_rows {
@@ -478,9 +563,9 @@ where
             return Ok(());
         }
         let t = self.now;
-        let g = self.setup.gravity;
-        let (position, velocity) = (self.disks[i].position_at(t, g), self.disks[i].velocity_at(t, g));
-        let (crossing, face) = self.crossing(cell, position, velocity);
+        let disk = self.disks[i];
+        let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
+        let (crossing, face) = self.crossing(&disk, position, velocity);
         let mut plan = Plan { crossing_time: t + crossing, face, ..plan };
         let (columns, rows) = match newly_adjacent(crossed, nc, nr) {
             Strip::Column(x) => ((x, x), (nr - 1, nr + 1)),
@@ -510,8 +595,21 @@ where
                     Ok(())
                 }
             }
+            Contact::Takeoff => {
+                self.take_off(i);
+                observer.takeoff(i, self.now);
+                Ok(())
+            }
             surface => self.collide_surface(i, surface, observer),
         }
+    }
+
+    /// A disk resting on the bottom leaves it and flies freely from its riding state.
+    fn take_off(&mut self, i: usize) {
+        let motion = self.bring_to_now(i);
+        self.set_motion(i, motion);
+        self.counters.takeoff += 1;
+        self.predict(i);
     }
 
     /// Books a collision of the given disks for collapse detection; an episode is filed, and
@@ -533,7 +631,7 @@ where
     /// The episode completed by disk `i` now: it and its neighbours that are in a burst too.
     fn episode(&self, i: usize) -> Episode {
         let d = 2.0 * self.setup.disk.radius;
-        let position = self.disks[i].position_at(self.now, self.setup.gravity);
+        let position = self.position_of(&self.disks[i], self.now);
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
         let (c, r) = (column as isize, row as isize);
         let mut disks = vec![i];
@@ -557,12 +655,15 @@ where
     #[inline]
     fn bring_to_now(&mut self, i: usize) -> Motion {
         let t = self.now;
-        let g = self.setup.gravity;
+        if self.disks[i].riding {
+            self.ledger.wall_work_j += self.riding_work(&self.disks[i], t);
+        }
+        let (position, velocity) = (self.position_of(&self.disks[i], t), self.velocity_of(&self.disks[i], t));
         let disk = &mut self.disks[i];
-        disk.position = disk.position_at(t, g);
-        disk.velocity = disk.velocity_at(t, g);
+        disk.position = position;
+        disk.velocity = velocity;
         disk.time = t;
-        Motion { velocity: disk.velocity, spin: disk.spin }
+        Motion { velocity, spin: disk.spin }
     }
 
     fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
@@ -611,11 +712,18 @@ where
             Contact::RightWall => (Vec2::new(1.0, 0.0), self.setup.width - p.x - r, CollisionKind::RightWall(i)),
             Contact::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate, CollisionKind::Bottom(i)),
             Contact::Lid => (Vec2::new(0.0, 1.0), plate + self.setup.height - p.y - r, CollisionKind::Lid(i)),
-            Contact::Nothing | Contact::Disk { .. } => unreachable!("not a surface contact"),
+            Contact::Nothing | Contact::Disk { .. } | Contact::Takeoff => unreachable!("not a surface contact"),
         };
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
-        let outcome = if self.collapse.in_contact(i, t) {
+        let approach = (a.velocity - wall_velocity).dot(&n);
+        let lands = surface == Contact::Bottom
+            && approach < self.setup.resting_speed
+            && self.drive.acceleration(t) > -self.setup.gravity;
+        let outcome = if lands {
+            // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
+            disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a)
+        } else if self.collapse.in_contact(i, t) {
             self.collapse.tc_collisions += 1;
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
         } else {
@@ -625,6 +733,10 @@ where
             self.counters.receding += 1;
         } else {
             self.set_motion(i, outcome.apply(a));
+            if lands {
+                self.disks[i].riding = true;
+                self.counters.landing += 1;
+            }
             match surface {
                 Contact::Bottom => self.counters.plate += 1,
                 Contact::Lid => self.counters.lid += 1,
@@ -650,7 +762,8 @@ where
         let disk = &mut self.disks[i];
         disk.velocity = motion.velocity;
         disk.spin = motion.spin;
-        disk.stamp += 1;
+        disk.stamp = disk.stamp.wrapping_add(1);
+        disk.riding = false;
     }
 
     #[inline]

@@ -141,6 +141,7 @@ impl Run<'_> {
                 max_rapid: scene.collapse.max_rapid,
                 stop: scene.collapse.response == model::CollapseResponse::Stop,
             },
+            resting_speed: scene.resting.speed_m_s,
         };
         let initial = initial_disks(scene);
         let mut engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);

@@ -56,6 +56,8 @@ pub trait Observer {
     fn collision(&mut self, _event: &CollisionEvent) {}
     /// Called at each sample time.
     fn frame(&mut self, _frame: &Frame<'_>) {}
+    /// Called when a disk resting on the bottom leaves it (at `time`, in s).
+    fn takeoff(&mut self, _disk: usize, _time: Real) {}
 }
 
 /// An observer that ignores everything.

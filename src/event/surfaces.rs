@@ -16,9 +16,14 @@ pub trait SurfacePredictor: Drive {
     -> Option<Real>;
     /// Time from `now` until the disk touches the lid (mean height `level`), or None within `horizon`.
     fn time_to_lid(&self, now: Real, disk: VerticalMotion, radius: Real, level: Real, horizon: Real) -> Option<Real>;
+    /// The container's surface whose mean height is `level`, as seen from `now`.
+    fn surface(&self, now: Real, level: Real) -> OscillatingSurface;
+    /// The first time at or after `now` when the container's acceleration falls below −g, so
+    /// that a disk resting on the bottom leaves it; +∞ if never.
+    fn takeoff_after(&self, now: Real, gravity: Real) -> Real;
 }
 
-impl SineDrive {
+impl SurfacePredictor for SineDrive {
     fn surface(&self, now: Real, level: Real) -> OscillatingSurface {
         OscillatingSurface {
             level,
@@ -27,9 +32,26 @@ impl SineDrive {
             phase: (self.omega * now).rem_euclid(std::f64::consts::TAU),
         }
     }
-}
 
-impl SurfacePredictor for SineDrive {
+    fn takeoff_after(&self, now: Real, gravity: Real) -> Real {
+        use std::f64::consts::{PI, TAU};
+        // a_p = −A ω² sin(ω t) < −g  ⟺  sin(ω t) > 1/Γ: leave at the phase arcsin(1/Γ).
+        let peak = self.max_acceleration();
+        if peak <= gravity {
+            return Real::INFINITY;
+        }
+        let leave = (gravity / peak).asin();
+        let phase = (self.omega * now).rem_euclid(TAU);
+        let wait = if phase <= leave {
+            leave - phase
+        } else if phase >= PI - leave {
+            TAU + leave - phase
+        } else {
+            0.0 // already past takeoff
+        };
+        now + wait / self.omega
+    }
+
     #[inline]
     fn time_to_bottom(
         &self,
@@ -48,6 +70,14 @@ impl SurfacePredictor for SineDrive {
 }
 
 impl SurfacePredictor for FixedDrive {
+    fn surface(&self, _now: Real, level: Real) -> OscillatingSurface {
+        OscillatingSurface { level, amplitude: 0.0, omega: 0.0, phase: 0.0 }
+    }
+
+    fn takeoff_after(&self, _now: Real, _gravity: Real) -> Real {
+        Real::INFINITY
+    }
+
     #[inline]
     fn time_to_bottom(
         &self,

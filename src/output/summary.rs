@@ -25,6 +25,10 @@ pub struct EventCounts {
     pub stale: u64,
     /// Plans remade because they saw nothing within one drive cycle.
     pub replan: u64,
+    /// Landings slow enough to rest on the bottom.
+    pub landing: u64,
+    /// Resting disks leaving the bottom.
+    pub takeoff: u64,
     /// Predicted contacts found receding when they came up (no impulse applied).
     pub receding: u64,
     /// All events.
@@ -42,6 +46,8 @@ impl From<&Counters> for EventCounts {
             sample: c.sample,
             stale: c.stale,
             replan: c.replan,
+            landing: c.landing,
+            takeoff: c.takeoff,
             receding: c.receding,
             total: c.total,
         }

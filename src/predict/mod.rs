@@ -7,5 +7,6 @@ pub mod cell_crossing;
 pub mod disk_disk;
 pub mod disk_line;
 pub mod disk_plate;
+pub mod disk_rider;
 pub mod quadratic;
 pub mod roots;

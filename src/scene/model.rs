@@ -37,6 +37,26 @@ pub struct Scene {
     /// How inelastic collapse is detected and what is done about it.
     #[serde(default)]
     pub collapse: Collapse,
+    /// Resting contact on the bottom.
+    #[serde(default)]
+    pub resting: Resting,
+}
+
+/// Resting contact: a disk that lands on the bottom with a normal speed (relative to it) below
+/// `speed_m_s`, while the bottom accelerates upward faster than −g, stops bouncing and rides the
+/// bottom until its acceleration falls below −g (takeoff) or another disk or a wall hits it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resting {
+    /// Landing speed threshold in m/s; 0 turns resting contact off.
+    pub speed_m_s: f64,
+}
+
+impl Default for Resting {
+    fn default() -> Self {
+        // A bounce at 1e-4 m/s rises 5e-10 m (2e-6 d) and lasts ~2e-5 s.
+        Resting { speed_m_s: 1e-4 }
+    }
 }
 
 /// Inelastic-collapse detection and response.

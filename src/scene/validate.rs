@@ -36,6 +36,7 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
         v.at_least("disks.velocities", speed, 0.0);
     }
     v.positive("collapse.rapid_s", scene.collapse.rapid_s);
+    v.at_least("resting.speed_m_s", scene.resting.speed_m_s, 0.0);
     if scene.collapse.max_rapid < 2 {
         v.issue("collapse.max_rapid", "must be at least 2");
     }

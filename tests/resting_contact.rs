@@ -1,0 +1,72 @@
+//! Resting contact on a vibrating plate. A disk whose landing speed relative to the plate is
+//! below the scene's threshold rides the plate (its centre follows z_p + r) until the plate's
+//! acceleration falls below −g, i.e. sin(ω t) > 1/Γ: it must leave exactly at the phase
+//! arcsin(1/Γ); for Γ < 1 it never leaves, and riding must cost a bounded number of events per
+//! cycle. The energy ledger includes the plate's work on a riding disk.
+
+use std::f64::consts::{PI, TAU};
+use vibrobed::event::observer::Observer;
+use vibrobed::event::{Options, simulate};
+use vibrobed::math::Real;
+use vibrobed::scene::load::load_scene;
+
+#[derive(Default)]
+struct Takeoffs(Vec<Real>);
+
+impl Observer for Takeoffs {
+    fn takeoff(&mut self, _disk: usize, time: Real) {
+        self.0.push(time);
+    }
+}
+
+/// One disk dropped from 3 d onto the paper's plate at frequency 20 Hz and the given Γ, with
+/// constant restitution e = 0.5 so that its bounces die out (with the paper's law, e → 1 at low
+/// speed and a disk on a plate above Γ = 1 keeps bouncing).
+fn one_disk(gamma: f64, cycles: f64) -> vibrobed::scene::Scene {
+    let sets = [
+        "restitution=Constant(0.5)".into(),
+        format!("drive.gamma={gamma}"),
+        "disks.placement=List([(x_d: 10.0, z_d: 3.0)])".into(),
+        "container.width_d=20".into(),
+        "container.height_d=10".into(),
+        "run.transient_cycles=0".into(),
+        format!("run.cycles={cycles}"),
+    ];
+    load_scene(None, &sets).expect("valid scene")
+}
+
+#[test]
+fn below_gamma_one_a_disk_rides_the_plate_forever_at_bounded_cost() {
+    let short = simulate(&one_disk(0.8, 10.0), &Options::default(), &mut Takeoffs::default());
+    let long = simulate(&one_disk(0.8, 50.0), &Options::default(), &mut Takeoffs::default());
+    for report in [&short, &long] {
+        assert_eq!(report.stop.describe(), "completed");
+        assert_eq!(report.counters.landing, 1, "{:?}", report.counters);
+        assert_eq!(report.counters.takeoff, 0);
+        assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
+        assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+    }
+    // Riding costs cell crossings (the plate carries the centre through rows) and frames only.
+    let per_cycle = (long.counters.total - short.counters.total) as f64 / 40.0;
+    let frames_per_cycle = 25.0;
+    assert!(per_cycle <= frames_per_cycle + 10.0, "{per_cycle} events per cycle while riding: {:?}", long.counters);
+    assert_eq!(long.counters.plate, short.counters.plate, "no more plate collisions while riding");
+}
+
+#[test]
+fn just_above_gamma_one_the_disk_takes_off_at_phase_arcsin_one_over_gamma() {
+    let gamma = 1.2;
+    let mut takeoffs = Takeoffs::default();
+    let report = simulate(&one_disk(gamma, 10.0), &Options::default(), &mut takeoffs);
+    assert_eq!(report.stop.describe(), "completed");
+    assert!(takeoffs.0.len() >= 5, "{} takeoffs: {:?}", takeoffs.0.len(), report.counters);
+    let omega = TAU * 20.0;
+    let expected = (1.0 / gamma).asin();
+    for &t in &takeoffs.0 {
+        let phase = (omega * t).rem_euclid(TAU);
+        assert!((phase - expected).abs() <= 1e-9, "takeoff at phase {phase}, expected {expected}");
+    }
+    assert!(expected < PI / 2.0);
+    assert!(report.max_overlap_d <= 1e-10);
+    assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+}
