@@ -19,14 +19,17 @@ pub struct Grid {
     pub cell_height: Real,
     /// Height of the grid's lower edge in m.
     pub bottom: Real,
+    /// Whether columns and rows wrap around (periodic axes).
+    wraps: (bool, bool),
     capacity: usize,
     slots: Vec<u32>,
     counts: Vec<u32>,
 }
 
 impl Grid {
-    /// A grid over `[0, width] × [bottom, top]` with cells no smaller than `min_size`.
-    pub fn new(width: Real, bottom: Real, top: Real, min_size: Real) -> Self {
+    /// A grid over `[0, width] × [bottom, top]` with cells no smaller than `min_size`;
+    /// `wraps` says which of the two axes are periodic.
+    pub fn new(width: Real, bottom: Real, top: Real, min_size: Real, wraps: (bool, bool)) -> Self {
         // Slightly larger than d, so that round-off in positions never hides a neighbour.
         let size = min_size * (1.0 + 1e-6);
         let columns = ((width / size).floor() as usize).max(1);
@@ -40,6 +43,7 @@ impl Grid {
             cell_width,
             cell_height,
             bottom,
+            wraps,
             capacity,
             slots: vec![u32::MAX; columns * rows * capacity],
             counts: vec![0; columns * rows],
@@ -104,12 +108,25 @@ impl Grid {
         &self.slots[base..base + self.counts[cell] as usize]
     }
 
-    /// The cells of the block `columns × rows` (inclusive ranges, clipped to the grid).
+    /// The cells of the block `columns × rows` (inclusive ranges of at most three, wrapped on
+    /// periodic axes and clipped on the others).
     #[inline]
     pub fn block(&self, columns: (isize, isize), rows: (isize, isize)) -> impl Iterator<Item = usize> + '_ {
-        let (c0, c1) = (columns.0.max(0) as usize, columns.1.min(self.columns as isize - 1));
-        let (r0, r1) = (rows.0.max(0) as usize, rows.1.min(self.rows as isize - 1));
-        (r0 as isize..=r1)
-            .flat_map(move |row| (c0 as isize..=c1).map(move |column| (row as usize) * self.columns + column as usize))
+        (rows.0..=rows.1).filter_map(move |row| self.wrap(row, self.rows, self.wraps.1)).flat_map(move |row| {
+            (columns.0..=columns.1)
+                .filter_map(move |column| self.wrap(column, self.columns, self.wraps.0))
+                .map(move |column| row * self.columns + column)
+        })
+    }
+
+    /// The column or row `k` of an axis of `n`, wrapped if the axis is periodic, None if off
+    /// the grid otherwise.
+    #[inline]
+    pub fn wrap(&self, k: isize, n: usize, periodic: bool) -> Option<usize> {
+        if periodic {
+            Some(k.rem_euclid(n as isize) as usize)
+        } else {
+            (0..n as isize).contains(&k).then_some(k as usize)
+        }
     }
 }

@@ -173,6 +173,8 @@ pub struct Setup {
     pub collapse: CollapseRules,
     /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
     pub resting_speed: Real,
+    /// Whether x (no side walls) and z (no bottom, no lid, no gravity) are periodic.
+    pub periodic: (bool, bool),
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -185,9 +187,16 @@ pub struct Engine<R, T, D, C> {
     plans: Vec<Plan>,
     grid: Grid,
     calendar: C,
-    /// Rows whose disks can reach the bottom, and the first row whose disks can reach the lid.
+    /// Rows whose disks can reach the bottom, and the first row whose disks can reach the lid
+    /// (none of either when z is periodic).
     bottom_rows: usize,
     lid_row: usize,
+    /// Columns whose disks can reach the left and right walls (none when x is periodic).
+    wall_columns: (usize, usize),
+    /// The box's periods, and their inverses (0 on an axis that is not periodic, which makes
+    /// the minimum image a no-op there without a branch).
+    period: Vec2,
+    inverse_period: Vec2,
     now: Real,
     frames_taken: u64,
     last_collider: usize,
@@ -211,11 +220,16 @@ where
     /// An engine at t = 0 with the given disks, every prediction made.
     pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
         let d = 2.0 * setup.disk.radius;
-        let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d);
+        let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d, setup.periodic);
         let reach_bottom = setup.amplitude + setup.disk.radius;
-        let bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
+        let mut bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
         let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
-        let lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
+        let mut lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
+        if setup.periodic.1 {
+            (bottom_rows, lid_row) = (0, usize::MAX);
+        }
+        let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
+        let inverse = |periodic: bool, length: Real| if periodic { 1.0 / length } else { 0.0 };
         let n = initial.len();
         let mut engine = Engine {
             law,
@@ -228,6 +242,9 @@ where
             calendar: C::with_keys(n + 2),
             bottom_rows,
             lid_row,
+            wall_columns,
+            period: Vec2::new(setup.width, setup.height),
+            inverse_period: Vec2::new(inverse(setup.periodic.0, setup.width), inverse(setup.periodic.1, setup.height)),
             now: 0.0,
             frames_taken: 0,
             last_collider: 0,
@@ -357,6 +374,13 @@ where
         }
     }
 
+    /// The nearest periodic image of a separation (the separation itself on a walled axis).
+    #[inline]
+    fn nearest_image(&self, dr: Vec2) -> Vec2 {
+        let shift = dr.component_mul(&self.inverse_period).map(Real::round);
+        dr - shift.component_mul(&self.period)
+    }
+
     /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).
     pub fn state_at(&self, t: Real) -> Vec<(Vec2, Vec2, Real)> {
         self.disks.iter().map(|disk| (self.position_of(disk, t), self.velocity_of(disk, t), disk.spin)).collect()
@@ -467,15 +491,16 @@ where
                 }
                 let other = &self.disks[j];
                 let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
+                let dr = self.nearest_image(other_position - position);
                 let contact = if riding == other.riding {
                     // Both free, or both riding the same bottom: relative motion is linear.
-                    time_to_contact(other_position - position, other_velocity - velocity, sigma)
+                    time_to_contact(dr, other_velocity - velocity, sigma)
                 } else {
                     let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
                     let ((free_p, free_v), rider) = if riding {
-                        ((other_position, other_velocity), Rider { x: position.x, vx: velocity.x })
+                        ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x })
                     } else {
-                        ((position, velocity), Rider { x: other_position.x, vx: other_velocity.x })
+                        ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x })
                     };
                     let carrier = self.drive.surface(t, self.setup.disk.radius);
                     time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
@@ -506,10 +531,10 @@ where
                 plan.contact = contact;
             }
         };
-        if column == 0 {
+        if column == self.wall_columns.0 {
             consider(time_to_vertical_wall(position.x, velocity.x, r, 0.0, true), Contact::LeftWall, plan);
         }
-        if column + 1 == self.grid.columns {
+        if column == self.wall_columns.1 {
             consider(
                 time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false),
                 Contact::RightWall,
@@ -547,9 +572,19 @@ where
             Face::Bottom => (c, r - 1),
             Face::Top => (c, r + 1),
         };
-        if nc < 0 || nr < 0 || nc >= self.grid.columns as isize || nr >= self.grid.rows as isize {
+        let (Some(wrapped_column), Some(wrapped_row)) = (
+            self.grid.wrap(nc, self.grid.columns, self.setup.periodic.0),
+            self.grid.wrap(nr, self.grid.rows, self.setup.periodic.1),
+        ) else {
             return Err(Stop::Escaped { disk: i, time: self.now });
-        }
+        };
+        // Through a periodic face: the stored state moves by one period (the motion is the same).
+        let shift = Vec2::new(
+            (wrapped_column as isize - nc) as Real / self.grid.columns as Real,
+            (wrapped_row as isize - nr) as Real / self.grid.rows as Real,
+        );
+        self.disks[i].position += shift.component_mul(&self.period);
+        let (nc, nr) = (wrapped_column as isize, wrapped_row as isize);
         if let Some(moved) = self.grid.remove(disk.cell as usize, disk.slot) {
             self.disks[moved as usize].slot = disk.slot;
         }
@@ -668,7 +703,7 @@ where
 
     fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
         let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
-        let dr = self.disks[j].position - self.disks[i].position;
+        let dr = self.nearest_image(self.disks[j].position - self.disks[i].position);
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
@@ -807,7 +842,7 @@ where
             for cell in self.grid.block((c - 1, c + 1), (r - 1, r + 1)) {
                 for &j in self.grid.members(cell) {
                     if (j as usize) > i {
-                        deepest = deepest.max(sigma - (positions[j as usize] - positions[i]).norm());
+                        deepest = deepest.max(sigma - self.nearest_image(positions[j as usize] - positions[i]).norm());
                     }
                 }
             }
@@ -820,7 +855,13 @@ where
     fn container_overlap(&self, p: Vec2) -> Real {
         let r = self.setup.disk.radius;
         let plate = self.drive.height(self.now);
-        (r - p.x).max(p.x + r - self.setup.width).max(plate + r - p.y).max(p.y + r - plate - self.setup.height)
+        let sides = if self.setup.periodic.0 { Real::NEG_INFINITY } else { (r - p.x).max(p.x + r - self.setup.width) };
+        let ends = if self.setup.periodic.1 {
+            Real::NEG_INFINITY
+        } else {
+            (plate + r - p.y).max(p.y + r - plate - self.setup.height)
+        };
+        sides.max(ends)
     }
 
     /// The debugging check: every pair and every disk against the container, now.
@@ -831,7 +872,7 @@ where
         for i in 0..positions.len() {
             deepest = deepest.max(self.container_overlap(positions[i]));
             for j in i + 1..positions.len() {
-                deepest = deepest.max(sigma - (positions[j] - positions[i]).norm());
+                deepest = deepest.max(sigma - self.nearest_image(positions[j] - positions[i]).norm());
             }
         }
         self.record_overlap(deepest);

@@ -142,6 +142,7 @@ impl Run<'_> {
                 stop: scene.collapse.response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,
+            periodic: (scene.container.sides == model::Sides::Periodic, scene.bottom == model::Bottom::Periodic),
         };
         let initial = initial_disks(scene);
         let mut engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);

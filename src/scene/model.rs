@@ -183,6 +183,8 @@ pub enum Sides {
     /// Hard vertical walls at x = 0 and x = W.
     #[default]
     Walls,
+    /// Periodic in x: a disk leaving through x = W comes back at x = 0 (needs W ≥ 3 d).
+    Periodic,
 }
 
 /// Motion of the container (bottom, walls and lid together).
@@ -210,6 +212,9 @@ pub enum Bottom {
     /// A flat plate.
     #[default]
     Flat,
+    /// No bottom and no lid: periodic in z (needs gravity 0, a Fixed drive and height ≥ 3 d);
+    /// with periodic sides, a fully periodic box for freely cooling gases.
+    Periodic,
 }
 
 /// The restitution law of MODEL.md, eq. 2.

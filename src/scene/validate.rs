@@ -3,7 +3,9 @@
 //! Each problem is an [`Issue`] naming the field by its dotted path (variants stepped through,
 //! as in `--set`); `load` turns the first one into a positioned [`super::SceneError`].
 
-use super::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
+use super::model::{
+    Bottom, CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene, Sides,
+};
 use crate::initial::{CLOSE_PACKING, RANDOM_MAX_AREA_FRACTION, hexagonal_sites, random_sites};
 use rand::SeedableRng;
 use std::f64::consts::PI;
@@ -46,6 +48,21 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
     let c = &scene.container;
     let width_ok = v.at_least("container.width_d", c.width_d, 1.0);
     let height_ok = v.at_least("container.height_d", c.height_d, 1.0);
+    // Periodic axes need three cells of at least one diameter, so that images never repeat.
+    if c.sides == Sides::Periodic && c.width_d < 3.001 {
+        v.issue("container.width_d", "must be at least 3.001 with periodic sides");
+    }
+    if scene.bottom == Bottom::Periodic {
+        if c.height_d < 3.001 {
+            v.issue("container.height_d", "must be at least 3.001 with a periodic bottom");
+        }
+        if scene.gravity_m_s2 != 0.0 {
+            v.issue("gravity_m_s2", "must be 0 with a periodic bottom (nothing would hold the disks)");
+        }
+        if !matches!(scene.drive, Drive::Fixed { .. }) {
+            v.issue("drive", "must be Fixed with a periodic bottom (there is no plate to drive)");
+        }
+    }
     v.at_least("gravity_m_s2", scene.gravity_m_s2, 0.0);
     match scene.drive {
         Drive::Sine { frequency_hz, gamma } => {
