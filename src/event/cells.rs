@@ -109,14 +109,33 @@ impl Grid {
     }
 
     /// The cells of the block `columns × rows` (inclusive ranges of at most three, wrapped on
-    /// periodic axes and clipped on the others).
+    /// periodic axes and clipped on the others): an array and how many of it are used.
     #[inline]
-    pub fn block(&self, columns: (isize, isize), rows: (isize, isize)) -> impl Iterator<Item = usize> + '_ {
-        (rows.0..=rows.1).filter_map(move |row| self.wrap(row, self.rows, self.wraps.1)).flat_map(move |row| {
-            (columns.0..=columns.1)
-                .filter_map(move |column| self.wrap(column, self.columns, self.wraps.0))
-                .map(move |column| row * self.columns + column)
-        })
+    pub fn block(&self, columns: (isize, isize), rows: (isize, isize)) -> ([usize; 9], usize) {
+        let (column_list, column_count) = self.axis(columns, self.columns, self.wraps.0);
+        let (row_list, row_count) = self.axis(rows, self.rows, self.wraps.1);
+        let mut cells = [0; 9];
+        let mut count = 0;
+        for &row in &row_list[..row_count] {
+            for &column in &column_list[..column_count] {
+                cells[count] = row * self.columns + column;
+                count += 1;
+            }
+        }
+        (cells, count)
+    }
+
+    /// The (at most three) valid indices of `range` on an axis of `n`.
+    #[inline]
+    fn axis(&self, range: (isize, isize), n: usize, periodic: bool) -> ([usize; 3], usize) {
+        let mut list = [0; 3];
+        let mut count = 0;
+        let (low, high) = if periodic { range } else { (range.0.max(0), range.1.min(n as isize - 1)) };
+        for k in low..=high {
+            list[count] = if periodic { k.rem_euclid(n as isize) as usize } else { k as usize };
+            count += 1;
+        }
+        (list, count)
     }
 
     /// The column or row `k` of an axis of `n`, wrapped if the axis is periodic, None if off

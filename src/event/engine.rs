@@ -193,10 +193,10 @@ pub struct Engine<R, T, D, C> {
     lid_row: usize,
     /// Columns whose disks can reach the left and right walls (none when x is periodic).
     wall_columns: (usize, usize),
-    /// The box's periods, and their inverses (0 on an axis that is not periodic, which makes
-    /// the minimum image a no-op there without a branch).
+    /// The box's periods, and half of them (+∞ on an axis that is not periodic, which makes
+    /// the nearest image a no-op there without a branch).
     period: Vec2,
-    inverse_period: Vec2,
+    half_period: Vec2,
     now: Real,
     frames_taken: u64,
     last_collider: usize,
@@ -229,7 +229,7 @@ where
             (bottom_rows, lid_row) = (0, usize::MAX);
         }
         let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
-        let inverse = |periodic: bool, length: Real| if periodic { 1.0 / length } else { 0.0 };
+        let half = |periodic: bool, length: Real| if periodic { 0.5 * length } else { Real::INFINITY };
         let n = initial.len();
         let mut engine = Engine {
             law,
@@ -244,7 +244,7 @@ where
             lid_row,
             wall_columns,
             period: Vec2::new(setup.width, setup.height),
-            inverse_period: Vec2::new(inverse(setup.periodic.0, setup.width), inverse(setup.periodic.1, setup.height)),
+            half_period: Vec2::new(half(setup.periodic.0, setup.width), half(setup.periodic.1, setup.height)),
             now: 0.0,
             frames_taken: 0,
             last_collider: 0,
@@ -374,11 +374,14 @@ where
         }
     }
 
-    /// The nearest periodic image of a separation (the separation itself on a walled axis).
+    /// The nearest periodic image of a separation shorter than one period (the separation
+    /// itself on a walled axis).
     #[inline]
     fn nearest_image(&self, dr: Vec2) -> Vec2 {
-        let shift = dr.component_mul(&self.inverse_period).map(Real::round);
-        dr - shift.component_mul(&self.period)
+        let fold = |x: Real, period: Real, half: Real| {
+            x - period * Real::from(u8::from(x > half)) + period * Real::from(u8::from(x < -half))
+        };
+        Vec2::new(fold(dr.x, self.period.x, self.half_period.x), fold(dr.y, self.period.y, self.half_period.y))
     }
 
     /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).
@@ -483,7 +486,8 @@ where
         let t = self.now;
         let sigma = 2.0 * self.setup.disk.radius;
         let riding = self.disks[i].riding;
-        for cell in self.grid.block(columns, rows) {
+        let (cells, count) = self.grid.block(columns, rows);
+        for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
                 let j = j as usize;
                 if j == i {
@@ -670,7 +674,8 @@ where
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
         let (c, r) = (column as isize, row as isize);
         let mut disks = vec![i];
-        for cell in self.grid.block((c - 1, c + 1), (r - 1, r + 1)) {
+        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+        for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
                 if j as usize != i && self.collapse.rapid(j as usize) > 0 {
                     disks.push(j as usize);
@@ -839,7 +844,8 @@ where
         for (i, disk) in self.disks.iter().enumerate() {
             let (column, row) = self.grid.coordinates(disk.cell as usize);
             let (c, r) = (column as isize, row as isize);
-            for cell in self.grid.block((c - 1, c + 1), (r - 1, r + 1)) {
+            let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+            for &cell in &cells[..count] {
                 for &j in self.grid.members(cell) {
                     if (j as usize) > i {
                         deepest = deepest.max(sigma - self.nearest_image(positions[j as usize] - positions[i]).norm());

@@ -1,0 +1,671 @@
+//! Hard cases for the event engine: inelastic collapse onto a floor and in a column, a disk
+//! chattering on a plate below takeoff, the three-disk collapse threshold of one dimension, a
+//! dense elastic packing, grazing and near-tangent contacts, simultaneous collisions, disks that
+//! start exactly touching, a disk travelling along a cell boundary, a violently shaken layer and
+//! the paper's bottom corner.
+//!
+//! Every case must finish in a bounded number of events (a budget well above what it needs,
+//! which the run must not reach; no wall-clock assertion), with no overlap deeper than 1e-10 d
+//! and with the energy ledger (initial + wall work − dissipated = final) closed to 1e-10 of the
+//! energies in play.
+//!
+//! Not covered yet: the corner between a side wall and a *structured* bottom (a square-wave
+//! profile with vertical faces and point corners, MODEL.md): the scene format only has
+//! `bottom: Flat`, so that case cannot be built. Add it here when the structured bottom exists.
+
+use vibrobed::event::engine::Stop;
+use vibrobed::event::observer::{CollisionEvent, CollisionKind, Frame, Observer};
+use vibrobed::event::{Options, Report, simulate};
+use vibrobed::math::Real;
+use vibrobed::scene::load::{BUILTIN_ORIGIN, PAPER_SCENE, load_scene_str};
+use vibrobed::scene::model::*;
+use vibrobed::scene::validate::validate;
+
+const D: Real = 3.0e-4;
+const G: Real = 9.81;
+const MAX_OVERLAP_D: Real = 1e-10;
+const MAX_LEDGER_ERROR: Real = 1e-10;
+
+fn disk(x_d: f64, z_d: f64, vx_m_s: f64, vz_m_s: f64) -> DiskStart {
+    DiskStart { x_d, z_d, vx_m_s, vz_m_s, spin_rad_s: 0.0 }
+}
+
+/// Smooth disks listed one by one in a fixed container; gravity on, elastic, 10 frames per
+/// "cycle" of 10 ms; the paper's defaults for everything else.
+fn list_scene(list: Vec<DiskStart>, width_d: f64, height_d: f64, cycles: f64) -> Scene {
+    Scene {
+        name: "hard-case".into(),
+        seed: 1,
+        disks: Disks {
+            count: list.len(),
+            diameter_m: D,
+            mass_kg: 1e-8,
+            placement: Placement::List(list),
+            velocities: InitialVelocities::Rest,
+        },
+        container: Container { width_d, height_d, sides: Sides::Walls },
+        gravity_m_s2: G,
+        drive: Drive::Fixed { period_s: 0.01 },
+        bottom: Bottom::Flat,
+        restitution: Restitution::Constant(1.0),
+        rotation: Rotation::Off,
+        run: Run { transient_cycles: 0.0, cycles, max_events: None },
+        sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
+        // Everything else (collapse rules, bottom, options added later) as the paper's scene.
+        ..paper(&[])
+    }
+}
+
+/// The paper's scene (built in) with `--set` overrides.
+fn paper(overrides: &[&str]) -> Scene {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &overrides).expect("valid overrides")
+}
+
+/// Every collision and, for each frame, the time and the first disk's height above the plate.
+#[derive(Default)]
+struct Log {
+    collisions: Vec<CollisionEvent>,
+    frames: Vec<(Real, Real)>,
+}
+
+impl Observer for Log {
+    fn collision(&mut self, event: &CollisionEvent) {
+        self.collisions.push(*event);
+    }
+    fn frame(&mut self, frame: &Frame<'_>) {
+        self.frames.push((frame.time, frame.positions[0].y - frame.plate_height));
+    }
+}
+
+impl Log {
+    fn pairs(&self) -> usize {
+        self.collisions.iter().filter(|c| matches!(c.kind, CollisionKind::Pair(..))).count()
+    }
+}
+
+/// Runs a validated `scene` with an event budget of `budget`.
+fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
+    assert_eq!(validate(&scene), vec![], "the test scene must be valid");
+    scene.run.max_events = Some(budget);
+    let mut log = Log::default();
+    let report = simulate(&scene, &Options::default(), &mut log);
+    eprintln!(
+        "{}: {} events ({} collisions) to t = {:.6e} s, stop: {}, overlap {:.2e} d, ledger {:.2e}, \
+         episodes {}, TC collisions {}",
+        scene.name,
+        report.counters.total,
+        report.counters.collisions(),
+        report.simulated_time,
+        report.stop.describe(),
+        report.max_overlap_d,
+        report.ledger.ledger_error_rel,
+        report.collapse.episodes,
+        report.collapse.tc_collisions
+    );
+    eprintln!("  {:?}", report.counters);
+    (report, log)
+}
+
+/// The bounds every case must meet, whatever its stop: the budget was not reached, no overlap
+/// deeper than 1e-10 d, the ledger closed to `ledger_bound`.
+fn assert_sound(report: &Report, budget: u64, ledger_bound: Real) {
+    assert!(
+        report.counters.total < budget && !matches!(report.stop, Stop::EventBudget(_)),
+        "event budget {budget} reached: {}",
+        report.stop.describe()
+    );
+    assert!(report.max_overlap_d <= MAX_OVERLAP_D, "overlap {:e} d", report.max_overlap_d);
+    assert!(report.ledger.ledger_error_rel <= ledger_bound, "ledger error {:e}", report.ledger.ledger_error_rel);
+}
+
+fn assert_completed(report: &Report, budget: u64) {
+    assert_sound(report, budget, MAX_LEDGER_ERROR);
+    assert_eq!(report.stop, Stop::Completed, "{}", report.stop.describe());
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Collapse onto a fixed floor.
+
+/// A disk dropped from rest with its centre h = 9.5 d above the contact level onto a fixed
+/// floor with constant e = 0.5 bounces at t_1 = sqrt(2h/g), then at intervals 2 e^k v_1 / g
+/// that sum to a finite time: the bounces accumulate at t_∞ = t_1 (1 + e)/(1 − e) = 3 t_1 =
+/// 0.072 s (inelastic collapse onto the floor), after which the disk rests on it. The run goes
+/// on to 1 s: the engine must get past t_∞ in a bounded number of events and leave the disk at
+/// rest on the floor.
+#[test]
+fn disk_collapses_onto_a_fixed_floor() {
+    let e = 0.5;
+    let mut scene = list_scene(vec![disk(5.0, 10.0, 0.0, 0.0)], 10.0, 20.0, 100.0);
+    scene.name = "floor collapse e = 0.5".into();
+    scene.restitution = Restitution::Constant(e);
+    // Measured: 1 121 events (13 bounces, then resting contact; 1 000 frames, 93 re-plans).
+    let budget = 15_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    let h = 9.5 * D;
+    let t1 = (2.0 * h / G).sqrt();
+    let bounces: Vec<_> = log.collisions.iter().filter(|c| matches!(c.kind, CollisionKind::Bottom(0))).collect();
+    let mut t = t1;
+    for (k, bounce) in bounces.iter().take(20).enumerate() {
+        assert!((bounce.time - t).abs() <= 1e-12 * t, "bounce {k} at {} s, expected {t} s", bounce.time);
+        t += 2.0 * e.powi(k as i32 + 1) * t1; // 2 e^(k+1) v_1 / g with v_1 = g t_1
+    }
+    let (position, velocity, _) = report.final_state[0];
+    assert!((position.y / D - 0.5).abs() <= 1e-10, "final height {} d", position.y / D);
+    assert!(velocity.norm() <= 1e-10 * G * t1, "final velocity {velocity:?}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Below takeoff.
+
+/// A disk resting on a plate vibrated at Γ = 0.8 (f = 20 Hz), with the paper's restitution
+/// (e(v) → 1 as v → 0) and rough walls: the plate's acceleration never exceeds g, so a
+/// perfectly inelastic disk would ride it; this one is knocked up by the plate's first push
+/// (the plate moves up at its peak speed A ω = 6.2 cm/s at t = 0), then chatters on the plate
+/// with bounces that must stay small. 20 cycles (1 s).
+#[test]
+fn disk_rides_a_plate_below_takeoff() {
+    let mut scene = paper(&[
+        "disks.count=1",
+        "run.transient_cycles=0",
+        "run.cycles=20",
+        "drive.gamma=0.8",
+        "container.width_d=10",
+        "container.height_d=20",
+    ]);
+    scene.name = "plate below takeoff".into();
+    scene.disks.placement = Placement::List(vec![disk(5.0, 0.5, 0.0, 0.0)]);
+    // Measured: 1 280 events (658 plate collisions, then resting contact).
+    let budget = 13_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    // The highest bounce: relative speed at most A ω (1 + e) ≈ 0.11 m/s, i.e. < 3 d.
+    let highest = log.frames.iter().map(|f| f.1).fold(0.0, Real::max);
+    assert!(highest / D < 3.0, "the disk rose {} d above the plate", highest / D);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3. A collapsing column.
+
+/// 30 smooth disks stacked with gaps of 0.05 d in a container 1.5 d wide (they cannot pass
+/// each other; alternate disks are offset by ±0.2 d so that the contacts are oblique and the
+/// walls take part) fall onto a fixed floor with e = 0.5. The column compacts: a 1D column of
+/// this length and restitution collapses inelastically (e below the N-disk threshold), and the
+/// engine has to get through it and leave a column at rest on the floor within 2 s.
+#[test]
+#[ignore = "engine bug: stalls at t = 4.481681e-3 s after 13 collisions (bottom disk 0 just landed in \
+            resting contact): 2 097 124 'receding' events at one instant (stall window of 2^20 events \
+            covering 0 s); without resting contact (HEAD) it stalls at 6.03e-3 s in TC chatter \
+            (547 899 collisions, 2 096 723 TC collisions, 558 episodes)"]
+fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
+    let list = (0..30).map(|k| disk(if k % 2 == 0 { 0.55 } else { 0.95 }, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
+    let mut scene = list_scene(list, 1.5, 40.0, 200.0);
+    scene.name = "column of 30, e = 0.5".into();
+    scene.restitution = Restitution::Constant(0.5);
+    // A few thousand collisions to compact, then resting contact: far below this.
+    let budget = 10_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    let kinetic: Real = report.final_state.iter().map(|s| s.1.norm_squared()).sum();
+    assert!(kinetic.sqrt() <= 1e-6 * (G * D).sqrt(), "the column is still moving: |v| = {}", kinetic.sqrt());
+}
+
+// ---------------------------------------------------------------------------------------------
+// 4. Three disks on a line.
+
+/// The exact 1D sequence of collisions of three equal smooth disks of unit diameter (in d)
+/// with constant restitution: returns the collision times (in units of d / speed) and the final
+/// velocities, stopping when no pair approaches or after `max` collisions.
+fn line_of_three(x: [f64; 3], v: [f64; 3], e: f64, max: usize) -> (Vec<f64>, [f64; 3]) {
+    let (mut x, mut v, mut t) = (x, v, 0.0);
+    let mut times = Vec::new();
+    while times.len() < max {
+        let tau = |i: usize| {
+            let closing = v[i] - v[i + 1];
+            if closing > 0.0 { ((x[i + 1] - x[i] - 1.0) / closing).max(0.0) } else { f64::INFINITY }
+        };
+        let (t0, t1) = (tau(0), tau(1));
+        let (i, tau) = if t0 <= t1 { (0, t0) } else { (1, t1) };
+        if tau.is_infinite() {
+            break;
+        }
+        t += tau;
+        for k in 0..3 {
+            x[k] += v[k] * tau;
+        }
+        let change = 0.5 * (1.0 + e) * (v[i] - v[i + 1]);
+        v[i] -= change;
+        v[i + 1] += change;
+        times.push(t);
+    }
+    (times, v)
+}
+
+/// Three disks on a line, gravity off, no rotation: left and right move in at speed u, the
+/// middle one at rest and off centre (x = 0, 1.2, 2.5 d). The collisions alternate between
+/// the two pairs; two of them multiply the relative velocities by a matrix of determinant e²
+/// and trace (1 − 6e + e²)/4, whose eigenvalues are complex (the sequence ends after finitely
+/// many collisions, more as e comes down to the threshold) above e_c = 7 − 4√3 ≈ 0.0718 and
+/// real below it, where this start collapses: the relative speeds shrink by λ ≈ 0.16 per two
+/// collisions (e = 0.05) at collision times converging to a finite t*.
+fn three_on_a_line(e: f64, response: CollapseResponse, max_rapid: u32) -> (Report, Log) {
+    let u = 0.1;
+    let list = vec![disk(50.0, 1.5, u, 0.0), disk(51.2, 1.5, 0.0, 0.0), disk(52.5, 1.5, -u, 0.0)];
+    // Three collision-free "cycles" of d/u: the disks separate long before they reach a wall.
+    let mut scene = list_scene(list, 100.0, 3.0, 3.0);
+    scene.name = format!("three on a line, e = {e}");
+    scene.drive = Drive::Fixed { period_s: D / u };
+    scene.gravity_m_s2 = 0.0;
+    scene.restitution = Restitution::Constant(e);
+    scene.collapse = Collapse { rapid_s: 1e-6, max_rapid, response };
+    run(scene, 1_000)
+}
+
+/// Above the threshold: exactly the finite sequence of the 1D iteration, with its times and
+/// final velocities (the alternating collisions are head-on: normals are exactly ±x).
+#[test]
+fn three_on_a_line_separate_above_the_collapse_threshold() {
+    let e_c = 7.0 - 4.0 * 3f64.sqrt();
+    let u = 0.1;
+    for (e, expected) in [(0.5, 3), (0.2, 4), (0.1, 6), (0.08, 11), (0.075, 17)] {
+        assert!(e > e_c);
+        let (times, v) = line_of_three([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, 10_000);
+        assert_eq!(times.len(), expected, "1D iteration at e = {e}");
+        let (report, log) = three_on_a_line(e, CollapseResponse::Stop, 1000);
+        assert_completed(&report, 1_000);
+        assert_eq!(report.counters.side_wall, 0);
+        assert_eq!(log.pairs(), expected, "e = {e}: {:?}", report.counters);
+        // Times agree to round-off: a position error of a few ulps of 50 d (1e-13 d, the
+        // engine works in metres from x0 + v t, the iteration in d from its own steps) over the
+        // closing speed, which falls to 1e-6 u in the late collisions near the threshold.
+        for (k, (c, t)) in log.collisions.iter().zip(&times).enumerate() {
+            let t = t * D / u;
+            let tolerance = 1e-12 * t + 1e-13 * D / c.normal_speed;
+            assert!((c.time - t).abs() <= tolerance, "e = {e}, collision {k}: at {} s, 1D {t} s", c.time);
+        }
+        for (k, (s, v)) in report.final_state.iter().zip(v).enumerate() {
+            assert!((s.1.x - v * u).abs() <= 1e-12 * u && s.1.y == 0.0, "e = {e}, disk {k}: {:?} vs {}", s.1, v * u);
+        }
+    }
+}
+
+/// Below the threshold (e = 0.05) the same start collapses: in the 1D iteration the relative
+/// speeds fall by λ ≈ 0.16 per two collisions (below 1e-7 u after 20) while the collision
+/// times converge to t* = 0.2714286 d/u; they come less than 1 µs apart after the first dozen. With `collapse.response: Stop` (and 10 rapid collisions counting as an episode: three
+/// disks cannot otherwise collide ten times within a microsecond each) the engine stops with an
+/// inelastic-collapse report naming the middle disk; with the TC model (t_c = 1e-9 s, the
+/// default) collisions closer than t_c are elastic, the disks separate and the run completes.
+#[test]
+fn three_on_a_line_collapse_below_the_threshold() {
+    let e = 0.05;
+    let (times, v) = line_of_three([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, 20);
+    assert_eq!(times.len(), 20, "the 1D iteration collapses");
+    assert!((v[0] - v[1]).abs().max((v[1] - v[2]).abs()) < 1e-7, "relative speeds {v:?}");
+    let t_star = times[19];
+    assert!(times[19] - times[18] < 1e-7 * (times[1] - times[0]), "{times:?}");
+    assert!((t_star - 0.2714286).abs() < 1e-7, "t* = {t_star}");
+    let t_star = t_star * D / 0.1;
+
+    let (report, log) = three_on_a_line(e, CollapseResponse::Stop, 10);
+    assert_sound(&report, 1_000, MAX_LEDGER_ERROR);
+    let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
+    assert_eq!(episode.disks[0], 1, "{episode:?}");
+    assert!((episode.x_d - 51.0).abs() < 1.0, "{episode:?}");
+    // Detected at the 10th rapid collision, less than the rapid interval (1 µs) before t*.
+    assert!(episode.time_s < t_star && t_star - episode.time_s < 1e-6, "{episode:?} vs t* = {t_star}");
+    assert!(log.pairs() >= 10);
+
+    let (report, _) = three_on_a_line(e, CollapseResponse::default(), 10);
+    assert_completed(&report, 1_000);
+    assert!(report.collapse.tc_collisions > 0);
+    assert_eq!(report.counters.side_wall, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 5. Dense elastic packing.
+
+/// 1 000-odd smooth elastic disks (e = 1, g = 0) on a triangular lattice at area fraction 0.85
+/// filling the container, started in random directions: every collision conserves kinetic
+/// energy exactly up to round-off, so after 1e6 events (mostly collisions, at a mean free
+/// path of a few hundredths of d) the energy must not have drifted by more than 1e-10.
+#[test]
+fn dense_elastic_packing_keeps_its_energy() {
+    // 32 rows of 31 sites (spacing a = 1.0329 d, rows 0.8945 d apart) fill 32.52 d × 28.74 d.
+    let (n, width_d, height_d) = (992, 32.52, 28.74);
+    let mut scene = list_scene(vec![disk(1.0, 1.0, 0.0, 0.0)], width_d, height_d, 1.0);
+    scene.name = "hexagonal 0.85, elastic".into();
+    scene.gravity_m_s2 = 0.0;
+    scene.disks.count = n;
+    scene.disks.placement = Placement::Hexagonal(0.85);
+    scene.disks.velocities = InitialVelocities::RandomDirection(0.1);
+    scene.drive = Drive::Fixed { period_s: 1e-3 };
+    scene.run.cycles = 90.0;
+    // Measured: 1 088 781 events (722 257 disk–disk collisions) in the 90 ms.
+    let fraction = n as f64 * std::f64::consts::FRAC_PI_4 / (width_d * height_d);
+    let budget = 10_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    eprintln!("container fraction {fraction:.3}");
+    assert!(report.counters.total >= 1_000_000, "{:?}", report.counters);
+    assert_eq!(report.ledger.dissipated_j, 0.0);
+    let drift = (report.ledger.final_j - report.ledger.initial_j).abs() / report.ledger.initial_j;
+    assert!(drift <= 1e-10, "relative energy drift {drift:e}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 6. Grazing and near-tangent contacts.
+
+/// Disk 0 moves along x at speed u past disk 1 at rest, its path offset by b (centre line to
+/// centre line): they touch if and only if b < d, with normal n = (sqrt(d² − b²), b)/d at
+/// contact, normal speed g_n = u sqrt(1 − b²/d²) and, smooth disks with restitution e,
+/// Δv_0 = −(1 + e) g_n n / 2 = −Δv_1. Returns the offset actually represented (in m).
+fn grazing(offset_d: f64, e: f64) -> (Report, Log, f64) {
+    let u = 0.1;
+    let (z0, z1) = (5.0, 5.0 + offset_d);
+    let mut scene = list_scene(vec![disk(2.0, z0, u, 0.0), disk(6.0, z1, 0.0, 0.0)], 20.0, 10.0, 4.0);
+    scene.name = format!("grazing at offset {offset_d} d");
+    scene.gravity_m_s2 = 0.0;
+    scene.restitution = Restitution::Constant(e);
+    let (report, log) = run(scene, 1_000);
+    // Both heights are near 1.5e-3 m: their difference is exact (Sterbenz).
+    (report, log, z1 * D - z0 * D)
+}
+
+/// Offsets of d (1 ∓ 1e-12): a contact at a normal speed of 1.4e-6 u, or none. The engine's
+/// contact discriminant, u² (d² − b²) ≈ ±2e-12 u² d², is a thousand times its round-off.
+#[test]
+fn grazing_paths_touch_or_miss_as_the_geometry_says() {
+    let u = 0.1;
+    for (offset_d, touch) in [(1.0 - 1e-12, true), (1.0 + 1e-12, false)] {
+        let (report, log, b) = grazing(offset_d, 0.5);
+        assert_completed(&report, 1_000);
+        assert_eq!(report.counters.side_wall, 0);
+        assert_eq!(log.pairs(), touch as usize, "offset {offset_d} d: {:?}", report.counters);
+        if touch {
+            // d² − b² = (d − b)(d + b), d − b exact.
+            let expected = u * ((D - b) * (D + b)).sqrt() / D;
+            let seen = log.collisions[0].normal_speed;
+            assert!((seen - expected).abs() <= 1e-3 * expected, "g_n = {seen}, expected {expected}");
+        } else {
+            assert_eq!(report.final_state[0].1.x, u);
+            assert_eq!(report.final_state[1].1.norm(), 0.0);
+        }
+    }
+}
+
+/// A near-tangent approach, b = (1 − 1e-6) d: the contact normal is 1.4e-3 off the tangent;
+/// the velocities after it are the closed form's to 1e-9 u.
+#[test]
+fn near_tangent_approach_deflects_as_the_closed_form() {
+    let (u, e) = (0.1, 0.5);
+    let (report, log, b) = grazing(1.0 - 1e-6, e);
+    assert_completed(&report, 1_000);
+    assert_eq!(log.pairs(), 1);
+    let n_x = ((D - b) * (D + b)).sqrt() / D;
+    let n_z = b / D;
+    let change = 0.5 * (1.0 + e) * u * n_x;
+    let expected = [(u - change * n_x, -change * n_z), (change * n_x, change * n_z)];
+    for (k, (s, (vx, vz))) in report.final_state.iter().zip(expected).enumerate() {
+        assert!((s.1.x - vx).abs() <= 1e-9 * u && (s.1.y - vz).abs() <= 1e-9 * u, "disk {k}: {:?}", s.1);
+    }
+    assert!(report.ledger.dissipated_j > 0.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. Simultaneous collisions.
+
+/// Newton's cradle: a striker at speed u hits the first of five touching disks at rest (centres
+/// exactly d apart on a horizontal line, e = 1, smooth, g = 0). Hard disks resolve it as a chain
+/// of binary collisions at one instant, each exchanging velocities: the last disk leaves with
+/// u, every other one is left at rest; momentum m u and energy m u²/2 are unchanged.
+#[test]
+fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
+    let u = 0.1;
+    let mut list = vec![disk(2.0, 5.0, u, 0.0)];
+    list.extend((0..5).map(|k| disk(5.0 + k as f64, 5.0, 0.0, 0.0)));
+    let mut scene = list_scene(list, 30.0, 10.0, 3.0);
+    scene.name = "Newton's cradle".into();
+    scene.gravity_m_s2 = 0.0;
+    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
+    let budget = 1_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert_eq!(log.pairs(), 5, "{:?}", report.counters);
+    assert_eq!(report.counters.side_wall, 0);
+    let hit = 2.0 * D / u;
+    assert!(log.collisions.iter().all(|c| (c.time - hit).abs() <= 1e-12 * hit));
+    let momentum: Real = report.final_state.iter().map(|s| s.1.x).sum();
+    assert!((momentum - u).abs() <= 1e-15, "momentum / m = {momentum}");
+    for (k, s) in report.final_state.iter().enumerate() {
+        let expected = if k == 5 { u } else { 0.0 };
+        assert!((s.1.x - expected).abs() <= 1e-12 * u && s.1.y == 0.0, "disk {k}: {:?}", s.1);
+    }
+    assert_eq!(report.ledger.dissipated_j, 0.0);
+    assert!((report.ledger.final_j - report.ledger.initial_j).abs() <= 1e-12 * report.ledger.initial_j);
+}
+
+/// A disk at rest struck at the same instant from both sides by disks at ±u (e = 1): the
+/// binary-collision sequence at that instant (left–middle, middle–right, middle–left) gives
+/// the symmetric result of the simultaneous one, −u, 0, +u. With e = 0.5 the outcome of the
+/// pure model (`Stop`: no TC) depends on the order, but momentum (zero) and the ledger must
+/// hold and the disks must separate; under the default TC rule the second and third
+/// collisions, at the same instant as the first, are elastic.
+#[test]
+fn disk_struck_from_both_sides_at_once() {
+    let u = 0.1;
+    for (e, response) in
+        [(1.0, CollapseResponse::Stop), (0.5, CollapseResponse::Stop), (0.5, CollapseResponse::default())]
+    {
+        let list = vec![disk(3.0, 5.0, u, 0.0), disk(5.0, 5.0, 0.0, 0.0), disk(7.0, 5.0, -u, 0.0)];
+        let mut scene = list_scene(list, 20.0, 10.0, 1.0);
+        scene.name = format!("struck from both sides, e = {e}, {response:?}");
+        scene.gravity_m_s2 = 0.0;
+        scene.restitution = Restitution::Constant(e);
+        scene.collapse.response = response;
+        // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
+        let budget = 1_000;
+        let (report, log) = run(scene, budget);
+        assert_completed(&report, budget);
+        assert_eq!(report.counters.side_wall, 0);
+        let momentum: Real = report.final_state.iter().map(|s| s.1.x).sum();
+        assert!(momentum.abs() <= 1e-15, "e = {e}: momentum / m = {momentum}");
+        let v: Vec<Real> = report.final_state.iter().map(|s| s.1.x).collect();
+        assert!(v[0] <= v[1] && v[1] <= v[2], "e = {e}: not separating: {v:?}");
+        assert!(log.collisions.iter().all(|c| (c.time - D / u).abs() <= 1e-12 * D / u));
+        if e == 1.0 {
+            assert_eq!(log.pairs(), 3, "{:?}", report.counters);
+            for (k, expected) in [-u, 0.0, u].into_iter().enumerate() {
+                assert!((v[k] - expected).abs() <= 1e-12 * u, "disk {k}: {v:?}");
+            }
+        }
+        if response != CollapseResponse::Stop {
+            assert!(report.collapse.tc_collisions >= 2);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. Disks that start in contact.
+
+/// Pairs started exactly touching (centres exactly d apart along x, or along (0.6, 0.8) d,
+/// which is d only up to round-off), elastic, smooth, g = 0: approaching along the normal
+/// they collide at t = 0 and exchange their normal velocities; receding they never collide;
+/// moving along the common tangent they separate (the distance grows as sqrt(d² + (u t)²))
+/// with at most a round-off contact. A disk touching the left wall and moving into it
+/// bounces at t = 0.
+#[test]
+fn disks_started_exactly_touching() {
+    let u = 0.1;
+    let (nx, nz) = (0.6, 0.8);
+    let list = vec![
+        disk(5.0, 5.0, u, 0.0),
+        disk(6.0, 5.0, 0.0, 0.0),
+        disk(15.0, 5.0, -u, 0.0),
+        disk(16.0, 5.0, u, 0.0),
+        disk(25.0, 5.0, u * nx, u * nz),
+        disk(25.0 + nx, 5.0 + nz, 0.0, 0.0),
+        disk(35.0, 5.0, -u * nx, -u * nz),
+        disk(35.0 + nx, 5.0 + nz, u * nx, u * nz),
+        disk(45.0, 5.0, -u * nz, u * nx),
+        disk(45.0 + nx, 5.0 + nz, 0.0, 0.0),
+        disk(0.5, 2.0, -u, 0.0),
+    ];
+    let mut scene = list_scene(list.clone(), 60.0, 10.0, 1.0);
+    scene.name = "started touching".into();
+    scene.gravity_m_s2 = 0.0;
+    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
+    let budget = 1_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    let pair = |a: usize| {
+        log.collisions
+            .iter()
+            .filter(|c| c.kind == CollisionKind::Pair(a, a + 1) || c.kind == CollisionKind::Pair(a + 1, a))
+            .count()
+    };
+    assert_eq!((pair(0), pair(2), pair(4), pair(6)), (1, 0, 1, 0), "{:?}", log.collisions);
+    assert!(pair(8) <= 1);
+    // At once: "exactly d apart" is d up to one rounding of k·d, a gap closed in < 1e-17 s.
+    assert!(log.collisions.iter().all(|c| c.time <= 1e-15), "{:?}", log.collisions);
+    assert_eq!(report.counters.side_wall, 1);
+    let v: Vec<_> = report.final_state.iter().map(|s| s.1).collect();
+    let expected = [
+        (0.0, 0.0),
+        (u, 0.0),
+        (-u, 0.0),
+        (u, 0.0),
+        (0.0, 0.0),
+        (u * nx, u * nz),
+        (-u * nx, -u * nz),
+        (u * nx, u * nz),
+        (-u * nz, u * nx),
+        (0.0, 0.0),
+        (u, 0.0),
+    ];
+    for (k, (v, (ex, ez))) in v.iter().zip(expected).enumerate() {
+        assert!((v.x - ex).abs() <= 1e-12 * u && (v.y - ez).abs() <= 1e-12 * u, "disk {k}: {v:?}");
+    }
+    let p = &report.final_state;
+    assert!((p[9].0 - p[8].0).norm() > D, "the tangential pair did not separate");
+}
+
+// ---------------------------------------------------------------------------------------------
+// 9. Cell boundaries.
+
+/// d = 2⁻¹² m and a container 9 d × 9 d make the engine's cells exactly 9/8 d wide and high
+/// (W / floor(W / (d (1 + 1e-6))) = 9 d / 8, all exact in binary), so x = 4.5 d and z = 4.5 d
+/// lie exactly on cell faces. Disk 0 moves up along the face x = 4.5 d, disk 1 right along
+/// z = 4.5 d, both at u, g = 0, e = 1: they meet when u t = (3.5 − 1/√2) d, with the normal
+/// along (−1, 1)/√2, and exchange velocities; neither may be missed by the neighbour search.
+#[test]
+fn disks_moving_along_cell_faces() {
+    let d = (-12f64).exp2();
+    let u = 0.1;
+    let mut scene = list_scene(vec![disk(4.5, 1.0, 0.0, u), disk(1.0, 4.5, u, 0.0)], 9.0, 9.0, 6.0);
+    scene.name = "along cell faces".into();
+    scene.disks.diameter_m = d;
+    scene.gravity_m_s2 = 0.0;
+    scene.drive = Drive::Fixed { period_s: d / u };
+    let columns = (9.0 * d / (d * (1.0 + 1e-6))).floor();
+    assert_eq!((columns, 9.0 * d / columns / d), (8.0, 1.125), "cells are 9/8 d");
+    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
+    let budget = 1_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert_eq!(log.pairs(), 1, "{:?}", report.counters);
+    assert_eq!(report.counters.collisions(), 1);
+    let hit = (3.5 - std::f64::consts::FRAC_1_SQRT_2) * d / u;
+    assert!((log.collisions[0].time - hit).abs() <= 1e-12 * hit, "hit at {}, expected {hit}", log.collisions[0].time);
+    let (a, b) = (report.final_state[0].1, report.final_state[1].1);
+    assert!((a.x - u).abs() <= 1e-12 * u && a.y.abs() <= 1e-12 * u, "{a:?}");
+    assert!(b.x.abs() <= 1e-12 * u && (b.y - u).abs() <= 1e-12 * u, "{b:?}");
+}
+
+/// The same grid with gravity: a disk released at rest on the cell corner (4.5 d, 3.375 d)
+/// falls along the face x = 4.5 d and bounces elastically on the fixed floor; it keeps to the
+/// face, never rises above its start, and energy is conserved.
+#[test]
+fn disk_bouncing_along_a_cell_face() {
+    let d = (-12f64).exp2();
+    let mut scene = list_scene(vec![disk(4.5, 3.375, 0.0, 0.0)], 9.0, 9.0, 10.0);
+    scene.name = "bouncing along a cell face".into();
+    scene.disks.diameter_m = d;
+    scene.sampling.frames_per_period = 100;
+    // Measured: 1 029 events (1 000 frames, 25 crossings, 4 bounces).
+    let budget = 10_000;
+    let (report, log) = run(scene, budget);
+    assert_completed(&report, budget);
+    // Fall of 2.875 d = 7.0 mm: 37.8 ms per bounce, so 2 or 3 bounces in 0.1 s.
+    assert!(report.counters.plate >= 2, "{:?}", report.counters);
+    assert_eq!(report.final_state[0].0.x, 4.5 * d);
+    let highest = log.frames.iter().map(|f| f.1).fold(0.0, Real::max);
+    assert!(highest <= 3.375 * d * (1.0 + 1e-12), "rose to {} d", highest / d);
+    assert!((report.ledger.final_j - report.ledger.initial_j).abs() <= 1e-12 * report.ledger.initial_j);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 10. A violent drive.
+
+/// The paper's model at Γ = 20 (A = 41 d, peak plate speed 1.56 m/s = 29 sqrt(g d)) with 200
+/// disks, 2 cycles: the layer is thrown against the lid and slammed back onto the plate every
+/// cycle, at impact speeds far above those of Γ = 4; the plate root finder, the lid and the
+/// collapse rules must all hold up.
+#[test]
+fn paper_model_at_gamma_twenty() {
+    let mut scene = paper(&["disks.count=200", "drive.gamma=20", "run.transient_cycles=0", "run.cycles=2"]);
+    scene.name = "paper, Γ = 20".into();
+    // Measured: 127 645 events (2 834 collisions, 124 749 cell crossings).
+    let budget = 1_300_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert!(report.counters.lid > 0 && report.counters.plate > 0, "{:?}", report.counters);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 11. The corner.
+
+/// The paper's scene with 200 disks (seed 1, at rest) runs into the corner trap: a disk wedged
+/// between the plate and a side wall alternates wall and Bottom collisions at one instant
+/// (e_w = 1 reverses its surface velocity into the other surface, and e(v) → 1 as v → 0 keeps
+/// the normal speed). With `collapse.response: Stop` the run stops there with an
+/// inelastic-collapse report naming a disk touching a side wall (x = 0.5 d or 199.5 d) and the
+/// plate. Measured with this engine: disk 31 in the bottom-left corner at t = 0.67376 s (the
+/// same with and without resting contact), 188 281 events.
+#[test]
+fn corner_trap_stops_with_a_collapse_report() {
+    let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
+    scene.name = "paper corner, Stop".into();
+    scene.disks.velocities = InitialVelocities::Rest;
+    scene.collapse.response = CollapseResponse::Stop;
+    let budget = 2_000_000;
+    let (report, _) = run(scene, budget);
+    assert_sound(&report, budget, MAX_LEDGER_ERROR);
+    let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
+    assert!(episode.time_s < 1.5, "{episode:?}");
+    let wall_distance = episode.x_d.min(200.0 - episode.x_d);
+    assert!((wall_distance - 0.5).abs() < 1e-6, "not at a side wall: {episode:?}");
+    let omega = 40.0 * std::f64::consts::PI;
+    let plate_d = 4.0 * G / (omega * omega) * (omega * episode.time_s).sin() / D;
+    assert!((episode.z_d - plate_d - 0.5).abs() < 1e-3, "not on the plate ({plate_d} d): {episode:?}");
+}
+
+/// The same run with the default TC response (t_c = 1e-9 s) gets through the corner trap and
+/// completes its 30 cycles (1.5 s) with the overlap and ledger bounds.
+#[test]
+#[ignore = "engine bug: completes (432 593 events) but max_overlap_d = 0.329 d, first seen between \
+            t = 0.65 s and 0.70 s, i.e. at the bottom-left corner trap of disk 31 (t = 0.67376 s) \
+            (2 landings, 5 TC collisions, 0 episodes); without resting contact (HEAD) it stalls at \
+            t = 0.692 s in TC chatter (1 711 000 receding events, 190 episodes)"]
+fn corner_trap_is_resolved_by_tc() {
+    let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
+    scene.name = "paper corner, TC".into();
+    scene.disks.velocities = InitialVelocities::Rest;
+    // Measured: 432 593 events.
+    let budget = 5_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+}
+
+// 12. The corner between a side wall and a structured bottom is not tested: the scene format
+// has no structured bottom yet (`bottom: Flat` only); see the module doc.
