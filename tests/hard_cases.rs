@@ -652,11 +652,12 @@ fn corner_trap_stops_with_a_collapse_report() {
 
 /// The same run with the default TC response (t_c = 1e-9 s) gets through the corner trap and
 /// completes its 30 cycles (1.5 s) with the overlap and ledger bounds.
+// Regression: this case once completed with a 0.33 d overlap. A free disk's contact with a
+// disk riding the plate was searched only up to the free disk's next cell crossing, and after
+// the crossing only the newly adjacent cells are scanned, so the rider (in a cell adjacent
+// before and after) was never checked again. Rider contacts are now searched up to the next
+// contact or re-planning time, whatever the crossings.
 #[test]
-#[ignore = "engine bug: completes (432 593 events) but max_overlap_d = 0.329 d, first seen between \
-            t = 0.65 s and 0.70 s, i.e. at the bottom-left corner trap of disk 31 (t = 0.67376 s) \
-            (2 landings, 5 TC collisions, 0 episodes); without resting contact (HEAD) it stalls at \
-            t = 0.692 s in TC chatter (1 711 000 receding events, 190 episodes)"]
 fn corner_trap_is_resolved_by_tc() {
     let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
     scene.name = "paper corner, TC".into();

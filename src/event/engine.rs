@@ -500,7 +500,9 @@ where
                     // Both free, or both riding the same bottom: relative motion is linear.
                     time_to_contact(dr, other_velocity - velocity, sigma)
                 } else {
-                    let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
+                    // Not cut at the crossing: after a crossing only the new cells are scanned,
+                    // so a contact with a disk in a cell that stays adjacent must be found now.
+                    let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
                     let ((free_p, free_v), rider) = if riding {
                         ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x })
                     } else {
