@@ -96,7 +96,7 @@ pub enum Stop {
         events: u64,
         /// Simulated time those events covered, in s.
         span: Real,
-        /// The disk involved in the most recent collision.
+        /// The disk of the most recent event.
         disk: usize,
     },
     /// A collapse episode, with the scene's response set to stop.
@@ -126,7 +126,8 @@ impl Stop {
             Stop::EventBudget(n) => format!("event budget of {n} events used up"),
             Stop::Stalled { time, events, span, disk } => format!(
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
-                 (last collision: disk {disk}); inelastic collapse or chatter on a surface"
+                 (last event: disk {disk}); inelastic collapse, chatter, or a disk resting on another \
+                 (multi-disk resting contact is not handled)"
             ),
             Stop::Collapse(e) => format!(
                 "inelastic collapse at t = {:.9} s: disk {} made {} consecutive rapid collisions at \
@@ -199,7 +200,8 @@ pub struct Engine<R, T, D, C> {
     half_period: Vec2,
     now: Real,
     frames_taken: u64,
-    last_collider: usize,
+    /// The disk of the most recent disk event (named when a stall is reported).
+    last_disk: usize,
     /// Counts by event kind.
     pub counters: Counters,
     /// The energy ledger (closed by `finish`).
@@ -247,7 +249,7 @@ where
             half_period: Vec2::new(half(setup.periodic.0, setup.width), half(setup.periodic.1, setup.height)),
             now: 0.0,
             frames_taken: 0,
-            last_collider: 0,
+            last_disk: 0,
             counters: Counters::default(),
             ledger: Ledger::default(),
             max_overlap: 0.0,
@@ -317,6 +319,7 @@ where
             if key == n {
                 self.take_frame(observer);
             } else {
+                self.last_disk = key;
                 let plan = self.plans[key];
                 if plan.crossing_time < plan.contact_time {
                     if let Err(stop) = self.cross(key) {
@@ -340,7 +343,7 @@ where
                         time: self.now,
                         events: total - window_start.0,
                         span,
-                        disk: self.last_collider,
+                        disk: self.last_disk,
                     };
                 }
                 window_start = (total, self.now);
@@ -729,7 +732,6 @@ where
             self.set_motion(j, b);
             self.counters.disk_disk += 1;
             self.ledger.dissipated_j += outcome.dissipated;
-            self.last_collider = i;
             observer.collision(&CollisionEvent {
                 time: self.now,
                 kind: CollisionKind::Pair(i, j),
@@ -786,7 +788,6 @@ where
             }
             self.ledger.dissipated_j += outcome.dissipated;
             self.ledger.wall_work_j += outcome.work;
-            self.last_collider = i;
             observer.collision(&CollisionEvent {
                 time: t,
                 kind,
