@@ -2,7 +2,7 @@
 //! says and what follows from it (amplitude, takeoff phase, run time, frames). Writes nothing.
 
 use super::{CliError, SceneArgs};
-use crate::scene::model::{Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
+use crate::scene::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
 use crate::scene::{Derived, load_scene};
 
 /// Arguments of `vibrobed check`.
@@ -88,6 +88,20 @@ pub fn summary(scene: &Scene) -> String {
     line(
         "sampling",
         format!("{} frames per {} cycles", scene.sampling.frames_per_period, scene.sampling.period_cycles),
+    );
+    let collapse = &scene.collapse;
+    let response = match collapse.response {
+        CollapseResponse::Stop => "stop at the first episode".to_string(),
+        CollapseResponse::Tc { contact_s } => format!("TC model, t_c = {contact_s:e} s"),
+    };
+    line(
+        "collapse",
+        format!("{} collisions each < {:e} s apart is an episode; {response}", collapse.max_rapid, collapse.rapid_s),
+    );
+    let resting = scene.resting.speed_m_s;
+    line(
+        "resting contact",
+        if resting > 0.0 { format!("landings below {resting:e} m/s ride the bottom") } else { "off".to_string() },
     );
     out.push_str("derived\n");
     let mut line = |label: &str, text: String| {
