@@ -194,10 +194,11 @@ fn disk_rides_a_plate_below_takeoff() {
 /// this length and restitution collapses inelastically (e below the N-disk threshold), and the
 /// engine has to get through it and leave a column at rest on the floor within 2 s.
 #[test]
-#[ignore = "engine bug: stalls at t = 4.481681e-3 s after 13 collisions (bottom disk 0 just landed in \
-            resting contact): 2 097 124 'receding' events at one instant (stall window of 2^20 events \
-            covering 0 s); without resting contact (HEAD) it stalls at 6.03e-3 s in TC chatter \
-            (547 899 collisions, 2 096 723 TC collisions, 558 episodes)"]
+#[ignore = "not handled yet: multi-disk resting contact. The run stops with Stop::Pinned at \
+            t = 5.57e-3 s: disk 0 rests on the floor (riding) and disk 1 rests on it with zero normal \
+            speed while gravity pushes it in, which impulses cannot resolve (1000 non-approaching \
+            contacts in a row at one instant). Before the pinned detection it stalled on 2^20 such \
+            events; before resting contact, in TC chatter (2 096 723 TC collisions by 6.03e-3 s)"]
 fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
     let list = (0..30).map(|k| disk(if k % 2 == 0 { 0.55 } else { 0.95 }, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
     let mut scene = list_scene(list, 1.5, 40.0, 200.0);

@@ -96,15 +96,20 @@ impl Calendar for TreeCalendar {
     #[inline]
     fn set(&mut self, key: usize, time: Real) {
         debug_assert!(time >= 0.0, "event time {time} for key {key} is negative or NaN");
+        assert!(key < self.leaves, "calendar key {key} out of range");
         let mut node = self.leaves + key;
-        self.nodes[node] = pack(time, key);
+        let nodes = self.nodes.as_mut_slice();
+        nodes[node] = pack(time, key);
         while node > 1 {
-            let winner = self.nodes[node & !1].min(self.nodes[node | 1]);
+            // SAFETY: node < 2 · leaves = nodes.len() (it starts at a leaf and only halves), so
+            // node | 1, node & !1 and node / 2 are in bounds too.
+            let winner = unsafe { (*nodes.get_unchecked(node & !1)).min(*nodes.get_unchecked(node | 1)) };
             node /= 2;
-            if self.nodes[node] == winner {
+            let parent = unsafe { nodes.get_unchecked_mut(node) };
+            if *parent == winner {
                 break;
             }
-            self.nodes[node] = winner;
+            *parent = winner;
         }
     }
 

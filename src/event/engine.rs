@@ -23,6 +23,9 @@ use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
 use crate::predict::disk_rider::{Rider, time_to_contact_with_rider};
 
+/// Non-approaching contacts of one disk in a row at one instant that count as pinned.
+const PINNED_STREAK: u32 = 1000;
+
 /// One disk as the engine stores it: its state at its own last update time (one cache line).
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
@@ -101,6 +104,15 @@ pub enum Stop {
     },
     /// A collapse episode, with the scene's response set to stop.
     Collapse(Episode),
+    /// A disk kept meeting a contact with zero normal speed at one instant while pushed into it.
+    Pinned {
+        /// The disk.
+        disk: usize,
+        /// When, in s.
+        time: Real,
+        /// Contacts in a row found not approaching.
+        events: u32,
+    },
     /// A disk entered a cell already holding as many disks as fit without overlap (a bug:
     /// it should never happen).
     Crowded {
@@ -128,6 +140,11 @@ impl Stop {
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
                  (last event: disk {disk}); inelastic collapse, chatter, or a disk resting on another \
                  (multi-disk resting contact is not handled)"
+            ),
+            Stop::Pinned { disk, time, events } => format!(
+                "disk {disk} pinned at t = {time:.9} s: {events} predicted contacts in a row at one instant had \
+                 zero normal speed while it is pushed into its partner (a disk resting on another disk, or on \
+                 the bottom with resting contact off: impulses cannot resolve it)"
             ),
             Stop::Collapse(e) => format!(
                 "inelastic collapse at t = {:.9} s: disk {} made {} consecutive rapid collisions at \
@@ -202,6 +219,8 @@ pub struct Engine<R, T, D, C> {
     frames_taken: u64,
     /// The disk of the most recent disk event (named when a stall is reported).
     last_disk: usize,
+    /// The latest run of non-approaching contacts: disk, time, count.
+    receding_streak: (usize, Real, u32),
     /// Counts by event kind.
     pub counters: Counters,
     /// The energy ledger (closed by `finish`).
@@ -250,6 +269,7 @@ where
             now: 0.0,
             frames_taken: 0,
             last_disk: 0,
+            receding_streak: (usize::MAX, Real::NAN, 0),
             counters: Counters::default(),
             ledger: Ledger::default(),
             max_overlap: 0.0,
@@ -656,6 +676,19 @@ where
         self.predict(i);
     }
 
+    /// Counts a predicted contact of disk `i` found not approaching when it came up. Many in a
+    /// row at one instant mean the disk is pinned: touching with zero normal speed while pushed
+    /// in (a disk resting on another), which impulses cannot resolve; the run stops then.
+    fn note_receding(&mut self, i: usize) -> Result<(), Stop> {
+        self.counters.receding += 1;
+        let (disk, time, count) = self.receding_streak;
+        self.receding_streak = if disk == i && time == self.now { (i, time, count + 1) } else { (i, self.now, 1) };
+        if self.receding_streak.2 >= PINNED_STREAK {
+            return Err(Stop::Pinned { disk: i, time: self.now, events: PINNED_STREAK });
+        }
+        Ok(())
+    }
+
     /// Books a collision of the given disks for collapse detection; an episode is filed, and
     /// stops the run if the scene says so.
     fn watch_collapse(&mut self, disks: &[usize]) -> Result<(), Stop> {
@@ -725,7 +758,7 @@ where
             disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
         };
         if outcome.normal_speed <= 0.0 {
-            self.counters.receding += 1;
+            self.note_receding(i)?;
         } else {
             let (a, b) = outcome.apply(a, b);
             self.set_motion(i, a);
@@ -761,8 +794,9 @@ where
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
+        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
         let lands = surface == Contact::Bottom
-            && approach < self.setup.resting_speed
+            && approach.abs() < self.setup.resting_speed
             && self.drive.acceleration(t) > -self.setup.gravity;
         let outcome = if lands {
             // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
@@ -773,8 +807,9 @@ where
         } else {
             disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
         };
-        if outcome.normal_speed <= 0.0 {
-            self.counters.receding += 1;
+        let applied = lands || outcome.normal_speed > 0.0;
+        if !applied {
+            self.note_receding(i)?;
         } else {
             self.set_motion(i, outcome.apply(a));
             if lands {
@@ -797,7 +832,7 @@ where
             });
         }
         self.predict(i);
-        if outcome.normal_speed > 0.0 { self.watch_collapse(&[i]) } else { Ok(()) }
+        if applied { self.watch_collapse(&[i]) } else { Ok(()) }
     }
 
     #[inline]
