@@ -6,54 +6,6 @@ use crate::event::counters::{Counters, Ledger};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
-/// Event counts by kind, as summary.json lists them.
-#[derive(Debug, Serialize)]
-pub struct EventCounts {
-    /// Disk–disk collisions.
-    pub disk_disk: u64,
-    /// Side-wall collisions.
-    pub side_wall: u64,
-    /// Plate (bottom) collisions.
-    pub plate: u64,
-    /// Lid collisions.
-    pub lid: u64,
-    /// Cell crossings.
-    pub cell_crossing: u64,
-    /// Frames.
-    pub sample: u64,
-    /// Out-of-date calendar entries met.
-    pub stale: u64,
-    /// Plans remade because they saw nothing within one drive cycle.
-    pub replan: u64,
-    /// Landings slow enough to rest on the bottom.
-    pub landing: u64,
-    /// Resting disks leaving the bottom.
-    pub takeoff: u64,
-    /// Predicted contacts found receding when they came up (no impulse applied).
-    pub receding: u64,
-    /// All events.
-    pub total: u64,
-}
-
-impl From<&Counters> for EventCounts {
-    fn from(c: &Counters) -> Self {
-        EventCounts {
-            disk_disk: c.disk_disk,
-            side_wall: c.side_wall,
-            plate: c.plate,
-            lid: c.lid,
-            cell_crossing: c.cell_crossing,
-            sample: c.sample,
-            stale: c.stale,
-            replan: c.replan,
-            landing: c.landing,
-            takeoff: c.takeoff,
-            receding: c.receding,
-            total: c.total,
-        }
-    }
-}
-
 /// The `collapse` object of summary.json.
 #[derive(Debug, Serialize)]
 pub struct CollapseSummary {
@@ -101,7 +53,7 @@ pub struct Summary {
     /// Wall-clock time of the simulation loop, in s.
     pub wall_time_s: f64,
     /// Events by kind.
-    pub events: EventCounts,
+    pub events: Counters,
     /// Collisions of every kind.
     pub collisions: u64,
     /// Events handled per wall-clock second.
@@ -130,7 +82,7 @@ impl Summary {
             disks: report.disks,
             simulated_time_s: report.simulated_time,
             wall_time_s: report.wall_time_s,
-            events: EventCounts::from(&report.counters),
+            events: report.counters,
             collisions: report.counters.collisions(),
             events_per_second: per_second(report.counters.total),
             collisions_per_second: per_second(report.counters.collisions()),

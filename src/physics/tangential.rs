@@ -36,14 +36,21 @@ impl Tangential for Frictionless {
     }
 }
 
-/// Rough disks (e_s = e(|g_t|)) against surfaces that reverse the surface velocity (e_w = 1).
+/// Rough disks (e_s = e(|g_t|) between disks); at the container's surfaces the surface velocity
+/// reverses (e_w = 1, `REVERSE_AT_WALLS`) or the tangential motion is left alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoughReverseWalls {
+pub struct Rough<const REVERSE_AT_WALLS: bool> {
     /// δ of eqs. 5–6.
     pub delta: Real,
 }
 
-impl Tangential for RoughReverseWalls {
+/// Rough disks against surfaces that reverse the surface velocity (the paper, read literally).
+pub type RoughReverseWalls = Rough<true>;
+
+/// Rough disks against smooth surfaces.
+pub type RoughSmoothWalls = Rough<false>;
+
+impl<const REVERSE_AT_WALLS: bool> Tangential for Rough<REVERSE_AT_WALLS> {
     #[inline]
     fn delta(&self) -> Real {
         self.delta
@@ -54,28 +61,6 @@ impl Tangential for RoughReverseWalls {
     }
     #[inline]
     fn wall_restitution(&self) -> Option<Real> {
-        Some(1.0)
-    }
-}
-
-/// Rough disks (e_s = e(|g_t|)) against smooth surfaces.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RoughSmoothWalls {
-    /// δ of eqs. 5–6.
-    pub delta: Real,
-}
-
-impl Tangential for RoughSmoothWalls {
-    #[inline]
-    fn delta(&self) -> Real {
-        self.delta
-    }
-    #[inline]
-    fn pair_restitution<R: RestitutionLaw>(&self, law: &R, slip: Real) -> Option<Real> {
-        Some(law.coefficient(slip))
-    }
-    #[inline]
-    fn wall_restitution(&self) -> Option<Real> {
-        None
+        REVERSE_AT_WALLS.then_some(1.0)
     }
 }
