@@ -56,9 +56,12 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
     };
     match &scene.disks.placement {
         Placement::Random => {
-            let sites = random_sites(w, h, scene.disks.count, &mut rng).unwrap_or_else(|placed| {
+            let mut sites = random_sites(w, h, scene.disks.count, &mut rng).unwrap_or_else(|placed| {
                 panic!("random placement stopped after {placed} disks: the scene was not validated")
             });
+            // Number the disks row by row (rows one diameter high), so that neighbours in space
+            // are near in memory: the engine's partner scans then hit the cache.
+            sites.sort_by(|a, b| a.1.floor().total_cmp(&b.1.floor()).then(a.0.total_cmp(&b.0)));
             generated(sites, &mut rng)
         }
         Placement::Hexagonal(phi) => {
