@@ -17,9 +17,11 @@ use std::time::Instant;
 use vibrobed::event::engine::Stop;
 use vibrobed::event::observer::{CollisionEvent, CollisionKind, Frame, Observer, Silent};
 use vibrobed::event::{Options, Report, simulate};
+use vibrobed::math::Vec2;
+use vibrobed::physics::drive::{Drive as _, SineDrive};
 use vibrobed::scene::Scene;
 use vibrobed::scene::load::load_scene_str;
-use vibrobed::scene::model::{CollapseResponse, DiskStart, Drive, Placement, Restitution};
+use vibrobed::scene::model::{Bottom, CollapseResponse, DiskStart, Drive, Placement, Restitution, Sides};
 
 const THREE_DISKS: &str = include_str!("../scenarios/collapse-three-disks.ron");
 const COLUMN: &str = include_str!("../scenarios/collapse-column.ron");
@@ -96,6 +98,40 @@ fn outcome(stop: &Stop) -> &'static str {
         Stop::Crowded { .. } => "crowded",
         Stop::Escaped { .. } => "escaped",
     }
+}
+
+/// Every word `outcome` can return, in the order the column tables and figure list them.
+const OUTCOMES: [&str; 7] = ["completed", "collapse", "pinned", "budget", "stalled", "crowded", "escaped"];
+
+/// A CSV field: quoted (with inner quotes doubled) when it holds a comma, a quote or a newline.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_string() }
+}
+
+/// Checks that every row of `csv` has as many fields as its header (quotes respected).
+fn check_csv(name: &str, csv: &str) -> Result<()> {
+    let fields = |line: &str| {
+        let (mut n, mut quoted) = (1, false);
+        for c in line.chars() {
+            match c {
+                '"' => quoted = !quoted,
+                ',' if !quoted => n += 1,
+                _ => {}
+            }
+        }
+        n
+    };
+    let mut lines = csv.lines();
+    let header = fields(lines.next().context("a header")?);
+    for (i, line) in lines.enumerate() {
+        anyhow::ensure!(
+            fields(line) == header,
+            "{name}: row {} has {} fields, the header {header}",
+            i + 1,
+            fields(line)
+        );
+    }
+    Ok(())
 }
 
 fn tc(contact_s: f64) -> CollapseResponse {
@@ -289,6 +325,7 @@ fn three_disks(out: &Path, tables: &mut String) -> Result<()> {
         writeln!(csv, ",{w}")?;
         walls += w;
     }
+    check_csv("three-disks.csv", &csv)?;
     std::fs::write(out.join("three-disks.csv"), csv)?;
 
     // Where the collision count diverges: the map ends on round-off (spread ~ 1e-16) below it.
@@ -488,15 +525,14 @@ struct ColumnRun {
     job: ColumnJob,
     report: Report,
     cycles: f64,
+    /// For a pinned stop: the disk the stop names and the gap between it and the plate at the
+    /// stop (centre height above the plate surface minus d/2, in d).
+    pinned: Option<(usize, f64)>,
 }
 
 impl ColumnRun {
     fn rate(&self) -> f64 {
         self.report.counters.collisions() as f64 / (self.job.n as f64 * self.cycles.max(1e-300))
-    }
-    /// Most events were predicted contacts found receding (no impulse): the engine loops.
-    fn receding_loop(&self) -> bool {
-        2 * self.report.counters.receding > self.report.counters.total
     }
 }
 
@@ -528,20 +564,34 @@ fn column_scene(base: &Scene, job: &ColumnJob) -> Scene {
 
 fn column_cell(r: &ColumnRun) -> String {
     let rate = r.rate();
-    let looped = if r.receding_loop() { " **R**" } else { "" };
     match &r.report.stop {
         Stop::Collapse(ep) => format!(
-            "collapse at {:.3} cyc, disk {} z = {:.2} d ({} disks){looped}",
+            "collapse at {:.3} cyc, disk {} z = {:.2} d ({} disks)",
             r.cycles,
             ep.disks[0],
             ep.z_d,
             ep.disks.len()
         ),
-        Stop::Completed => format!("completes, {rate:.0}/disk/cyc{looped}"),
-        Stop::EventBudget(_) => format!("budget at {:.3} cyc, {rate:.2e}/disk/cyc{looped}", r.cycles),
-        Stop::Stalled { .. } => format!("stalled at {:.4} cyc{looped}", r.cycles),
-        other => format!("{} at {:.3} cyc{looped}", outcome(other), r.cycles),
+        Stop::Completed => format!("completes, {rate:.0}/disk/cyc"),
+        Stop::EventBudget(_) => format!("budget at {:.3} cyc, {rate:.2e}/disk/cyc", r.cycles),
+        Stop::Pinned { .. } => {
+            let (disk, gap) = r.pinned.expect("a pinned run has its disk");
+            let gap = if gap == 0.0 { "0".to_string() } else { format!("{gap:.0e}") };
+            format!("pinned at {:.3} cyc, disk {disk}, gap {gap} d", r.cycles)
+        }
+        Stop::Stalled { .. } => format!("stalled at {:.4} cyc", r.cycles),
+        other => format!("{} at {:.3} cyc", outcome(other), r.cycles),
     }
+}
+
+/// "a–b" of the smallest and largest value (one value when they agree at this precision).
+fn range_text(values: impl IntoIterator<Item = f64>, fmt: impl Fn(f64) -> String) -> String {
+    let (lo, hi) = values.into_iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if lo > hi {
+        return "–".into();
+    }
+    let (a, b) = (fmt(lo), fmt(hi));
+    if a == b { a } else { format!("{a} to {b}") }
 }
 
 fn column(out: &Path, tables: &mut String) -> Result<()> {
@@ -557,26 +607,35 @@ fn column(out: &Path, tables: &mut String) -> Result<()> {
         }
     }
     let period = base.drive.period_s();
+    let Drive::Sine { frequency_hz, .. } = base.drive else { unreachable!() };
+    let d = base.disks.diameter_m;
     let runs = parallel_map(&jobs, |job| {
         let scene = column_scene(&base, job);
         let report = simulate(&scene, &Options::default(), &mut Silent);
         let cycles = report.simulated_time / period;
-        ColumnRun { job: *job, report, cycles }
+        let pinned = match report.stop {
+            Stop::Pinned { disk, time, .. } => {
+                let plate = SineDrive::from_gamma(frequency_hz, job.gamma, scene.gravity_m_s2).height(time);
+                Some((disk, (report.final_state[disk].0.y - plate) / d - 0.5))
+            }
+            _ => None,
+        };
+        ColumnRun { job: *job, report, cycles, pinned }
     });
 
-    let Drive::Sine { frequency_hz, .. } = base.drive else { unreachable!() };
     let budget = base.run.max_events.unwrap_or(0);
     let mut csv = String::from(
         "config,N,gamma,e,outcome,cycles_reached,events,collisions,collisions_per_disk_per_cycle,receding,landings,\
-         takeoffs,episodes,tc_collisions,first_episode_cycles,first_episode_disk,first_episode_z_d,max_overlap_d\n",
+         takeoffs,episodes,tc_collisions,first_episode_cycles,first_episode_disk,first_episode_z_d,pinned_disk,\
+         pinned_gap_d,max_overlap_d\n",
     );
     for r in &runs {
         let ep = r.report.collapse.first.as_ref();
         let c = &r.report.counters;
         writeln!(
             csv,
-            "{},{},{},{},{},{:.6},{},{},{:.6e},{},{},{},{},{},{},{},{},{:.3e}",
-            r.job.config.name(),
+            "{},{},{},{},{},{:.6},{},{},{:.6e},{},{},{},{},{},{},{},{},{},{},{:.3e}",
+            csv_field(&r.job.config.name()),
             r.job.n,
             r.job.gamma,
             r.job.e,
@@ -593,20 +652,54 @@ fn column(out: &Path, tables: &mut String) -> Result<()> {
             ep.map_or(String::new(), |e| format!("{:.6}", e.time_s / period)),
             ep.map_or(String::new(), |e| e.disks[0].to_string()),
             ep.map_or(String::new(), |e| format!("{:.3}", e.z_d)),
+            r.pinned.map_or(String::new(), |p| p.0.to_string()),
+            r.pinned.map_or(String::new(), |p| format!("{:.3e}", p.1)),
             r.report.max_overlap_d,
         )?;
     }
+    check_csv("column.csv", &csv)?;
     std::fs::write(out.join("column.csv"), csv)?;
 
-    let loops = runs.iter().filter(|r| r.receding_loop()).count();
+    // How the runs ended, by configuration; every outcome that occurs gets a column.
+    let present: Vec<&str> =
+        OUTCOMES.iter().copied().filter(|&k| runs.iter().any(|r| outcome(&r.report.stop) == k)).collect();
+    let count = |config: Option<ColumnConfig>, kind: &str| {
+        runs.iter().filter(|r| config.is_none_or(|c| r.job.config == c) && outcome(&r.report.stop) == kind).count()
+    };
     writeln!(
         tables,
         "## (b) Column on a vibrated plate\n\nf = {frequency_hz} Hz, {} cycles at most, budget {budget} events per run; \
          disk 0 is the bottom one (the column keeps its order: the box is too narrow to pass). Rates are \
-         collisions per disk per cycle over the simulated time. **R**: more than half of the run's events were \
-         predicted contacts found receding (no impulse) — {loops} of {} runs.\n",
+         collisions per disk per cycle over the simulated time. For a pinned run: the disk named by the stop and \
+         its gap to the plate at the stop (centre height above the plate surface minus d/2).\n",
         base.run.cycles,
-        runs.len()
+    )?;
+    writeln!(tables, "| configuration | {} | all |", present.join(" | "))?;
+    writeln!(tables, "| --- |{} --- |", " --- |".repeat(present.len()))?;
+    for config in COLUMN_CONFIGS.iter().map(Some).chain([None]) {
+        let cells: Vec<String> = present.iter().map(|k| count(config.copied(), k).to_string()).collect();
+        let total = runs.iter().filter(|r| config.is_none_or(|c| r.job.config == *c)).count();
+        writeln!(tables, "| {} | {} | {total} |", config.map_or("all".to_string(), |c| c.name()), cells.join(" | "))?;
+    }
+    let pinned: Vec<&ColumnRun> = runs.iter().filter(|r| r.pinned.is_some()).collect();
+    let mut pinned_disks: Vec<usize> = pinned.iter().filter_map(|r| r.pinned.map(|p| p.0)).collect();
+    pinned_disks.sort_unstable();
+    pinned_disks.dedup();
+    writeln!(
+        tables,
+        "\nPinned runs: {} of {}; the stop names disk(s) {}; gap to the plate at the stop {} d; \
+         {} events; {} cycles. Landings on the plate before the stop (all disks) in the pinned runs with \
+         resting contact on: {}.\n",
+        pinned.len(),
+        runs.len(),
+        pinned_disks.iter().map(|k| k.to_string()).collect::<Vec<_>>().join(", "),
+        range_text(pinned.iter().map(|r| r.pinned.map_or(0.0, |p| p.1)), |v| format!("{v:.1e}")),
+        range_text(pinned.iter().map(|r| r.report.counters.total as f64), |v| format!("{v:.0}")),
+        range_text(pinned.iter().map(|r| r.cycles), |v| format!("{v:.4}")),
+        range_text(
+            pinned.iter().filter(|r| r.job.config.resting).map(|r| r.report.counters.landing as f64),
+            |v| format!("{v:.0}")
+        ),
     )?;
     for &config in &COLUMN_CONFIGS {
         writeln!(tables, "### {}\n", config.name())?;
@@ -630,56 +723,61 @@ fn column(out: &Path, tables: &mut String) -> Result<()> {
         writeln!(tables)?;
     }
 
-    // Figure: how far each run got, and how it ended.
+    // Figure: how far each run got, and how it ended. Colour: Γ; marker: the outcome. Every
+    // outcome has a marker, and the figure is checked to show every run.
     let colors = [BLUE, RED, GREEN_DARK];
+    let marker = |kind: &str| match kind {
+        "completed" => Style::Points,
+        "collapse" => Style::Cross,
+        "pinned" => Style::Triangle,
+        "budget" => Style::Hollow,
+        "stalled" => Style::Square,
+        "crowded" => Style::Diamond,
+        _ => Style::Plus,
+    };
+    let y_range = (1e-5, 3.0 * base.run.cycles);
     let mut panels = Vec::new();
+    let mut drawn = 0;
     for (row, &config) in COLUMN_CONFIGS.iter().enumerate() {
         for &n in &COLUMN_NS {
             let mut series = Vec::new();
+            let first = row == 0 && n == COLUMN_NS[0];
             for (gi, &gamma) in COLUMN_GAMMAS.iter().enumerate() {
-                let pick = |ok: &dyn Fn(&Stop) -> bool| -> Vec<(f64, f64)> {
-                    runs.iter()
+                for kind in OUTCOMES {
+                    let points: Vec<(f64, f64)> = runs
+                        .iter()
                         .filter(|r| {
-                            r.job.n == n && r.job.gamma == gamma && r.job.config == config && ok(&r.report.stop)
+                            r.job.n == n
+                                && r.job.gamma == gamma
+                                && r.job.config == config
+                                && outcome(&r.report.stop) == kind
                         })
                         // Spread the Γ values a little so that markers do not hide each other.
-                        .map(|r| (r.job.e + 0.015 * (gi as f64 - 1.0), r.cycles.max(1e-5)))
-                        .collect()
-                };
-                let label = |what: &str| {
-                    if row == 0 && n == COLUMN_NS[0] { format!("Γ = {gamma}: {what}") } else { String::new() }
-                };
-                series.push(Series::new(
-                    &label("collapse"),
-                    colors[gi],
-                    Style::Cross,
-                    pick(&|s| matches!(s, Stop::Collapse(_))),
-                ));
-                series.push(Series::new(
-                    &label("completed"),
-                    colors[gi],
-                    Style::Points,
-                    pick(&|s| matches!(s, Stop::Completed)),
-                ));
-                series.push(Series::new(
-                    &label("budget"),
-                    colors[gi],
-                    Style::Hollow,
-                    pick(&|s| matches!(s, Stop::EventBudget(_))),
-                ));
-                series.push(Series::new(
-                    &label("stalled"),
-                    colors[gi],
-                    Style::Triangle,
-                    pick(&|s| matches!(s, Stop::Stalled { .. })),
-                ));
+                        .map(|r| (r.job.e + 0.015 * (gi as f64 - 1.0), r.cycles.clamp(y_range.0, y_range.1)))
+                        .collect();
+                    drawn += points.len();
+                    series.push(Series::new("", colors[gi], marker(kind), points));
+                }
+            }
+            if first {
+                for (gi, &gamma) in COLUMN_GAMMAS.iter().enumerate() {
+                    series.push(Series::new(&format!("Γ = {gamma}"), colors[gi], Style::Line, vec![]));
+                }
+                for kind in &present {
+                    series.push(Series::new(
+                        &format!("{kind} ({} runs)", count(None, kind)),
+                        BLACK,
+                        marker(kind),
+                        vec![],
+                    ));
+                }
             }
             panels.push(Panel {
                 title: format!("{}, N = {n}", config.name()),
                 x_label: "restitution e".into(),
                 y_label: "cycles simulated".into(),
                 x: (0.2, 1.0),
-                y: (1e-5, 3.0 * base.run.cycles),
+                y: y_range,
                 log_x: false,
                 log_y: true,
                 legend: SeriesLabelPosition::LowerRight,
@@ -687,6 +785,7 @@ fn column(out: &Path, tables: &mut String) -> Result<()> {
             });
         }
     }
+    anyhow::ensure!(drawn == runs.len(), "the column figure shows {drawn} of {} runs", runs.len());
     save(&out.join("column"), (1500, 2000), (COLUMN_CONFIGS.len(), COLUMN_NS.len()), &panels)?;
     Ok(())
 }
@@ -704,8 +803,16 @@ struct Cooling {
     walls: u64,
     dissipated: f64,
     compensation: f64,
+    /// (disk–disk collisions, energy dissipated so far in J, time in s).
     samples: Vec<(u64, f64, f64)>,
-    initial: Option<Vec<(f64, f64)>>,
+    initial: Option<InitialFrame>,
+}
+
+/// The first frame: time, positions and velocities.
+struct InitialFrame {
+    time: f64,
+    positions: Vec<(f64, f64)>,
+    velocities: Vec<Vec2>,
 }
 
 impl Cooling {
@@ -742,9 +849,21 @@ impl Observer for Cooling {
 
     fn frame(&mut self, frame: &Frame<'_>) {
         if self.initial.is_none() {
-            self.initial = Some(frame.positions.iter().map(|p| (p.x, p.y)).collect());
+            self.initial = Some(InitialFrame {
+                time: frame.time,
+                positions: frame.positions.iter().map(|p| (p.x, p.y)).collect(),
+                velocities: frame.velocities.to_vec(),
+            });
         }
     }
+}
+
+/// Centre-of-mass velocity and the kinetic energy in the centre-of-mass frame (J) of disks of
+/// mass `m`.
+fn centre_of_mass(velocities: &[Vec2], m: f64) -> (Vec2, f64) {
+    let v_cm = velocities.iter().sum::<Vec2>() / velocities.len() as f64;
+    let thermal = 0.5 * m * velocities.iter().map(|v| (v - v_cm).norm_squared()).sum::<f64>();
+    (v_cm, thermal)
 }
 
 struct GasRun {
@@ -752,30 +871,57 @@ struct GasRun {
     response: CollapseResponse,
     report: Report,
     cooling: Cooling,
+    /// Centre-of-mass velocity of the initial state (m/s), conserved without walls.
+    v_cm: Vec2,
+    /// ½ M V_cm² and the thermal energy E0 − ½ M V_cm² of the initial state, in J.
+    e_cm: f64,
+    e_th0: f64,
 }
 
 impl GasRun {
+    fn new(e: f64, response: CollapseResponse, report: Report, cooling: Cooling, mass: f64) -> Result<Self> {
+        let initial = cooling.initial.as_ref().context("a frame")?;
+        anyhow::ensure!(initial.time == 0.0, "the first frame is at t = {} s, not 0", initial.time);
+        let (v_cm, _) = centre_of_mass(&initial.velocities, mass);
+        let e_cm = 0.5 * mass * initial.velocities.len() as f64 * v_cm.norm_squared();
+        let e_th0 = report.ledger.initial_j - e_cm;
+        Ok(GasRun { e, response, report, cooling, v_cm, e_cm, e_th0 })
+    }
     fn tau(&self, pairs: u64) -> f64 {
         2.0 * pairs as f64 / self.report.disks as f64
     }
-    /// (τ, E/E0) while E/E0 is above the resolution of E0 − D.
-    fn energy_curve(&self) -> Vec<(f64, f64)> {
-        let e0 = self.report.ledger.initial_j;
+    /// Total energy over E0 after `dissipated` J.
+    fn total(&self, dissipated: f64) -> f64 {
+        (self.report.ledger.initial_j - dissipated) / self.report.ledger.initial_j
+    }
+    /// Thermal (peculiar) energy over its initial value after `dissipated` J.
+    fn thermal(&self, dissipated: f64) -> f64 {
+        (self.report.ledger.initial_j - dissipated - self.e_cm) / self.e_th0
+    }
+    /// Haff's law at τ: exp(−(1 − e²)τ/2).
+    fn haff(&self, tau: f64) -> f64 {
+        (-(1.0 - self.e * self.e) * tau / 2.0).exp()
+    }
+    /// (τ, E_th/E_th0) while E_th/E_th0 is above the resolution of E0 − D.
+    fn thermal_curve(&self) -> Vec<(f64, f64)> {
         self.cooling
             .samples
             .iter()
-            .map(|&(p, d, _)| (self.tau(p), (e0 - d) / e0))
+            .map(|&(p, d, _)| (self.tau(p), self.thermal(d)))
             .take_while(|&(_, r)| r > 1e-13)
             .collect::<Vec<_>>()
             .thin(1500)
     }
-    /// (t, E/E0), the same samples against time.
-    fn energy_in_time(&self) -> Vec<(f64, f64)> {
-        let e0 = self.report.ledger.initial_j;
+    /// (τ, E/E0), the total energy, centre-of-mass part included.
+    fn total_curve(&self) -> Vec<(f64, f64)> {
+        self.cooling.samples.iter().map(|&(p, d, _)| (self.tau(p), self.total(d))).collect::<Vec<_>>().thin(1500)
+    }
+    /// (t, E_th/E_th0), the same samples against time.
+    fn thermal_in_time(&self) -> Vec<(f64, f64)> {
         self.cooling
             .samples
             .iter()
-            .map(|&(_, d, t)| (t, (e0 - d) / e0))
+            .map(|&(_, d, t)| (t, self.thermal(d)))
             .take_while(|&(_, r)| r > 1e-13)
             .collect::<Vec<_>>()
             .thin(1500)
@@ -785,6 +931,25 @@ impl GasRun {
         let &(p, _, t) = self.cooling.samples.iter().find(|s| self.tau(s.0) >= 2.0).unwrap_or(&(0, 0.0, 1.0));
         self.tau(p) / t
     }
+    /// The first sample at which E_th/E_th0 differs from Haff's law by more than a factor 2
+    /// (either way): (τ, E_th/E_th0, Haff).
+    fn departure(&self) -> Option<(f64, f64, f64)> {
+        self.cooling.samples.iter().map(|&(p, d, _)| (self.tau(p), self.thermal(d))).find_map(|(tau, r)| {
+            let h = self.haff(tau);
+            (r > 2.0 * h || r < 0.5 * h).then_some((tau, r, h))
+        })
+    }
+    /// E_th/E_th0 at the first sample with τ ≥ `tau`, if the run got there.
+    fn thermal_at(&self, tau: f64) -> Option<f64> {
+        self.cooling.samples.iter().find(|s| self.tau(s.0) >= tau).map(|&(_, d, _)| self.thermal(d))
+    }
+    /// The check from the final state: |V_cm(end) − V_cm(0)| / |V_cm(0)| and E_th/E_th0
+    /// computed from the final velocities in their centre-of-mass frame.
+    fn final_check(&self, mass: f64) -> (f64, f64) {
+        let velocities: Vec<Vec2> = self.report.final_state.iter().map(|s| s.1).collect();
+        let (v_cm, thermal) = centre_of_mass(&velocities, mass);
+        ((v_cm - self.v_cm).norm() / self.v_cm.norm(), thermal / self.e_th0)
+    }
 }
 
 /// Keeps at most about `max` evenly spaced points of a curve, and its last point.
@@ -792,11 +957,11 @@ trait Thin {
     fn thin(self, max: usize) -> Self;
 }
 
-impl Thin for Vec<(f64, f64)> {
+impl<T: Copy + PartialEq> Thin for Vec<T> {
     fn thin(self, max: usize) -> Self {
         let step = self.len().div_ceil(max).max(1);
         let last = self.last().copied();
-        let mut out: Vec<(f64, f64)> = self.into_iter().step_by(step).collect();
+        let mut out: Vec<T> = self.into_iter().step_by(step).collect();
         if let Some(p) = last
             && out.last() != Some(&p)
         {
@@ -820,10 +985,30 @@ fn cell_count_dispersion(positions: &[(f64, f64)], width: f64, cell: f64) -> f64
     var / mean
 }
 
+/// The container of a scene in words, from its sides and bottom.
+fn box_text(scene: &Scene) -> String {
+    let (w, h) = (scene.container.width_d, scene.container.height_d);
+    match (scene.container.sides, scene.bottom) {
+        (Sides::Periodic, Bottom::Periodic) => {
+            format!("{w} d × {h} d fully periodic box (`sides: Periodic`, `bottom: Periodic`: no walls, bottom or lid)")
+        }
+        (Sides::Periodic, Bottom::Flat) => {
+            format!("{w} d × {h} d box, periodic in x (`sides: Periodic`) with a flat bottom and a lid")
+        }
+        (Sides::Walls, Bottom::Periodic) => {
+            format!("{w} d × {h} d box with side walls (`sides: Walls`), periodic in z (`bottom: Periodic`)")
+        }
+        (Sides::Walls, Bottom::Flat) => {
+            format!("{w} d × {h} d box with walls on all four sides (`sides: Walls`, `bottom: Flat`, a lid)")
+        }
+    }
+}
+
 fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
     let base = load("scenarios/collapse-cooling-gas.ron", COOLING_GAS)?;
     let n = base.disks.count;
     let d = base.disks.diameter_m;
+    let mass = base.disks.mass_kg;
     let width = base.container.width_d * d;
     let responses = [CollapseResponse::Stop, tc(1e-9)];
     let jobs: Vec<(f64, CollapseResponse)> =
@@ -834,35 +1019,66 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
         scene.collapse.response = response;
         let mut cooling = Cooling::new((n / 20) as u64);
         let report = simulate(&scene, &Options::default(), &mut cooling);
-        GasRun { e, response, report, cooling }
-    });
+        GasRun::new(e, response, report, cooling, mass)
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>>>()?;
 
     let cell_d = 5.0;
-    let initial = runs[0].cooling.initial.clone().context("a frame at t = 0")?;
-    let initial_dispersion = cell_count_dispersion(&initial, width, cell_d * d);
-    let mut csv = String::from("response,e,tau,energy_ratio\n");
+    let first = runs[0].cooling.initial.as_ref().context("a frame at t = 0")?;
+    let initial_positions = first.positions.clone();
+    let initial_dispersion = cell_count_dispersion(&initial_positions, width, cell_d * d);
+    // The initial state is the same in every run (same seed): one V_cm, E_cm/E0.
+    let r0 = &runs[0];
+    let e0 = r0.report.ledger.initial_j;
+    let frame_kinetic = 0.5 * mass * first.velocities.iter().map(|v| v.norm_squared()).sum::<f64>();
+    anyhow::ensure!(
+        runs.iter().all(|r| r.v_cm == r0.v_cm && r.report.ledger.initial_j == e0),
+        "the runs start from different states"
+    );
+
+    let mut csv = String::from("response,e,tau,time_s,energy_ratio,thermal_ratio\n");
     for r in &runs {
-        for (tau, ratio) in r.energy_curve() {
-            writeln!(csv, "{},{},{tau:.3},{ratio:.6e}", response_name(r.response), r.e)?;
+        for &(p, dis, t) in &r.cooling.samples.clone().thin(1500) {
+            writeln!(
+                csv,
+                "{},{},{:.3},{t:.6e},{:.6e},{:.6e}",
+                csv_field(&response_name(r.response)),
+                r.e,
+                r.tau(p),
+                r.total(dis),
+                r.thermal(dis)
+            )?;
         }
     }
+    check_csv("cooling-gas-energy.csv", &csv)?;
     std::fs::write(out.join("cooling-gas-energy.csv"), csv)?;
 
     writeln!(
         tables,
-        "## (c) Freely cooling gas\n\nN = {n}, {} d × {} d box with walls (not periodic), area fraction {:.3}, \
-         budget {} events per run. τ = 2 × (disk–disk collisions) / N. Dispersion = variance / mean of the \
-         counts in {cell_d} d × {cell_d} d cells ({:.0} disks per cell on average); initial state: {initial_dispersion:.3}.\n",
-        base.container.width_d,
-        base.container.height_d,
+        "## (c) Freely cooling gas\n\nN = {n}, {}, area fraction {:.3}, budget {} events per run. \
+         τ = 2 × (disk–disk collisions) / N. Dispersion = variance / mean of the counts in {cell_d} d × {cell_d} d \
+         cells ({:.0} disks per cell on average); initial state: {initial_dispersion:.3}.\n\n\
+         Initial state (the same in every run): centre-of-mass velocity V_cm = ({:.4e}, {:.4e}) m/s, \
+         |V_cm| = {:.4e} m/s = {:.2} d/s; ½ M V_cm² / E0 = {:.4e}. E0 from the ledger and from the \
+         initial frame's velocities agree to {:.1e} (relative). The thermal (peculiar) energy is \
+         E_th = E − ½ M V_cm² with E = E0 − (compensated sum of the dissipation of every collision) and V_cm \
+         from the initial state; it is checked at the end against the final velocities (table below).\n",
+        box_text(&base),
         n as f64 * std::f64::consts::PI / 4.0 / (base.container.width_d * base.container.height_d),
         base.run.max_events.unwrap_or(0),
         n as f64 / (base.container.width_d / cell_d).powi(2),
+        r0.v_cm.x,
+        r0.v_cm.y,
+        r0.v_cm.norm(),
+        r0.v_cm.norm() / d,
+        r0.e_cm / e0,
+        (frame_kinetic - e0).abs() / e0,
     )?;
     writeln!(
         tables,
-        "| e | TC off: outcome | τ at stop | t at stop (s) | where (x, z in d) | disks in the episode | TC on: τ reached | \
-         E/E0 at end | Haff exp(−(1−e²)τ/2) at that τ | episodes | TC collisions | wall / disk–disk collisions | dispersion at end |"
+        "| e | TC off: outcome | τ at stop | t at stop (s) | where (x, z in d) | disks in the episode | E_th/E_th0 at stop | \
+         TC on: τ reached | episodes | TC collisions | wall / disk–disk collisions | cell crossings / events | dispersion at end |"
     )?;
     writeln!(tables, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")?;
     let mut summary = Vec::new();
@@ -871,56 +1087,98 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
         let on_final: Vec<(f64, f64)> = on.report.final_state.iter().map(|(p, _, _)| (p.x, p.y)).collect();
         let dispersion = cell_count_dispersion(&on_final, width, cell_d * d);
         let tau_on = on.tau(on.cooling.pairs);
-        let ratio = on.report.ledger.final_j / on.report.ledger.initial_j;
         let (where_, members) = match &off.report.stop {
             Stop::Collapse(ep) => (format!("({:.1}, {:.1})", ep.x_d, ep.z_d), ep.disks.len().to_string()),
             _ => ("–".into(), "–".into()),
         };
         writeln!(
             tables,
-            "| {e} | {} | {:.1} | {:.4} | {where_} | {members} | {tau_on:.1} ({}) | {ratio:.3e} | {:.3e} | {} | {} | {:.4} | {dispersion:.2} |",
+            "| {e} | {} | {:.1} | {:.4} | {where_} | {members} | {:.3e} | {tau_on:.1} ({}) | {} | {} | {:.4} | {:.3} | {dispersion:.2} |",
             outcome(&off.report.stop),
             off.tau(off.cooling.pairs),
             off.report.simulated_time,
+            off.thermal(off.cooling.dissipated),
             outcome(&on.report.stop),
-            (-(1.0 - e * e) * tau_on / 2.0).exp(),
             on.report.collapse.episodes,
             on.report.collapse.tc_collisions,
             on.cooling.walls as f64 / on.cooling.pairs.max(1) as f64,
+            on.report.counters.cell_crossing as f64 / on.report.counters.total as f64,
         )?;
         summary.push((e, off.tau(off.cooling.pairs), matches!(off.report.stop, Stop::Collapse(_)), dispersion));
     }
+    writeln!(
+        tables,
+        "\nEnergy at the end of the TC runs, and where E_th/E_th0 first differs from Haff's law \
+         exp(−(1−e²)τ/2) by more than a factor 2 (samples every Δτ = {:.1}). ω0: collision rate per disk over the \
+         first τ = 2, for Haff's law in time (1 + t/t0)⁻², t0 = 4/((1−e²)ω0).\n",
+        2.0 * (n / 20) as f64 / n as f64
+    )?;
+    writeln!(
+        tables,
+        "| e | τ at end | E/E0 at end | E_th/E_th0 at end | the same from the final velocities | Haff at that τ | \
+         V_cm change, end vs start (relative) | departs from Haff at τ | E_th/E_th0 there | Haff there | ω0 (1/s) |"
+    )?;
+    writeln!(tables, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")?;
+    for on in &runs[GAS_ES.len()..] {
+        let tau = on.tau(on.cooling.pairs);
+        let (dv, thermal_final) = on.final_check(mass);
+        let dep = on.departure();
+        writeln!(
+            tables,
+            "| {} | {tau:.1} | {:.4e} | {:.3e} | {thermal_final:.3e} | {:.2e} | {dv:.1e} | {} | {} | {} | {:.1} |",
+            on.e,
+            on.total(on.cooling.dissipated),
+            on.thermal(on.cooling.dissipated),
+            on.haff(tau),
+            dep.map_or("–".into(), |x| format!("{:.1}", x.0)),
+            dep.map_or("–".into(), |x| format!("{:.2e}", x.1)),
+            dep.map_or("–".into(), |x| format!("{:.2e}", x.2)),
+            on.initial_rate(),
+        )?;
+    }
+    let taus = [5.0, 10.0, 20.0, 50.0, 100.0, 200.0, 300.0];
+    writeln!(
+        tables,
+        "\nE_th/E_th0 of the TC runs at given τ (Haff's law in brackets; – where the run did not get there).\n"
+    )?;
+    writeln!(tables, "| e | {} |", taus.iter().map(|t| format!("τ = {t}")).collect::<Vec<_>>().join(" | "))?;
+    writeln!(tables, "|{}", " --- |".repeat(taus.len() + 1))?;
+    for on in &runs[GAS_ES.len()..] {
+        let cells: Vec<String> = taus
+            .iter()
+            .map(|&t| on.thermal_at(t).map_or("–".into(), |r| format!("{r:.2e} ({:.1e})", on.haff(t))))
+            .collect();
+        writeln!(tables, "| {} | {} |", on.e, cells.join(" | "))?;
+    }
     writeln!(tables)?;
 
-    // Energy against collisions per disk (two ranges) and against time.
+    // Thermal energy against collisions per disk (two ranges) and against time.
     let colors = [RED, ORANGE, GREEN_DARK, BLUE, PURPLE];
-    let tau_max = runs.iter().flat_map(|r| r.energy_curve().last().map(|p| p.0)).fold(1.0, f64::max);
+    let tau_max = runs.iter().flat_map(|r| r.thermal_curve().last().map(|p| p.0)).fold(1.0, f64::max);
     let mut tau_series = Vec::new();
     let mut time_series = Vec::new();
     let mut t_max: f64 = 1.0;
     for (k, &e) in GAS_ES.iter().enumerate() {
         let on = &runs[GAS_ES.len() + k];
-        let c = (1.0 - e * e) / 2.0;
-        tau_series.push(Series::new(&format!("e = {e}, TC on"), colors[k], Style::Line, on.energy_curve()));
+        tau_series.push(Series::new(&format!("e = {e}, TC on"), colors[k], Style::Line, on.thermal_curve()));
         tau_series.push(Series::new(
             "",
             colors[k],
             Style::Dashed,
-            (0..=400).map(|i| tau_max * i as f64 / 400.0).map(|t| (t, (-c * t).exp())).collect(),
+            (0..=400).map(|i| tau_max * i as f64 / 400.0).map(|t| (t, on.haff(t))).collect(),
         ));
         let off = &runs[k];
         if matches!(off.report.stop, Stop::Collapse(_)) {
-            let e0 = off.report.ledger.initial_j;
             tau_series.push(Series::new(
                 "",
                 colors[k],
                 Style::Cross,
-                vec![(off.tau(off.cooling.pairs), (e0 - off.cooling.dissipated) / e0)],
+                vec![(off.tau(off.cooling.pairs), off.thermal(off.cooling.dissipated))],
             ));
         }
-        // Haff in time: E/E0 = (1 + t/t0)^-2 with t0 = 4 / ((1 − e²) ω0), ω0 measured.
+        // Haff in time: E_th/E_th0 = (1 + t/t0)^-2 with t0 = 4 / ((1 − e²) ω0), ω0 measured.
         let t0 = 4.0 / ((1.0 - e * e) * on.initial_rate());
-        let curve = on.energy_in_time();
+        let curve = on.thermal_in_time();
         t_max = t_max.max(curve.last().map_or(1.0, |p| p.0));
         time_series.push(Series::new(&format!("e = {e}, TC on"), colors[k], Style::Line, curve));
         time_series.push(Series::new(
@@ -936,7 +1194,7 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
     let energy_panel = |title: String, x_max: f64, series: Vec<Series>| Panel {
         title,
         x_label: "collisions per disk τ".into(),
-        y_label: "E / E0".into(),
+        y_label: "E_th / E_th0".into(),
         x: (0.0, x_max),
         y: (1e-13, 1.5),
         log_x: false,
@@ -944,10 +1202,17 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
         legend: SeriesLabelPosition::UpperRight,
         series,
     };
-    let whole: Vec<Series> = tau_series.iter().cloned().map(Series::unlabelled).collect();
+    let mut whole: Vec<Series> = tau_series.iter().cloned().map(Series::unlabelled).collect();
+    let k09 = GAS_ES.iter().position(|&g| g == 0.9).context("e = 0.9")?;
+    whole.push(Series::new(
+        "total E/E0 (e = 0.9), with ½MV_cm²: not Haff's quantity",
+        GREY,
+        Style::Line,
+        runs[GAS_ES.len() + k09].total_curve(),
+    ));
     let panels = [
         energy_panel(
-            format!("Freely cooling gas, N = {n}: energy against collisions per disk, τ ≤ 150"),
+            format!("Freely cooling gas, N = {n}: thermal energy against collisions per disk, τ ≤ 150"),
             150.0,
             tau_series,
         ),
@@ -955,7 +1220,7 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
         Panel {
             title: "the same against time".into(),
             x_label: "time t (s)".into(),
-            y_label: "E / E0".into(),
+            y_label: "E_th / E_th0".into(),
             x: (1e-3, t_max * 2.0),
             y: (1e-13, 1.5),
             log_x: true,
@@ -978,7 +1243,8 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
         legend: SeriesLabelPosition::UpperRight,
         series: vec![Series::new("", color, Style::Dots, points.iter().map(|&(x, y)| (x / d, y / d)).collect())],
     };
-    let mut panels = vec![snapshot(format!("initial state (dispersion {initial_dispersion:.2})"), initial, BLACK)];
+    let mut panels =
+        vec![snapshot(format!("initial state (dispersion {initial_dispersion:.2})"), initial_positions, BLACK)];
     for &e in &[0.9, 0.5] {
         let k = GAS_ES.iter().position(|&g| g == e).context("e")?;
         let on = &runs[GAS_ES.len() + k];
@@ -1033,6 +1299,9 @@ enum Style {
     Hollow,
     Cross,
     Triangle,
+    Square,
+    Diamond,
+    Plus,
 }
 
 #[derive(Clone)]
@@ -1080,6 +1349,19 @@ fn tick(v: f64, log: bool) -> String {
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s.is_empty() || s == "-" { "0".into() } else { s.to_string() }
+}
+
+/// The outline of a square, diamond or plus marker centred on the pixel `c`.
+fn marker_path(style: Style, c: (i32, i32), color: RGBColor) -> PathElement<(i32, i32)> {
+    let (x, y) = c;
+    let r = 5;
+    let points = match style {
+        Style::Square => vec![(x - r, y - r), (x + r, y - r), (x + r, y + r), (x - r, y + r), (x - r, y - r)],
+        Style::Diamond => vec![(x, y - r - 1), (x + r + 1, y), (x, y + r + 1), (x - r - 1, y), (x, y - r - 1)],
+        // A plus: down the middle, then across (the path retraces to the centre).
+        _ => vec![(x, y - r - 1), (x, y + r + 1), (x, y), (x - r - 1, y), (x + r + 1, y)],
+    };
+    PathElement::new(points, color.stroke_width(2))
 }
 
 fn plot_error<E: std::fmt::Debug>(e: E) -> anyhow::Error {
@@ -1161,6 +1443,9 @@ where
             Style::Triangle => {
                 chart.draw_series(points.into_iter().map(|q| TriangleMarker::new(q, 6, color.stroke_width(2))))
             }
+            Style::Square | Style::Diamond | Style::Plus => {
+                chart.draw_series(points.into_iter().map(|q| EmptyElement::at(q) + marker_path(s.style, (0, 0), color)))
+            }
         }
         .map_err(plot_error)?;
         if !s.label.is_empty() {
@@ -1175,6 +1460,7 @@ where
                     Style::Hollow => Circle::new((lx + 10, ly), 5, color.stroke_width(1)).into_dyn(),
                     Style::Cross => Cross::new((lx + 10, ly), 5, color.stroke_width(2)).into_dyn(),
                     Style::Triangle => TriangleMarker::new((lx + 10, ly), 6, color.stroke_width(2)).into_dyn(),
+                    Style::Square | Style::Diamond | Style::Plus => marker_path(style, (lx + 10, ly), color).into_dyn(),
                 }
             });
         }
