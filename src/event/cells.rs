@@ -110,8 +110,21 @@ impl Grid {
 
     /// The cells of the block `columns × rows` (inclusive ranges of at most three, wrapped on
     /// periodic axes and clipped on the others): an array and how many of it are used.
-    #[inline]
+    #[inline(always)]
     pub fn block(&self, columns: (isize, isize), rows: (isize, isize)) -> ([usize; 9], usize) {
+        let inside = |range: (isize, isize), n: usize| range.0 >= 0 && range.1 < n as isize;
+        if inside(columns, self.columns) && inside(rows, self.rows) {
+            // The common case, away from every edge: no wrapping or clipping to do.
+            let mut cells = [0; 9];
+            let mut count = 0;
+            for row in rows.0..=rows.1 {
+                for column in columns.0..=columns.1 {
+                    cells[count] = row as usize * self.columns + column as usize;
+                    count += 1;
+                }
+            }
+            return (cells, count);
+        }
         let (column_list, column_count) = self.axis(columns, self.columns, self.wraps.0);
         let (row_list, row_count) = self.axis(rows, self.rows, self.wraps.1);
         let mut cells = [0; 9];
@@ -126,7 +139,7 @@ impl Grid {
     }
 
     /// The (at most three) valid indices of `range` on an axis of `n`.
-    #[inline]
+    #[inline(always)]
     fn axis(&self, range: (isize, isize), n: usize, periodic: bool) -> ([usize; 3], usize) {
         let mut list = [0; 3];
         let mut count = 0;

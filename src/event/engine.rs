@@ -507,8 +507,11 @@ where
         plan: &mut Plan,
     ) {
         let t = self.now;
+        let g = self.setup.gravity;
         let sigma = 2.0 * self.setup.disk.radius;
         let riding = self.disks[i].riding;
+        // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
+        let periodic = self.setup.periodic.0 || self.setup.periodic.1;
         let (cells, count) = self.grid.block(columns, rows);
         for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
@@ -517,22 +520,13 @@ where
                     continue;
                 }
                 let other = &self.disks[j];
-                let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
-                let dr = self.nearest_image(other_position - position);
-                let contact = if riding == other.riding {
-                    // Both free, or both riding the same bottom: relative motion is linear.
-                    time_to_contact(dr, other_velocity - velocity, sigma)
+                let contact = if riding || other.riding {
+                    self.contact_with_rider(i, position, velocity, other, plan)
                 } else {
-                    // Not cut at the crossing: after a crossing only the new cells are scanned,
-                    // so a contact with a disk in a cell that stays adjacent must be found now.
-                    let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
-                    let ((free_p, free_v), rider) = if riding {
-                        ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x })
-                    } else {
-                        ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x })
-                    };
-                    let carrier = self.drive.surface(t, self.setup.disk.radius);
-                    time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
+                    // Both free: relative motion is linear, even under gravity.
+                    let raw = other.position_at(t, g) - position;
+                    let dr = if periodic { self.nearest_image(raw) } else { raw };
+                    time_to_contact(dr, other.velocity_at(t, g) - velocity, sigma)
                 };
                 if let Some(tau) = contact {
                     let when = t + tau;
@@ -543,6 +537,31 @@ where
                 }
             }
         }
+    }
+
+    /// Time until disk `i` (at `position`, `velocity` now) touches `other` when one of them
+    /// rides the bottom; kept out of line so that the common free–free scan stays tight.
+    #[inline(never)]
+    fn contact_with_rider(&self, i: usize, position: Vec2, velocity: Vec2, other: &Disk, plan: &Plan) -> Option<Real> {
+        let t = self.now;
+        let sigma = 2.0 * self.setup.disk.radius;
+        let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
+        let dr = self.nearest_image(other_position - position);
+        let riding = self.disks[i].riding;
+        if riding == other.riding {
+            // Both riding the same bottom: relative motion is horizontal and linear.
+            return time_to_contact(dr, other_velocity - velocity, sigma);
+        }
+        // Not cut at the crossing: after a crossing only the new cells are scanned, so a contact
+        // with a disk in a cell that stays adjacent must be found now.
+        let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
+        let ((free_p, free_v), rider) = if riding {
+            ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x })
+        } else {
+            ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x })
+        };
+        let carrier = self.drive.surface(t, self.setup.disk.radius);
+        time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
     }
 
     /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
