@@ -68,5 +68,11 @@ fn benches(c: &mut Criterion) {
     measure::<TreeCalendar>(c, "paper scene (first 1e6 events)", &scene);
 }
 
-criterion_group!(engine, benches);
+// No HTML plots: the crate's plotters is built with an embedded font only (for the validation
+// figures), which criterion's plot backend cannot use.
+criterion_group! {
+    name = engine;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(engine);
