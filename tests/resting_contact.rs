@@ -70,3 +70,30 @@ fn just_above_gamma_one_the_disk_takes_off_at_phase_arcsin_one_over_gamma() {
     assert!(report.max_overlap_d <= 1e-10);
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
 }
+
+/// Two disks stacked on a fixed floor with e = 0.5: the bottom one comes to rest on the floor
+/// (rides it) and the top one ends touching it with zero normal speed while gravity pushes it
+/// in. Impulses cannot resolve that (multi-disk resting contact is not handled), so the run
+/// must stop at once with a `pinned` report naming a disk, not loop at one instant.
+#[test]
+fn a_disk_resting_on_a_resting_disk_stops_the_run_as_pinned() {
+    let sets = [
+        "restitution=Constant(0.5)",
+        "rotation=Off",
+        "drive=Fixed(period_s: 0.05)",
+        "disks.placement=List([(x_d: 5.0, z_d: 0.6), (x_d: 5.0, z_d: 2.0)])",
+        "container.width_d=10",
+        "container.height_d=10",
+        "run.transient_cycles=0",
+        "run.cycles=40",
+        "run.max_events=100000",
+    ];
+    let scene = load_scene(None, &sets.map(String::from)).expect("valid scene");
+    let report = simulate(&scene, &Options::default(), &mut Takeoffs::default());
+    let stopped = report.stop.describe();
+    assert!(stopped.contains("pinned"), "{stopped}: {:?}", report.counters);
+    assert!(report.counters.total < 100_000, "{:?}", report.counters);
+    assert!(report.counters.landing >= 1);
+    assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
+    assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+}
