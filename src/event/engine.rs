@@ -595,12 +595,12 @@ where
             return;
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
+        // Cut at the crossing: boundaries are searched again after every crossing.
+        let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
         if row < self.bottom_rows {
-            let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
             consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan);
         }
         if row >= self.lid_row {
-            let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
             consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
         }
     }
@@ -611,15 +611,14 @@ where
         self.counters.cell_crossing += 1;
         let disk = self.disks[i];
         let plan = self.plans[i];
-        let crossed = plan.face;
         let (column, row) = self.grid.coordinates(disk.cell as usize);
-        let (c, r) = (column as isize, row as isize);
-        let (nc, nr) = match plan.face {
-            Face::Left => (c - 1, r),
-            Face::Right => (c + 1, r),
-            Face::Bottom => (c, r - 1),
-            Face::Top => (c, r + 1),
+        let (dc, dr) = match plan.face {
+            Face::Left => (-1, 0),
+            Face::Right => (1, 0),
+            Face::Bottom => (0, -1),
+            Face::Top => (0, 1),
         };
+        let (nc, nr) = (column as isize + dc, row as isize + dr);
         let (Some(wrapped_column), Some(wrapped_row)) = (
             self.grid.wrap(nc, self.grid.columns, self.setup.periodic.0),
             self.grid.wrap(nr, self.grid.rows, self.setup.periodic.1),
@@ -650,10 +649,9 @@ where
         let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
         let (crossing, face) = self.crossing(&disk, position, velocity);
         let mut plan = Plan { crossing_time: t + crossing, face, ..plan };
-        let (columns, rows) = match newly_adjacent(crossed, nc, nr) {
-            Strip::Column(x) => ((x, x), (nr - 1, nr + 1)),
-            Strip::Row(z) => ((nc - 1, nc + 1), (z, z)),
-        };
+        // The strip that became adjacent: one step further in the direction of the crossing.
+        let strip = |k: isize, step: isize| if step == 0 { (k - 1, k + 1) } else { (k + step, k + step) };
+        let (columns, rows) = (strip(nc, dc), strip(nr, dr));
         self.scan_partners(i, position, velocity, columns, rows, &mut plan);
         self.boundaries(i, position, velocity, &mut plan);
         self.schedule(i, plan);
@@ -939,22 +937,5 @@ where
             }
         }
         self.record_overlap(deepest);
-    }
-}
-
-/// The strip of cells that becomes adjacent after a crossing.
-enum Strip {
-    Column(isize),
-    Row(isize),
-}
-
-/// The strip newly adjacent to cell (nc, nr) after crossing through `face`.
-#[inline]
-fn newly_adjacent(face: Face, nc: isize, nr: isize) -> Strip {
-    match face {
-        Face::Left => Strip::Column(nc - 1),
-        Face::Right => Strip::Column(nc + 1),
-        Face::Bottom => Strip::Row(nr - 1),
-        Face::Top => Strip::Row(nr + 1),
     }
 }
