@@ -8,8 +8,8 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
 use vibrobed::event::calendar::{Calendar, HeapCalendar, TreeCalendar};
-use vibrobed::event::observer::Silent;
 use vibrobed::event::{Options, simulate_with};
+use vibrobed::observer::Silent;
 use vibrobed::scene::load::load_scene;
 use vibrobed::scene::model::*;
 

@@ -6,6 +6,7 @@ pub mod cli;
 pub mod event;
 pub mod initial;
 pub mod math;
+pub mod observer;
 pub mod output;
 pub mod physics;
 pub mod predict;

@@ -1,9 +1,9 @@
 //! Closed-form cases run through the whole event engine: a disk dropped on a fixed floor with
 //! constant restitution, and an elastic gas without gravity whose energy must not drift.
 
-use vibrobed::event::observer::{CollisionEvent, CollisionKind, Observer};
 use vibrobed::event::{Options, simulate};
 use vibrobed::math::Real;
+use vibrobed::observer::{CollisionEvent, CollisionKind, Observer};
 use vibrobed::scene::model::*;
 
 const D: Real = 3.0e-4;
@@ -101,7 +101,7 @@ fn elastic_gas_keeps_its_energy_over_a_million_events() {
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(1.0);
     scene.run = Run { transient_cycles: 0.0, cycles: 1e6, max_events: Some(1_000_000) };
-    let report = simulate(&scene, &Options::default(), &mut vibrobed::event::observer::Silent);
+    let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
     assert_eq!(report.counters.total, 1_000_000);
     assert!(report.counters.disk_disk > 100_000, "{:?}", report.counters);
     assert_eq!(report.ledger.dissipated_j, 0.0);

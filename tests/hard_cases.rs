@@ -14,9 +14,9 @@
 //! `bottom: Flat`, so that case cannot be built. Add it here when the structured bottom exists.
 
 use vibrobed::event::engine::Stop;
-use vibrobed::event::observer::{CollisionEvent, CollisionKind, Frame, Observer};
 use vibrobed::event::{Options, Report, simulate};
 use vibrobed::math::Real;
+use vibrobed::observer::{CollisionEvent, CollisionKind, Frame, Observer};
 use vibrobed::scene::load::{BUILTIN_ORIGIN, PAPER_SCENE, load_scene_str};
 use vibrobed::scene::model::*;
 use vibrobed::scene::validate::validate;

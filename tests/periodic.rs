@@ -2,8 +2,8 @@
 //! a fully periodic elastic gas conserves energy and momentum exactly (no walls to absorb
 //! momentum); the paper's scene with periodic sides runs with no side-wall collisions.
 
-use vibrobed::event::observer::{CollisionEvent, CollisionKind, Observer};
 use vibrobed::event::{Options, simulate};
+use vibrobed::observer::{CollisionEvent, CollisionKind, Observer};
 use vibrobed::scene::load::load_scene;
 
 #[derive(Default)]
@@ -69,7 +69,7 @@ fn fully_periodic_elastic_gas_conserves_energy_and_momentum() {
         velocities.fold(vibrobed::math::Vec2::zeros(), |sum, v| sum + v)
     };
     let before = momentum(&mut initial.iter().map(|disk| disk.velocity));
-    let report = simulate(&scene, &Options::default(), &mut vibrobed::event::observer::Silent);
+    let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
     let after = momentum(&mut report.final_state.iter().map(|state| state.1));
     assert_eq!(report.counters.total, 500_000);
     assert_eq!(report.counters.side_wall + report.counters.plate + report.counters.lid, 0);
@@ -88,7 +88,7 @@ fn fully_periodic_elastic_gas_conserves_energy_and_momentum() {
 fn paper_scene_with_periodic_sides_has_no_side_walls() {
     let sets = ["container.sides=Periodic", "disks.count=500", "run.transient_cycles=0", "run.cycles=2"];
     let scene = load_scene(None, &sets.map(String::from)).expect("valid scene");
-    let report = simulate(&scene, &Options::default(), &mut vibrobed::event::observer::Silent);
+    let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
     assert_eq!(report.stop.describe(), "completed");
     assert_eq!(report.counters.side_wall, 0);
     assert!(report.counters.plate > 500);

@@ -5,9 +5,9 @@
 //! cycle. The energy ledger includes the plate's work on a riding disk.
 
 use std::f64::consts::{PI, TAU};
-use vibrobed::event::observer::Observer;
 use vibrobed::event::{Options, simulate};
 use vibrobed::math::Real;
+use vibrobed::observer::Observer;
 use vibrobed::scene::load::load_scene;
 
 #[derive(Default)]

@@ -1,8 +1,8 @@
 //! `vibrobed run`: simulate a scene and write DIR/summary.json.
 
 use super::{CliError, SceneArgs};
-use crate::event::observer::Silent;
 use crate::event::{Options, simulate};
+use crate::observer::Silent;
 use crate::output::directory::PendingDirectory;
 use crate::output::summary::Summary;
 use crate::scene::load::load_scene;

@@ -6,11 +6,11 @@ pub mod cells;
 pub mod collapse;
 pub mod counters;
 pub mod engine;
-pub mod observer;
 pub mod surfaces;
 
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
+use crate::observer::Observer;
 use crate::physics::drive::{FixedDrive, SineDrive};
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
@@ -21,7 +21,6 @@ use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules};
 use counters::{Counters, Ledger};
 use engine::{Engine, Setup, Stop};
-use observer::Observer;
 use std::time::Instant;
 use surfaces::SurfacePredictor;
 

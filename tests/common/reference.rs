@@ -18,10 +18,10 @@
 //! show up as a difference. Runs that stop advancing time (the corner collapse described in
 //! `tests/oracle.rs`) are stopped and flagged instead of looping for ever.
 
-use vibrobed::event::observer::CollisionKind;
 use vibrobed::event::surfaces::SurfacePredictor;
 use vibrobed::initial::initial_disks;
 use vibrobed::math::{Real, Vec2};
+use vibrobed::observer::CollisionKind;
 use vibrobed::physics::collide::{Motion, disk_disk, disk_surface};
 use vibrobed::physics::drive::{FixedDrive, SineDrive};
 use vibrobed::physics::energy::DiskProperties;

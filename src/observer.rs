@@ -1,4 +1,4 @@
-//! What the engine tells the outside world: every collision (an outcome record) and every frame.
+//! What a simulation (either scheme) tells the outside world: every collision (an outcome record) and every frame.
 //! Observers only read; they never change the simulation.
 
 use crate::math::{Real, Vec2};
