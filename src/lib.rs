@@ -11,3 +11,4 @@ pub mod output;
 pub mod physics;
 pub mod predict;
 pub mod scene;
+pub mod stats;

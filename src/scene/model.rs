@@ -40,6 +40,45 @@ pub struct Scene {
     /// Resting contact on the bottom.
     #[serde(default)]
     pub resting: Resting,
+    /// How the statistics measure fields, correlation and wavelength.
+    #[serde(default)]
+    pub statistics: Statistics,
+}
+
+/// Options of the statistics (MODEL.md, "Statistics"); every field has a default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Statistics {
+    /// Bin width of the correlation C_xx(L) of eq. 11, in d (default 1).
+    #[serde(default = "default_correlation_bin_d")]
+    pub correlation_bin_d: f64,
+    /// Close-packed area fraction ν_m in the sound speed of eq. 10 (default 0.82, 2D random close
+    /// packing); cells at or above it are reported as jammed.
+    #[serde(default = "default_close_packing_fraction")]
+    pub close_packing_fraction: f64,
+    /// How a cell's temperature is formed from its velocities (default `Pooled`).
+    #[serde(default)]
+    pub temperature: TemperatureEstimate,
+}
+
+impl Default for Statistics {
+    fn default() -> Self {
+        Statistics {
+            correlation_bin_d: default_correlation_bin_d(),
+            close_packing_fraction: default_close_packing_fraction(),
+            temperature: TemperatureEstimate::default(),
+        }
+    }
+}
+
+/// The temperature of a (cell, phase), eqs. 7–8.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum TemperatureEstimate {
+    /// From Σ1, Σv, Σ|v|² pooled over every frame of the phase (a lone disk still counts).
+    #[default]
+    Pooled,
+    /// Eq. 7 in each frame (0 for a lone disk), averaged over the frames where the cell is occupied.
+    PerFrame,
 }
 
 /// Resting contact: a disk that lands on the bottom with a normal speed (relative to it) below
@@ -317,6 +356,12 @@ fn default_max_rapid() -> u32 {
 }
 fn default_delta() -> f64 {
     0.28
+}
+fn default_correlation_bin_d() -> f64 {
+    1.0
+}
+fn default_close_packing_fraction() -> f64 {
+    0.82
 }
 
 impl Drive {

@@ -96,6 +96,24 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
     if scene.sampling.period_cycles < 1 {
         v.issue("sampling.period_cycles", "must be at least 1");
     }
+    let stats = &scene.statistics;
+    if v.positive("statistics.correlation_bin_d", stats.correlation_bin_d)
+        && width_ok
+        && stats.correlation_bin_d > c.width_d
+    {
+        v.related(
+            "statistics.correlation_bin_d",
+            &["container.width_d"],
+            format!("must be at most the width ({} d), not {}", c.width_d, stats.correlation_bin_d),
+        );
+    }
+    let packing = stats.close_packing_fraction;
+    if v.finite("statistics.close_packing_fraction", packing) && !(packing > 0.0 && packing <= CLOSE_PACKING) {
+        v.issue(
+            "statistics.close_packing_fraction",
+            &format!("must lie in (0, {CLOSE_PACKING}] (0.82, random close packing, by default), not {packing}"),
+        );
+    }
     if diameter_ok && width_ok && height_ok {
         v.placement(scene);
     }
@@ -297,6 +315,17 @@ mod tests {
         let mut s = paper();
         s.sampling.frames_per_period = 0;
         assert_eq!(first(&s).unwrap().path, "sampling.frames_per_period");
+        let mut s = paper();
+        s.statistics.correlation_bin_d = 0.0;
+        assert_eq!(first(&s).unwrap().path, "statistics.correlation_bin_d");
+        s.statistics.correlation_bin_d = 200.5;
+        assert!(first(&s).unwrap().message.contains("at most the width"));
+        s.statistics.correlation_bin_d = 200.0;
+        assert_eq!(first(&s), None);
+        s.statistics.close_packing_fraction = 0.95;
+        assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
+        s.statistics.close_packing_fraction = f64::NAN;
+        assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
     }
 
     #[test]

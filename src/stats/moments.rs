@@ -1,0 +1,157 @@
+//! Velocity moments per (phase, cell), pooled over the ensemble of frames (eqs. 7–8).
+//!
+//! Velocities are summed relative to a reference (the first velocity the cell ever saw at that
+//! phase), so that a uniform flow gives Σ|u|² = 0 exactly and a fast mean flow does not cancel
+//! away a small temperature.
+
+use crate::math::Vec2;
+
+/// Σ1, Σu and Σ|u|² of velocities u = v − reference.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Sums {
+    n: f64,
+    u: Vec2,
+    u2: f64,
+}
+
+impl Sums {
+    fn add(&mut self, u: Vec2) {
+        self.n += 1.0;
+        self.u += u;
+        self.u2 += u.norm_squared();
+    }
+
+    /// (Σ|u|²/n − |Σu/n|²)/2, never negative.
+    fn temperature(&self) -> f64 {
+        let mean = self.u / self.n;
+        (0.5 * (self.u2 / self.n - mean.norm_squared())).max(0.0)
+    }
+}
+
+/// What the moments say about one (phase, cell).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellMoments {
+    /// Mean number of disks per frame.
+    pub count: f64,
+    /// Pooled mean velocity v_b in m/s (None if the cell was always empty).
+    pub mean_velocity: Option<Vec2>,
+    /// Temperature from the pooled moments, in m²/s².
+    pub pooled_temperature: Option<f64>,
+    /// Eq. 7 per frame (0 for a lone disk), averaged over the frames where the cell held a disk.
+    pub per_frame_temperature: Option<f64>,
+}
+
+/// Accumulated moments of every (phase, cell), plus the plate velocity per phase.
+#[derive(Debug, Clone)]
+pub struct Moments {
+    cells: usize,
+    frames: Vec<u64>,
+    plate_velocity: Vec<f64>,
+    reference: Vec<Vec2>,
+    pooled: Vec<Sums>,
+    per_frame: Vec<(f64, u64)>,
+    scratch: Vec<Sums>,
+    touched: Vec<usize>,
+}
+
+impl Moments {
+    /// Empty moments for `phases` × `cells`.
+    pub fn new(phases: usize, cells: usize) -> Moments {
+        Moments {
+            cells,
+            frames: vec![0; phases],
+            plate_velocity: vec![0.0; phases],
+            reference: vec![Vec2::zeros(); phases * cells],
+            pooled: vec![Sums::default(); phases * cells],
+            per_frame: vec![(0.0, 0); phases * cells],
+            scratch: vec![Sums::default(); cells],
+            touched: Vec::new(),
+        }
+    }
+
+    /// Adds one frame at phase `phase`: each disk given by its cell and velocity (m/s).
+    pub fn add_frame(&mut self, phase: usize, plate_velocity: f64, disks: impl Iterator<Item = (usize, Vec2)>) {
+        let base = phase * self.cells;
+        for (cell, v) in disks {
+            let at = base + cell;
+            if self.scratch[cell].n == 0.0 {
+                if self.pooled[at].n == 0.0 {
+                    self.reference[at] = v;
+                }
+                self.touched.push(cell);
+            }
+            self.scratch[cell].add(v - self.reference[at]);
+        }
+        for &cell in &self.touched {
+            let s = std::mem::take(&mut self.scratch[cell]);
+            let (pooled, per_frame) = (&mut self.pooled[base + cell], &mut self.per_frame[base + cell]);
+            pooled.n += s.n;
+            pooled.u += s.u;
+            pooled.u2 += s.u2;
+            per_frame.0 += s.temperature();
+            per_frame.1 += 1;
+        }
+        self.touched.clear();
+        self.frames[phase] += 1;
+        self.plate_velocity[phase] += plate_velocity;
+    }
+
+    /// Frames seen at `phase`.
+    pub fn frames(&self, phase: usize) -> u64 {
+        self.frames[phase]
+    }
+
+    /// Mean plate velocity (m/s) over the frames of `phase` (0 if there were none).
+    pub fn plate_velocity(&self, phase: usize) -> f64 {
+        let n = self.frames[phase];
+        if n == 0 { 0.0 } else { self.plate_velocity[phase] / n as f64 }
+    }
+
+    /// The moments of `cell` at `phase`.
+    pub fn cell(&self, phase: usize, cell: usize) -> CellMoments {
+        let at = phase * self.cells + cell;
+        let s = &self.pooled[at];
+        let frames = self.frames[phase];
+        let count = if frames == 0 { 0.0 } else { s.n / frames as f64 };
+        if s.n == 0.0 {
+            return CellMoments { count, mean_velocity: None, pooled_temperature: None, per_frame_temperature: None };
+        }
+        let (sum, occupied) = self.per_frame[at];
+        CellMoments {
+            count,
+            mean_velocity: Some(self.reference[at] + s.u / s.n),
+            pooled_temperature: Some(s.temperature()),
+            per_frame_temperature: Some(sum / occupied as f64),
+        }
+    }
+
+    /// True if `cell` ever held a disk at any phase.
+    pub fn ever_occupied(&self, cell: usize) -> bool {
+        self.pooled.iter().skip(cell).step_by(self.cells).any(|s| s.n > 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_frames_by_hand() {
+        let mut m = Moments::new(2, 3);
+        // Phase 1: frame A has disks (1, 0) and (3, 0) in cell 2; frame B has (2, 2) there.
+        m.add_frame(1, 0.5, [(2, Vec2::new(1.0, 0.0)), (2, Vec2::new(3.0, 0.0))].into_iter());
+        m.add_frame(1, 0.25, [(2, Vec2::new(2.0, 2.0))].into_iter());
+        let c = m.cell(1, 2);
+        assert_eq!(c.count, 1.5);
+        let vb = c.mean_velocity.unwrap();
+        assert!((vb - Vec2::new(2.0, 2.0 / 3.0)).norm() < 1e-15);
+        // Σ|v|²/n = (1 + 9 + 8)/3 = 6; |v_b|² = 4 + 4/9; T = (6 − 40/9)/2 = 7/9.
+        assert!((c.pooled_temperature.unwrap() - 7.0 / 9.0).abs() < 1e-14);
+        // Per frame: A has T = ((1)² + (1)²)/(2·2) = 0.5, B (one disk) 0: mean 0.25.
+        assert!((c.per_frame_temperature.unwrap() - 0.25).abs() < 1e-15);
+        assert_eq!(m.plate_velocity(1), 0.375);
+        assert_eq!(m.cell(0, 2).mean_velocity, None);
+        assert_eq!(m.cell(1, 0).count, 0.0);
+        assert!(m.ever_occupied(2) && !m.ever_occupied(1));
+    }
+}
