@@ -24,6 +24,7 @@ fn base_scene(disks: Disks, width_d: f64, height_d: f64) -> Scene {
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         collapse: Collapse::default(),
         resting: Resting::default(),
+        statistics: Default::default(),
     }
 }
 
