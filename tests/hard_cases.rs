@@ -15,7 +15,7 @@
 
 use vibrobed::event::engine::Stop;
 use vibrobed::event::{Options, Report, simulate};
-use vibrobed::math::Real;
+use vibrobed::math::{Real, Vec2};
 use vibrobed::observer::{CollisionEvent, CollisionKind, Frame, Observer};
 use vibrobed::scene::load::{BUILTIN_ORIGIN, PAPER_SCENE, load_scene_str};
 use vibrobed::scene::model::*;
@@ -194,11 +194,13 @@ fn disk_rides_a_plate_below_takeoff() {
 /// this length and restitution collapses inelastically (e below the N-disk threshold), and the
 /// engine has to get through it and leave a column at rest on the floor within 2 s.
 #[test]
-#[ignore = "not handled yet: multi-disk resting contact. The run stops with Stop::Pinned at \
-            t = 5.57e-3 s: disk 0 rests on the floor (riding) and disk 1 rests on it with zero normal \
-            speed while gravity pushes it in, which impulses cannot resolve (1000 non-approaching \
-            contacts in a row at one instant). Before the pinned detection it stalled on 2^20 such \
-            events; before resting contact, in TC chatter (2 096 723 TC collisions by 6.03e-3 s)"]
+#[ignore = "not handled yet: sliding contact. The run stops with Stop::Pinned at t = 5.57e-3 s: \
+            disk 0 rests on the floor against the left wall but still slides into it at 3.4e-4 m/s \
+            (above the resting speed, so it may not be stopped), and disk 1, leaning on it against \
+            the right wall, touches it with zero normal speed while gravity pushes it in: a disk \
+            sliding on another needs a continuous contact force, which impulses cannot give (1000 \
+            non-approaching contacts in a row at one instant). Stacks on disks at rest in the \
+            container are handled (upright_column_of_thirty_comes_to_rest_as_a_stack)"]
 fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
     let list = (0..30).map(|k| disk(if k % 2 == 0 { 0.55 } else { 0.95 }, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
     let mut scene = list_scene(list, 1.5, 40.0, 200.0);
@@ -210,6 +212,45 @@ fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
     assert_completed(&report, budget);
     let kinetic: Real = report.final_state.iter().map(|s| s.1.norm_squared()).sum();
     assert!(kinetic.sqrt() <= 1e-6 * (G * D).sqrt(), "the column is still moving: |v| = {}", kinetic.sqrt());
+}
+
+/// 30 smooth disks one exactly above another (gaps 0.05 d) in a box 10 d wide fall onto a
+/// fixed floor with e = 0.5. The contacts are all vertical, so the column is a 1D system: it
+/// collapses inelastically, the bottom disk comes to rest on the floor and each disk above
+/// comes to rest on the one below (a stack), all at rest, each exactly one diameter above the
+/// previous, within a bounded number of events.
+#[test]
+fn upright_column_of_thirty_comes_to_rest_as_a_stack() {
+    let list = (0..30).map(|k| disk(5.0, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
+    let mut scene = list_scene(list, 10.0, 40.0, 200.0);
+    scene.name = "upright column of 30, e = 0.5".into();
+    scene.restitution = Restitution::Constant(0.5);
+    let budget = 10_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert!(report.counters.stacking >= 29, "every disk but the lowest rests on another: {:?}", report.counters);
+    for (k, (position, velocity, _)) in report.final_state.iter().enumerate() {
+        assert_eq!(*velocity, Vec2::zeros(), "disk {k} still moves");
+        let expected = (0.5 + k as Real) * D;
+        assert!((position.y - expected).abs() <= 1e-12 * D, "disk {k} at {} d, not {} d", position.y / D, expected / D);
+    }
+}
+
+/// The same upright column on a plate vibrating with Γ = 2 and e = 0.5: the stack rests on
+/// the plate while it pushes up and the whole stack takes off when the plate's acceleration
+/// falls below −g (every disk resting on another is set free with its support).
+#[test]
+fn upright_column_on_a_vibrating_plate_takes_off_as_a_whole() {
+    let list = (0..30).map(|k| disk(5.0, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
+    let mut scene = list_scene(list, 10.0, 200.0, 20.0);
+    scene.name = "upright column of 30 on a plate, e = 0.5".into();
+    scene.restitution = Restitution::Constant(0.5);
+    scene.drive = Drive::Sine { frequency_hz: 20.0, gamma: 2.0 };
+    scene.sampling = Sampling { frames_per_period: 10, period_cycles: 1 };
+    let budget = 10_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert!(report.counters.stacking > 0 && report.counters.release > 0, "{:?}", report.counters);
 }
 
 // ---------------------------------------------------------------------------------------------

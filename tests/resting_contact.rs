@@ -6,7 +6,7 @@
 
 use std::f64::consts::{PI, TAU};
 use vibrobed::event::{Options, simulate};
-use vibrobed::math::Real;
+use vibrobed::math::{Real, Vec2};
 use vibrobed::observer::Observer;
 use vibrobed::scene::load::load_scene;
 
@@ -72,11 +72,12 @@ fn just_above_gamma_one_the_disk_takes_off_at_phase_arcsin_one_over_gamma() {
 }
 
 /// Two disks stacked on a fixed floor with e = 0.5: the bottom one comes to rest on the floor
-/// (rides it) and the top one ends touching it with zero normal speed while gravity pushes it
-/// in. Impulses cannot resolve that (multi-disk resting contact is not handled), so the run
-/// must stop at once with a `pinned` report naming a disk, not loop at one instant.
+/// (rides it) and the top one bounces on it ever lower (a two-body inelastic collapse) until
+/// its normal speed falls below the resting speed; then it rests on the resting disk (a
+/// stack). Before stacks existed this run stopped as `pinned`: the top disk touched with zero
+/// normal speed while gravity pushed it in, which impulses cannot resolve.
 #[test]
-fn a_disk_resting_on_a_resting_disk_stops_the_run_as_pinned() {
+fn a_disk_landing_on_a_resting_disk_rests_on_it() {
     let sets = [
         "restitution=Constant(0.5)",
         "rotation=Off",
@@ -90,10 +91,16 @@ fn a_disk_resting_on_a_resting_disk_stops_the_run_as_pinned() {
     ];
     let scene = load_scene(None, &sets.map(String::from)).expect("valid scene");
     let report = simulate(&scene, &Options::default(), &mut Takeoffs::default());
-    let stopped = report.stop.describe();
-    assert!(stopped.contains("pinned"), "{stopped}: {:?}", report.counters);
-    assert!(report.counters.total < 100_000, "{:?}", report.counters);
-    assert!(report.counters.landing >= 1);
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert!(report.counters.total < 10_000, "{:?}", report.counters);
+    // Each bounce of the top disk knocks the bottom one off the floor, so it lands many times.
+    assert!(report.counters.landing >= 1, "{:?}", report.counters);
+    assert_eq!(report.counters.stacking, 1, "{:?}", report.counters);
+    let d = 300e-6;
+    let [(bottom, v0, _), (top, v1, _)] = report.final_state[..] else { panic!("two disks") };
+    assert_eq!((v0, v1), (Vec2::zeros(), Vec2::zeros()), "both at rest");
+    assert_eq!(bottom.y, 0.5 * d, "the bottom disk rests on the floor");
+    assert!((top - bottom - Vec2::new(0.0, d)).norm() <= 1e-12 * d, "the top disk rests on it: {top:?}");
     assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
 }

@@ -23,8 +23,14 @@ pub struct Counters {
     pub replan: u64,
     /// Landings on the bottom slow enough to rest on it (resting contact begins).
     pub landing: u64,
+    /// Slow landings on a resting disk from above: the disk comes to rest on it (a stack).
+    pub stacking: u64,
+    /// Resting disks stopped sliding (slower than the resting speed on landing or at a wall).
+    pub halt: u64,
     /// Resting disks leaving the bottom as its acceleration falls below −g.
     pub takeoff: u64,
+    /// Disks resting on a disk that left its support, set free with it.
+    pub release: u64,
     /// Predicted contacts found receding when they came up (round-off at grazing incidence);
     /// no impulse is applied.
     pub receding: u64,

@@ -38,12 +38,24 @@ struct Disk {
     stamp: u32,
     cell: u32,
     slot: u32,
-    /// Resting on the bottom: the centre's height follows the bottom, and the stored vertical
-    /// position and velocity are unused.
-    riding: bool,
+    /// What the disk rests on: `FREE` (in flight), `BOTTOM`, or the index of a resting disk.
+    /// A resting disk moves with the container vertically: its stored `position.y` is its
+    /// centre's height above the bottom's surface, and its stored `velocity.y` is unused.
+    support: u32,
 }
 
+/// `Disk::support` of a disk in free flight.
+const FREE: u32 = u32::MAX;
+/// `Disk::support` of a disk resting on the bottom.
+const BOTTOM: u32 = u32::MAX - 1;
+
 impl Disk {
+    /// Whether the disk rests on the bottom or on a resting disk.
+    #[inline]
+    fn riding(&self) -> bool {
+        self.support != FREE
+    }
+
     /// Position at `t` in free flight.
     #[inline]
     fn position_at(&self, t: Real, g: Real) -> Vec2 {
@@ -287,7 +299,7 @@ where
                 stamp: 0,
                 cell: cell as u32,
                 slot,
-                riding: false,
+                support: FREE,
             });
             engine.plans.push(Plan {
                 contact_time: Real::INFINITY,
@@ -374,23 +386,20 @@ where
         }
     }
 
-    /// Position of `disk` at `t`: free flight, or riding the bottom.
+    /// Position of `disk` at `t`: free flight, or resting (carried by the bottom).
     #[inline]
     fn position_of(&self, disk: &Disk, t: Real) -> Vec2 {
-        if disk.riding {
-            Vec2::new(
-                disk.position.x + disk.velocity.x * (t - disk.time),
-                self.drive.height(t) + self.setup.disk.radius,
-            )
+        if disk.riding() {
+            Vec2::new(disk.position.x + disk.velocity.x * (t - disk.time), self.drive.height(t) + disk.position.y)
         } else {
             disk.position_at(t, self.setup.gravity)
         }
     }
 
-    /// Velocity of `disk` at `t`: free flight, or riding the bottom.
+    /// Velocity of `disk` at `t`: free flight, or resting (carried by the bottom).
     #[inline]
     fn velocity_of(&self, disk: &Disk, t: Real) -> Vec2 {
-        if disk.riding {
+        if disk.riding() {
             Vec2::new(disk.velocity.x, self.drive.velocity(t))
         } else {
             disk.velocity_at(t, self.setup.gravity)
@@ -425,19 +434,20 @@ where
     pub fn finish(&mut self) {
         let t = self.now;
         let riding_work: Real =
-            self.disks.iter().filter(|disk| disk.riding).map(|disk| self.riding_work(disk, t)).sum();
+            self.disks.iter().filter(|disk| disk.riding()).map(|disk| self.riding_work(disk, t)).sum();
         self.ledger.wall_work_j += riding_work;
         let final_energy = self.energy_at(t);
         self.ledger.close(final_energy);
     }
 
-    /// Work done by the bottom on a disk riding it from the disk's own time to `t`: the change
-    /// of its vertical kinetic and potential energy (its horizontal motion is untouched).
+    /// Work done by the bottom (through its supports) on a resting disk from the disk's own
+    /// time to `t`: the change of its vertical kinetic and potential energy (its horizontal
+    /// motion is untouched).
     fn riding_work(&self, disk: &Disk, t: Real) -> Real {
-        let (m, g, r) = (self.setup.disk.mass, self.setup.gravity, self.setup.disk.radius);
+        let (m, g, offset) = (self.setup.disk.mass, self.setup.gravity, disk.position.y);
         let vertical = |time: Real| {
             let speed = self.drive.velocity(time);
-            0.5 * m * speed * speed + m * g * (self.drive.height(time) + r)
+            0.5 * m * speed * speed + m * g * (self.drive.height(time) + offset)
         };
         vertical(t) - vertical(disk.time)
     }
@@ -474,12 +484,12 @@ where
     #[inline]
     fn crossing(&self, disk: &Disk, position: Vec2, velocity: Vec2) -> (Real, Face) {
         let (xs, zs) = self.grid.bounds(disk.cell as usize);
-        if !disk.riding {
+        if !disk.riding() {
             return time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs);
         }
         // Riding: horizontally linear; vertically the bottom carries the centre through a face.
         let mut exit = time_to_exit(position.x, position.y, velocity.x, 0.0, 0.0, xs, zs);
-        let carrier = self.drive.surface(self.now, self.setup.disk.radius);
+        let carrier = self.drive.surface(self.now, disk.position.y);
         let horizon = exit.0.min(self.setup.replan_interval);
         let face_at = |z| VerticalMotion { z, vz: 0.0, g: 0.0 };
         if let Some(up) = time_to_surface_from_above(&carrier, &face_at(zs.1), 0.0, horizon)
@@ -509,7 +519,7 @@ where
         let t = self.now;
         let g = self.setup.gravity;
         let sigma = 2.0 * self.setup.disk.radius;
-        let riding = self.disks[i].riding;
+        let riding = self.disks[i].riding();
         // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
         let periodic = self.setup.periodic.0 || self.setup.periodic.1;
         let (cells, count) = self.grid.block(columns, rows);
@@ -520,7 +530,7 @@ where
                     continue;
                 }
                 let other = &self.disks[j];
-                let contact = if riding || other.riding {
+                let contact = if riding || other.riding() {
                     self.contact_with_rider(i, position, velocity, other, plan)
                 } else {
                     // Both free: relative motion is linear, even under gravity.
@@ -547,20 +557,20 @@ where
         let sigma = 2.0 * self.setup.disk.radius;
         let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
         let dr = self.nearest_image(other_position - position);
-        let riding = self.disks[i].riding;
-        if riding == other.riding {
-            // Both riding the same bottom: relative motion is horizontal and linear.
+        let riding = self.disks[i].riding();
+        if riding == other.riding() {
+            // Both carried by the bottom: relative motion is horizontal and linear.
             return time_to_contact(dr, other_velocity - velocity, sigma);
         }
         // Not cut at the crossing: after a crossing only the new cells are scanned, so a contact
         // with a disk in a cell that stays adjacent must be found now.
         let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
-        let ((free_p, free_v), rider) = if riding {
-            ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x })
+        let ((free_p, free_v), rider, offset) = if riding {
+            ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x }, self.disks[i].position.y)
         } else {
-            ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x })
+            ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x }, other.position.y)
         };
-        let carrier = self.drive.surface(t, self.setup.disk.radius);
+        let carrier = self.drive.surface(t, offset);
         time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
     }
 
@@ -589,9 +599,11 @@ where
                 plan,
             );
         }
-        if self.disks[i].riding {
-            let takeoff = self.drive.takeoff_after(t, self.setup.gravity);
-            consider(Some(takeoff - t), Contact::Takeoff, plan);
+        if self.disks[i].riding() {
+            // A disk resting on another leaves when its support does.
+            if self.disks[i].support == BOTTOM {
+                consider(Some(self.takeoff_after(t) - t), Contact::Takeoff, plan);
+            }
             return;
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
@@ -603,6 +615,21 @@ where
         if row >= self.lid_row {
             consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
         }
+    }
+
+    /// The takeoff time after `t`, moved on by a few ulps if needed so that the bottom's
+    /// acceleration is strictly below −g there: at the exact root the gap to a disk leaving
+    /// it has a triple zero, which the root finder would report as a touch at once.
+    fn takeoff_after(&self, t: Real) -> Real {
+        let g = self.setup.gravity;
+        let mut takeoff = self.drive.takeoff_after(t, g);
+        for _ in 0..64 {
+            if !takeoff.is_finite() || self.drive.acceleration(takeoff) < -g {
+                break;
+            }
+            takeoff = takeoff.next_up();
+        }
+        takeoff
     }
 
     /// Moves disk `i` into the neighbouring cell its plan names and updates its plan: a still
@@ -746,27 +773,41 @@ where
         }
     }
 
-    /// Brings disk `i` to the current time (its stored state becomes its state now).
+    /// Brings disk `i` to the current time (its stored state becomes its state now; a resting
+    /// disk keeps its height above the bottom) and returns its motion now.
     #[inline]
     fn bring_to_now(&mut self, i: usize) -> Motion {
         let t = self.now;
-        if self.disks[i].riding {
+        let velocity = self.velocity_of(&self.disks[i], t);
+        if self.disks[i].riding() {
             self.ledger.wall_work_j += self.riding_work(&self.disks[i], t);
+            let disk = &mut self.disks[i];
+            disk.position.x += disk.velocity.x * (t - disk.time);
+            disk.time = t;
+        } else {
+            let position = self.position_of(&self.disks[i], t);
+            let disk = &mut self.disks[i];
+            disk.position = position;
+            disk.velocity = velocity;
+            disk.time = t;
         }
-        let (position, velocity) = (self.position_of(&self.disks[i], t), self.velocity_of(&self.disks[i], t));
-        let disk = &mut self.disks[i];
-        disk.position = position;
-        disk.velocity = velocity;
-        disk.time = t;
-        Motion { velocity, spin: disk.spin }
+        Motion { velocity, spin: self.disks[i].spin }
     }
 
     fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
         let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
-        let dr = self.nearest_image(self.disks[j].position - self.disks[i].position);
+        let t = self.now;
+        let dr = self.nearest_image(self.position_of(&self.disks[j], t) - self.position_of(&self.disks[i], t));
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
+        if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
+            let (motion, support) = if upper == i { (a, b) } else { (b, a) };
+            self.come_to_rest_on(upper, lower, motion, support, observer);
+            self.predict(i);
+            self.predict(j);
+            return self.watch_collapse(&[i, j]);
+        }
         let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
         let outcome = if tc {
             self.collapse.tc_collisions += 1;
@@ -795,11 +836,59 @@ where
         if outcome.normal_speed > 0.0 { self.watch_collapse(&[i, j]) } else { Ok(()) }
     }
 
+    /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
+    /// resting contact: one rests, at rest in the container, and the other lands on it from
+    /// above with a normal speed below the resting speed (or touches it, pushed in), while the
+    /// container pushes up (acceleration above −g). Returns (upper, lower).
+    fn lands_on(&self, i: usize, j: usize, dr: Vec2, a: Motion, b: Motion) -> Option<(usize, usize)> {
+        let (upper, lower) = match (self.disks[i].riding(), self.disks[j].riding()) {
+            (false, true) if dr.y < 0.0 => (i, j),
+            (true, false) if dr.y > 0.0 => (j, i),
+            _ => return None,
+        };
+        let slow = (a.velocity - b.velocity).dot(&dr).abs() < self.setup.resting_speed * dr.norm();
+        let support_still = self.disks[lower].velocity.x == 0.0;
+        (slow && support_still && self.drive.acceleration(self.now) > -self.setup.gravity).then_some((upper, lower))
+    }
+
+    /// Disk `upper` comes to rest on the resting disk `lower`: it takes on `lower`'s velocity
+    /// (a perfectly inelastic contact with a body carried by the bottom; its spin is kept) and
+    /// from then on moves with the container, at its present height above the bottom.
+    fn come_to_rest_on(
+        &mut self,
+        upper: usize,
+        lower: usize,
+        motion: Motion,
+        support: Motion,
+        observer: &mut dyn Observer,
+    ) {
+        let m = self.setup.disk.mass;
+        let change = support.velocity - motion.velocity;
+        let dissipated = 0.5 * m * change.norm_squared();
+        let work = m * change.dot(&support.velocity);
+        self.set_motion(upper, Motion { velocity: support.velocity, spin: motion.spin });
+        let disk = &mut self.disks[upper];
+        disk.position.y -= self.drive.height(self.now);
+        disk.support = lower as u32;
+        self.counters.disk_disk += 1;
+        self.counters.stacking += 1;
+        self.ledger.dissipated_j += dissipated;
+        self.ledger.wall_work_j += work;
+        let normal = self.position_of(&self.disks[lower], self.now) - self.position_of(&self.disks[upper], self.now);
+        observer.collision(&CollisionEvent {
+            time: self.now,
+            kind: CollisionKind::Pair(upper, lower),
+            normal_speed: -change.dot(&normal.normalize()),
+            dissipated,
+            work,
+        });
+    }
+
     fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
         let a = self.bring_to_now(i);
         let t = self.now;
         let r = self.setup.disk.radius;
-        let p = self.disks[i].position;
+        let p = self.position_of(&self.disks[i], t);
         let plate = self.drive.height(t);
         let (n, gap, kind) = match surface {
             Contact::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r, CollisionKind::LeftWall(i)),
@@ -811,13 +900,29 @@ where
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
+        if self.disks[i].riding()
+            && matches!(surface, Contact::LeftWall | Contact::RightWall)
+            && approach.abs() < self.setup.resting_speed
+        {
+            self.halt(i, observer, kind);
+            self.predict(i);
+            return Ok(());
+        }
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
         let lands = surface == Contact::Bottom
             && approach.abs() < self.setup.resting_speed
             && self.drive.acceleration(t) > -self.setup.gravity;
         let outcome = if lands {
             // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
-            disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a)
+            let mut outcome = disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a);
+            let sliding = a.velocity.x + outcome.dv.x;
+            if sliding.abs() < self.setup.resting_speed {
+                // Slower than the resting speed along the bottom too: it stops sliding.
+                outcome.dv.x -= sliding;
+                outcome.dissipated += 0.5 * self.setup.disk.mass * sliding * sliding;
+                self.counters.halt += 1;
+            }
+            outcome
         } else if self.collapse.in_contact(i, t) {
             self.collapse.tc_collisions += 1;
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
@@ -830,7 +935,9 @@ where
         } else {
             self.set_motion(i, outcome.apply(a));
             if lands {
-                self.disks[i].riding = true;
+                let disk = &mut self.disks[i];
+                disk.position.y = r;
+                disk.support = BOTTOM;
                 self.counters.landing += 1;
             }
             match surface {
@@ -852,13 +959,56 @@ where
         if applied { self.watch_collapse(&[i]) } else { Ok(()) }
     }
 
+    /// A resting disk (brought to now) sliding into a side wall slower than the resting speed
+    /// stops there (e_n = 0) and stays resting, now at rest in the container, so that disks
+    /// can come to rest on it. Its sliding energy is dissipated.
+    fn halt(&mut self, i: usize, observer: &mut dyn Observer, kind: CollisionKind) {
+        let disk = &mut self.disks[i];
+        let speed = disk.velocity.x;
+        let dissipated = 0.5 * self.setup.disk.mass * speed * speed;
+        disk.velocity.x = 0.0;
+        disk.stamp = disk.stamp.wrapping_add(1);
+        self.counters.halt += 1;
+        self.counters.side_wall += 1;
+        self.ledger.dissipated_j += dissipated;
+        observer.collision(&CollisionEvent { time: self.now, kind, normal_speed: speed.abs(), dissipated, work: 0.0 });
+    }
+
+    /// Gives disk `i` (brought to now) a new motion in free flight; a resting disk leaves its
+    /// support, and the disks resting on it leave theirs.
     #[inline]
     fn set_motion(&mut self, i: usize, motion: Motion) {
+        let was_riding = self.disks[i].riding();
+        let height = if was_riding { self.drive.height(self.now) } else { 0.0 };
         let disk = &mut self.disks[i];
+        debug_assert!(disk.time == self.now, "set_motion on a disk not brought to now");
+        disk.position.y += height;
         disk.velocity = motion.velocity;
         disk.spin = motion.spin;
         disk.stamp = disk.stamp.wrapping_add(1);
-        disk.riding = false;
+        disk.support = FREE;
+        if was_riding {
+            self.release_dependents(i);
+        }
+    }
+
+    /// Disks resting on disk `i`, which has just left its support, fly freely from their
+    /// resting motion (and so, in turn, do the disks resting on them).
+    #[inline(never)]
+    fn release_dependents(&mut self, i: usize) {
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+        let mut dependents: Vec<u32> = Vec::new();
+        for &cell in &cells[..count] {
+            dependents.extend(self.grid.members(cell).iter().filter(|&&j| self.disks[j as usize].support == i as u32));
+        }
+        for j in dependents {
+            let motion = self.bring_to_now(j as usize);
+            self.set_motion(j as usize, motion);
+            self.counters.release += 1;
+            self.predict(j as usize);
+        }
     }
 
     #[inline]
