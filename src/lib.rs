@@ -12,3 +12,4 @@ pub mod physics;
 pub mod predict;
 pub mod scene;
 pub mod stats;
+pub mod step;

@@ -1,5 +1,6 @@
 //! The event-driven engine: builds the runtime state a scene calls for, specialised to its
-//! effects (restitution law, rotation, drive) once at start-up, and runs it.
+//! effects (restitution law, rotation, drive) once at start-up by the shared
+//! [`dispatch`](crate::physics::effects::dispatch), and runs it.
 
 pub mod calendar;
 pub mod cells;
@@ -11,16 +12,15 @@ pub mod surfaces;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::drive::{FixedDrive, SineDrive};
-use crate::physics::energy::DiskProperties;
-use crate::physics::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
-use crate::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
-use crate::scene::Derived;
-use crate::scene::model::{self, Scene, WallTangential};
+use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules};
 use counters::{Counters, Ledger};
 use engine::{Engine, Setup, Stop};
+use std::marker::PhantomData;
 use std::time::Instant;
 use surfaces::SurfacePredictor;
 
@@ -63,69 +63,34 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
 pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
-    let run = Run { scene, options, observer };
-    match scene.restitution {
-        model::Restitution::Paper { b, alpha, e } => {
-            run.with_law::<C, _>(PaperLaw::new(b, alpha, e, scene.gravity_m_s2, scene.disks.diameter_m))
-        }
-        model::Restitution::Constant(e) => run.with_law::<C, _>(ConstantLaw(e)),
-    }
+    dispatch(scene, Run::<C> { scene, options, observer, calendar: PhantomData })
 }
 
-/// The pieces of a run, threaded through the effect dispatch.
-struct Run<'a> {
+/// The pieces of a run, handed to the effect dispatch.
+struct Run<'a, C> {
     scene: &'a Scene,
     options: &'a Options<'a>,
     observer: &'a mut dyn Observer,
+    calendar: PhantomData<C>,
 }
 
-impl Run<'_> {
-    fn with_law<C: Calendar, R: RestitutionLaw>(self, law: R) -> Report {
-        match self.scene.rotation {
-            model::Rotation::Off => self.with_tangential::<C, R, _>(law, Frictionless),
-            model::Rotation::Rough { delta, walls: WallTangential::Reverse } => {
-                self.with_tangential::<C, R, _>(law, RoughReverseWalls { delta })
-            }
-            model::Rotation::Rough { delta, walls: WallTangential::Smooth } => {
-                self.with_tangential::<C, R, _>(law, RoughSmoothWalls { delta })
-            }
-        }
-    }
+impl<C: Calendar> EffectVisitor for Run<'_, C> {
+    type Output = Report;
 
-    fn with_tangential<C: Calendar, R: RestitutionLaw, T: Tangential>(self, law: R, tangential: T) -> Report {
-        match self.scene.drive {
-            model::Drive::Sine { frequency_hz, gamma } => {
-                let drive = SineDrive::from_gamma(frequency_hz, gamma, self.scene.gravity_m_s2);
-                self.go::<C, R, T, _>(law, tangential, drive, drive.amplitude)
-            }
-            model::Drive::Fixed { .. } => self.go::<C, R, T, _>(law, tangential, FixedDrive, 0.0),
-        }
-    }
-
-    fn go<C: Calendar, R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(
-        self,
-        law: R,
-        tangential: T,
-        drive: D,
-        amplitude: Real,
-    ) -> Report {
+    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Report {
+        let Effects { law, tangential, drive, amplitude } = effects;
         let scene = self.scene;
         let d = scene.disks.diameter_m;
-        let delta = match scene.rotation {
-            model::Rotation::Off => None,
-            model::Rotation::Rough { delta, .. } => Some(delta),
-        };
         let period = scene.drive.period_s();
-        let sampling = &scene.sampling;
-        let frame_spacing = period * sampling.period_cycles as Real / sampling.frames_per_period as Real;
+        let schedule = Schedule::of(scene);
         let setup = Setup {
-            disk: DiskProperties::new(d, scene.disks.mass_kg, delta),
+            disk: disk_properties(scene),
             gravity: scene.gravity_m_s2,
             width: scene.container.width_d * d,
             height: scene.container.height_d * d,
             amplitude,
-            end_time: (scene.run.transient_cycles + scene.run.cycles) * period,
-            frames: (scene.run.transient_cycles * period, frame_spacing, Derived::of(scene).frames),
+            end_time: schedule.end_time,
+            frames: (schedule.first_frame, schedule.frame_spacing, schedule.frames),
             replan_interval: period,
             max_events: scene.run.max_events,
             stall_window: 1 << 20,

@@ -1,8 +1,10 @@
 //! The collision model of MODEL.md, shared by the event-driven and time-driven schemes: the
-//! restitution laws, the collision operators and the plate's motion. Knows neither scheme.
+//! restitution laws, the collision operators and the plate's motion, and the one dispatch that
+//! turns a scene's effects into concrete types for either scheme (`effects`).
 
 pub mod collide;
 pub mod drive;
+pub mod effects;
 pub mod energy;
 pub mod restitution;
 pub mod tangential;

@@ -1,0 +1,120 @@
+//! The one place where a scene's effects (restitution law × tangential rule × drive) become
+//! concrete types: both schemes hand a visitor to [`dispatch`] and are monomorphised once per
+//! combination, so their hot loops carry no `if effect_enabled` tests and no copy of this match.
+//!
+//! Also here: what a run of either scheme must honour to be comparable with the other, the
+//! disk properties and the schedule (end time and exact frame times).
+//!
+//! The drive bound is the event engine's [`SurfacePredictor`] (implemented for both drives;
+//! the time-driven scheme uses it to find plate and lid contacts within a step). It belongs
+//! with the drives; it lives in `event/` for historical reasons.
+
+use super::drive::{FixedDrive, SineDrive};
+use super::energy::DiskProperties;
+use super::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
+use super::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
+use crate::event::surfaces::SurfacePredictor;
+use crate::math::Real;
+use crate::scene::Derived;
+use crate::scene::model::{self, Scene, WallTangential};
+
+/// A scene's effects as concrete values.
+#[derive(Debug, Clone, Copy)]
+pub struct Effects<R, T, D> {
+    /// The restitution law e(v).
+    pub law: R,
+    /// The tangential rule (rotation).
+    pub tangential: T,
+    /// The container's motion.
+    pub drive: D,
+    /// Largest excursion of the container from its mean position, in m (0 for a fixed one).
+    pub amplitude: Real,
+}
+
+/// Something run once with a scene's concrete effects (a scheme's set-up and main loop).
+pub trait EffectVisitor {
+    /// What the run returns.
+    type Output;
+    /// Runs with the effects, monomorphised for their types.
+    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Self::Output;
+}
+
+/// Builds the scene's effects and hands them to `visitor`.
+pub fn dispatch<V: EffectVisitor>(scene: &Scene, visitor: V) -> V::Output {
+    match scene.restitution {
+        model::Restitution::Paper { b, alpha, e } => {
+            with_law(scene, visitor, PaperLaw::new(b, alpha, e, scene.gravity_m_s2, scene.disks.diameter_m))
+        }
+        model::Restitution::Constant(e) => with_law(scene, visitor, ConstantLaw(e)),
+    }
+}
+
+fn with_law<V: EffectVisitor, R: RestitutionLaw>(scene: &Scene, visitor: V, law: R) -> V::Output {
+    match scene.rotation {
+        model::Rotation::Off => with_tangential(scene, visitor, law, Frictionless),
+        model::Rotation::Rough { delta, walls: WallTangential::Reverse } => {
+            with_tangential(scene, visitor, law, RoughReverseWalls { delta })
+        }
+        model::Rotation::Rough { delta, walls: WallTangential::Smooth } => {
+            with_tangential(scene, visitor, law, RoughSmoothWalls { delta })
+        }
+    }
+}
+
+fn with_tangential<V: EffectVisitor, R: RestitutionLaw, T: Tangential>(
+    scene: &Scene,
+    visitor: V,
+    law: R,
+    tangential: T,
+) -> V::Output {
+    match scene.drive {
+        model::Drive::Sine { frequency_hz, gamma } => {
+            let drive = SineDrive::from_gamma(frequency_hz, gamma, scene.gravity_m_s2);
+            visitor.visit(Effects { law, tangential, drive, amplitude: drive.amplitude })
+        }
+        model::Drive::Fixed { .. } => visitor.visit(Effects { law, tangential, drive: FixedDrive, amplitude: 0.0 }),
+    }
+}
+
+/// Radius, mass and moment of inertia of the scene's disks (no inertia without rotation).
+pub fn disk_properties(scene: &Scene) -> DiskProperties {
+    let delta = match scene.rotation {
+        model::Rotation::Off => None,
+        model::Rotation::Rough { delta, .. } => Some(delta),
+    };
+    DiskProperties::new(scene.disks.diameter_m, scene.disks.mass_kg, delta)
+}
+
+/// When a run ends and when it takes frames: the same for both schemes, so that their
+/// statistics compare phase by phase.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Schedule {
+    /// Simulated time at which the run ends, (transient + cycles) periods, in s.
+    pub end_time: Real,
+    /// Time of the first frame, at the end of the transient, in s.
+    pub first_frame: Real,
+    /// Time between frames, one sampling period over its frame count, in s.
+    pub frame_spacing: Real,
+    /// Number of frames ([`Derived::frames`]).
+    pub frames: u64,
+}
+
+impl Schedule {
+    /// The schedule of `scene`.
+    pub fn of(scene: &Scene) -> Schedule {
+        let period = scene.drive.period_s();
+        let sampling = &scene.sampling;
+        Schedule {
+            end_time: (scene.run.transient_cycles + scene.run.cycles) * period,
+            first_frame: scene.run.transient_cycles * period,
+            frame_spacing: period * sampling.period_cycles as Real / sampling.frames_per_period as Real,
+            frames: Derived::of(scene).frames,
+        }
+    }
+
+    /// Time of frame `k` (counted from 0): `first_frame + frame_spacing · k`, or +∞ past the last.
+    #[inline]
+    pub fn frame_time(&self, k: u64) -> Real {
+        if k < self.frames { self.first_frame + self.frame_spacing * k as Real } else { Real::INFINITY }
+    }
+}

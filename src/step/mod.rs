@@ -1,0 +1,255 @@
+//! The paper's time-driven scheme (Huang et al., section 2.1): "after every fixed time-step …
+//! we find particles that are going to collide with each other, bottom or side walls in the
+//! time step. For the particles found we update locations, translational and angular
+//! velocities according to the collision model … only binary collisions occur."
+//!
+//! It is the baseline the event-driven engine is validated against, so it is kept a plain
+//! reading of that sentence, not an event engine in disguise: contacts are looked for once per
+//! step, from the state at the step's start, and never re-predicted inside the step.
+//!
+//! # One step, from t to t + h (h = dt, shorter only for the run's last step)
+//! Steps start at t_k = k·dt exactly (k·dt is computed, not accumulated).
+//! 1. **Detect.** All disks are at time t. A cell list (rebuilt every step, cells at least
+//!    d + 2 v_max h wide, so that every pair that can close its gap within the step sits in
+//!    neighbouring cells) gives the candidate pairs. Each pair, each side wall, the plate and
+//!    the lid are asked for the time τ ∈ [0, h) of their first contact *while approaching*,
+//!    by the shared predictors of `predict/`: disk–disk by the stable quadratic (relative
+//!    motion is linear under gravity), side walls linearly, the plate and lid by the drive's
+//!    predictor (the exact quadratic for a fixed container; for z_p = A sin ωt the guaranteed
+//!    earliest-root search of `predict/disk_plate.rs`, with the horizon h). A contact whose
+//!    time is h or later belongs to the next step. Pairs or disk–surface pairs already
+//!    overlapping and approaching at t get τ = 0 (they collide at the step's start);
+//!    overlapping and receding ones are left alone.
+//! 2. **Order.** The contacts are sorted by τ. Ties, which in practice are the contacts found
+//!    overlapping at the step's start (all τ = 0), go deepest overlap first, then by the lower
+//!    disk number, then pairs (by partner number) before left wall, right wall, plate, lid.
+//!    Deepest first matters: ordering τ = 0 ties by disk number alone lets the same contact of
+//!    a disk pressed between two partners lose every step, and its overlap grows without bound
+//!    (in the paper scene over two cycles with dt = 1e-5 s: deepest overlap 0.97 d by disk
+//!    number, 0.22 d deepest first). The order is deterministic.
+//! 3. **Collide, each disk at most once.** In that order, a contact whose disks have not yet
+//!    collided in this step is processed: its disk(s) move in free flight to t + τ, the shared
+//!    operator (`physics::collide::disk_disk` or `disk_surface`, with the scene's restitution
+//!    law and tangential rule, the container's velocity (0, ż_p(t+τ)) for a surface) is applied
+//!    there, and the disk(s) are marked used. **A disk meeting two partners in one step:** its
+//!    earliest contact wins; every later contact in the step that involves a used disk is
+//!    skipped and counted in `unprocessed_contacts` (it was predicted from a trajectory that no
+//!    longer holds). The skipped partner, if unused, keeps flying and may still take a later
+//!    contact of its own. Nothing is predicted again within the step: a used disk flies on with
+//!    its new velocity to the step's end even if that takes it into a neighbour or a wall; the
+//!    overlap is seen at the step's end, and the next step finds the pair overlapping and
+//!    approaching and collides it at τ = 0. A contact found not approaching when processed
+//!    (round-off at grazing incidence) applies no impulse and is counted in `receding_contacts`.
+//! 4. **Drift.** Every disk moves from its stored time (t, or its collision time) to t + h on
+//!    the exact parabola of free flight (x += vₓ s, z += (v_z − g s/2) s, v_z −= g s). On a
+//!    periodic axis positions are folded back into the box.
+//!
+//! Why collide at the predicted time τ rather than at the step's end: the paper says particles
+//! "going to collide … in the time step" are found, which is a prediction; colliding at τ makes
+//! an isolated collision exact (no error of order dt in its time or place), so every error of
+//! the scheme comes from what the paper's rule itself leaves out: a second contact of a disk
+//! within one step, and contacts created by a collision within the step.
+//!
+//! # What the scheme gets wrong, counted
+//! - `overlapping_pairs`: disk pairs overlapping by more than [`OVERLAP_TOLERANCE_D`] at a step
+//!   boundary (the initial state, the end of every step), counted once per pair and step;
+//!   `container_overlaps` the same for a disk reaching into a wall, the plate or the lid.
+//! - `max_overlap_d`: the deepest overlap (disk–disk or disk–container) at any step boundary,
+//!   in diameters.
+//! - `unprocessed_contacts`: contacts found in a step but skipped because a disk had already
+//!   collided in it.
+//!
+//! A resting disk, or a dense bed pressed on the plate by gravity, collides once per step at most
+//! and sinks into its support: with constant e a disk on a fixed floor settles into a state where
+//! it sinks by g dt² (1 − e)/(2(1 + e)) per step (`tests/step_scheme.rs` checks this). In the
+//! paper's scene, once the layer has landed (first two cycles from rest), about 400 pairs overlap
+//! at every step end with dt = 1e-5 s (deepest 0.22 d), and about 13 with dt = 1e-6 s (0.018 d).
+//!
+//! # Frames
+//! Frames come at exactly the event scheme's times ([`Schedule`]: the first at the end of the
+//! transient, then every sampling period / frames per period, `Derived::frames` of them), to
+//! the same [`Observer`]. Steps are *not* shortened for them: a frame inside a step is taken,
+//! in time order with the step's collisions, by drifting a copy of every disk from its stored
+//! state (its state at the step's start, or just after its collision) to the frame time. The
+//! scheme's state never depends on when frames are taken. A frame at the same instant as a
+//! collision sees the state before it.
+//!
+//! # What the event engine has and this scheme does not need
+//! - The TC collapse rule: a disk collides at most once per step, so collisions cannot
+//!   accumulate at one instant; `scene.collapse` is ignored.
+//! - Resting contact (`scene.resting`): a fixed step never stalls on infinitely many bounces
+//!   in finite time; a disk at rest on the plate just collides about once per step.
+//! - `scene.run.max_events`: the step budget is [`StepOptions::max_steps`].
+//!
+//! Periodic sides and a periodic bottom work as in the event engine (nearest image, folded
+//! positions).
+
+mod cells;
+mod scheme;
+
+pub use scheme::OVERLAP_TOLERANCE_D;
+
+use crate::event::counters::Ledger;
+use crate::event::surfaces::SurfacePredictor;
+use crate::initial::initial_disks;
+use crate::math::{Real, Vec2};
+use crate::observer::Observer;
+use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::scene::model::{self, Scene};
+use scheme::{Setup, Stepper};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Run options that are not part of the physics.
+#[derive(Clone, Copy, Default)]
+pub struct StepOptions<'a> {
+    /// Called with the fraction of the run done, every 1024 steps.
+    pub progress: Option<&'a dyn Fn(f64)>,
+    /// Stop after this many steps (none by default).
+    pub max_steps: Option<u64>,
+}
+
+/// Collisions processed, by kind.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct StepCollisions {
+    /// Disk–disk collisions.
+    pub disk_disk: u64,
+    /// Collisions with the left or right wall.
+    pub side_wall: u64,
+    /// Collisions with the plate (the bottom).
+    pub plate: u64,
+    /// Collisions with the lid.
+    pub lid: u64,
+}
+
+impl StepCollisions {
+    /// Collisions of every kind.
+    pub fn total(&self) -> u64 {
+        self.disk_disk + self.side_wall + self.plate + self.lid
+    }
+}
+
+/// Why a time-driven run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StepStop {
+    /// The run reached its end time.
+    Completed,
+    /// [`StepOptions::max_steps`] steps were taken.
+    StepBudget(u64),
+}
+
+impl StepStop {
+    /// The `stopped` string of summary.json.
+    pub fn describe(&self) -> String {
+        match self {
+            StepStop::Completed => "completed".into(),
+            StepStop::StepBudget(n) => format!("step budget of {n} steps used up"),
+        }
+    }
+}
+
+/// What a time-driven run did and what it got wrong.
+#[derive(Debug, Clone, Serialize)]
+pub struct StepReport {
+    /// Number of disks.
+    pub disks: usize,
+    /// The time step, in s.
+    pub dt_s: Real,
+    /// Steps taken.
+    pub steps: u64,
+    /// Simulated time reached, in s.
+    pub simulated_time: Real,
+    /// Wall-clock time of the run (without set-up), in s.
+    pub wall_time_s: f64,
+    /// Collisions processed, by kind.
+    pub collisions: StepCollisions,
+    /// The energy ledger, closed as the event engine closes it.
+    pub ledger: Ledger,
+    /// Deepest overlap at any step boundary, disk–disk or disk–container, in diameters.
+    pub max_overlap_d: Real,
+    /// Disk pairs overlapping at a step boundary, counted once per pair and step.
+    pub overlapping_pairs: u64,
+    /// Disks reaching into a wall, the plate or the lid at a step boundary, once per disk and step.
+    pub container_overlaps: u64,
+    /// Contacts found in a step but skipped because one of its disks had already collided in it.
+    pub unprocessed_contacts: u64,
+    /// Contacts found not approaching when processed (no impulse applied).
+    pub receding_contacts: u64,
+    /// Frames handed to the observer.
+    pub frames: u64,
+    /// Why the run ended.
+    pub stop: StepStop,
+    /// Position, velocity and spin of every disk at the end (not serialised: summary.json
+    /// carries its hash).
+    #[serde(skip)]
+    pub final_state: Vec<(Vec2, Vec2, Real)>,
+}
+
+/// Runs `scene` with the paper's time-driven scheme and fixed step `dt` (s), from the same
+/// initial state as the event scheme, reporting collisions and frames to `observer`.
+///
+/// Panics if `dt` is not a positive finite number.
+pub fn simulate_step(scene: &Scene, dt: Real, options: &StepOptions<'_>, observer: &mut dyn Observer) -> StepReport {
+    assert!(dt.is_finite() && dt > 0.0, "the time step must be positive and finite, not {dt}");
+    dispatch(scene, Run { scene, dt, options, observer })
+}
+
+/// The pieces of a run, handed to the effect dispatch.
+struct Run<'a> {
+    scene: &'a Scene,
+    dt: Real,
+    options: &'a StepOptions<'a>,
+    observer: &'a mut dyn Observer,
+}
+
+impl EffectVisitor for Run<'_> {
+    type Output = StepReport;
+
+    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> StepReport {
+        let Effects { law, tangential, drive, amplitude } = effects;
+        let scene = self.scene;
+        let d = scene.disks.diameter_m;
+        let setup = Setup {
+            disk: disk_properties(scene),
+            gravity: scene.gravity_m_s2,
+            width: scene.container.width_d * d,
+            height: scene.container.height_d * d,
+            amplitude,
+            periodic: (scene.container.sides == model::Sides::Periodic, scene.bottom == model::Bottom::Periodic),
+            dt: self.dt,
+            schedule: Schedule::of(scene),
+            max_steps: self.options.max_steps,
+        };
+        let mut stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
+        let started = Instant::now();
+        let progress = self.options.progress;
+        let end = setup.schedule.end_time;
+        let stop = stepper.run(self.observer, &mut |t| {
+            if let Some(report) = progress {
+                report(t / end);
+            }
+        });
+        let wall_time_s = started.elapsed().as_secs_f64();
+        stepper.finish();
+        StepReport {
+            disks: stepper.len(),
+            dt_s: self.dt,
+            steps: stepper.steps,
+            simulated_time: stepper.now,
+            wall_time_s,
+            collisions: stepper.collisions,
+            ledger: stepper.ledger,
+            max_overlap_d: stepper.max_overlap / d,
+            overlapping_pairs: stepper.overlapping_pairs,
+            container_overlaps: stepper.container_overlaps,
+            unprocessed_contacts: stepper.unprocessed_contacts,
+            receding_contacts: stepper.receding_contacts,
+            frames: stepper.frames_taken(),
+            stop,
+            final_state: stepper.state(),
+        }
+    }
+}

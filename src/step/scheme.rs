@@ -1,0 +1,470 @@
+//! The time-driven stepper: state of every disk at one common time, advanced one fixed step at
+//! a time by detect → sort → collide (each disk at most once) → drift. The rules are in the
+//! module doc of [`crate::step`].
+
+use super::cells::CellList;
+use super::{StepCollisions, StepStop};
+use crate::event::counters::Ledger;
+use crate::event::surfaces::SurfacePredictor;
+use crate::initial::InitialDisk;
+use crate::math::{Real, Vec2};
+use crate::observer::{CollisionEvent, CollisionKind, Frame, Observer};
+use crate::physics::collide::{Motion, disk_disk, disk_surface};
+use crate::physics::effects::Schedule;
+use crate::physics::energy::DiskProperties;
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_line::time_to_vertical_wall;
+use crate::predict::disk_plate::VerticalMotion;
+
+/// Overlaps shallower than this fraction of a diameter are round-off, not counted as
+/// overlapping (they still enter the deepest overlap).
+pub const OVERLAP_TOLERANCE_D: Real = 1e-10;
+
+/// The container and run parameters the stepper needs, all SI.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Setup {
+    pub disk: DiskProperties,
+    pub gravity: Real,
+    pub width: Real,
+    pub height: Real,
+    /// The drive's amplitude A (0 for a fixed container).
+    pub amplitude: Real,
+    /// Whether x (no side walls) and z (no bottom, no lid) are periodic.
+    pub periodic: (bool, bool),
+    pub dt: Real,
+    pub schedule: Schedule,
+    pub max_steps: Option<u64>,
+}
+
+/// What a contact found in a step is with. Disks are numbered in `u32`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum With {
+    Disk(u32),
+    LeftWall,
+    RightWall,
+    Bottom,
+    Lid,
+}
+
+/// A contact predicted within the current step: disk `first` meets `with` at `tau` after the
+/// step's start (`first` < the partner for pairs); `depth` is how far they overlap at the
+/// step's start (≤ 0 if they do not).
+#[derive(Debug, Clone, Copy)]
+struct Contact {
+    tau: Real,
+    depth: Real,
+    first: u32,
+    with: With,
+}
+
+/// The time-driven scheme, specialised to a restitution law, a tangential rule and a drive.
+pub(crate) struct Stepper<R, T, D> {
+    law: R,
+    tangential: T,
+    drive: D,
+    setup: Setup,
+    /// Each disk's state at `clock[i]` after the current step's start.
+    position: Vec<Vec2>,
+    velocity: Vec<Vec2>,
+    spin: Vec<Real>,
+    clock: Vec<Real>,
+    /// Whether the disk has collided in the current step.
+    used: Vec<bool>,
+    cells: CellList,
+    contacts: Vec<Contact>,
+    /// Bound on the plate's speed, A ω.
+    plate_speed: Real,
+    /// Frame buffers, reused.
+    frame_positions: Vec<Vec2>,
+    frame_velocities: Vec<Vec2>,
+    frames_taken: u64,
+    pub steps: u64,
+    pub now: Real,
+    pub collisions: StepCollisions,
+    pub ledger: Ledger,
+    /// Deepest overlap at a step end, in m.
+    pub max_overlap: Real,
+    pub overlapping_pairs: u64,
+    pub container_overlaps: u64,
+    pub unprocessed_contacts: u64,
+    pub receding_contacts: u64,
+}
+
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
+    pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
+        let n = initial.len();
+        let mut stepper = Stepper {
+            law,
+            tangential,
+            drive,
+            setup,
+            position: initial.iter().map(|k| k.position).collect(),
+            velocity: initial.iter().map(|k| k.velocity).collect(),
+            spin: initial.iter().map(|k| k.spin).collect(),
+            clock: vec![0.0; n],
+            used: vec![false; n],
+            cells: CellList::new(setup.width, setup.height, setup.periodic),
+            contacts: Vec::new(),
+            plate_speed: (setup.amplitude * drive.max_acceleration()).sqrt(),
+            frame_positions: vec![Vec2::zeros(); n],
+            frame_velocities: vec![Vec2::zeros(); n],
+            frames_taken: 0,
+            steps: 0,
+            now: 0.0,
+            collisions: StepCollisions::default(),
+            ledger: Ledger::default(),
+            max_overlap: 0.0,
+            overlapping_pairs: 0,
+            container_overlaps: 0,
+            unprocessed_contacts: 0,
+            receding_contacts: 0,
+        };
+        stepper.ledger.initial_j = stepper.energy();
+        stepper
+    }
+
+    /// Runs to the schedule's end time or the step budget; `tick` gets the time every 1024 steps.
+    pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> StepStop {
+        let end = self.setup.schedule.end_time;
+        let dt = self.setup.dt;
+        let stop = loop {
+            if self.now >= end {
+                break StepStop::Completed;
+            }
+            if Some(self.steps) == self.setup.max_steps {
+                break StepStop::StepBudget(self.steps);
+            }
+            // Steps start at k·dt (no accumulated round-off); the last one ends at the end time.
+            let mut next = (self.steps + 1) as Real * dt;
+            if next > end || end - next <= 1e-9 * dt {
+                next = end;
+            }
+            self.step(next - self.now, observer);
+            self.now = next;
+            self.steps += 1;
+            if self.steps & 0x3FF == 0 {
+                tick(self.now);
+            }
+        };
+        // The state at the end: its overlaps, and a frame due exactly now.
+        self.survey(0.0);
+        while self.setup.schedule.frame_time(self.frames_taken) <= self.now {
+            self.emit_frame(0.0, observer);
+        }
+        stop
+    }
+
+    /// Kinetic plus potential energy of the stored states (all at one time between steps).
+    pub fn energy(&self) -> Real {
+        let g = self.setup.gravity;
+        (0..self.position.len())
+            .map(|i| self.setup.disk.energy(self.position[i].y, self.velocity[i], self.spin[i], g))
+            .sum()
+    }
+
+    /// Closes the energy ledger at the current time (between steps).
+    pub fn finish(&mut self) {
+        let energy = self.energy();
+        self.ledger.close(energy);
+    }
+
+    /// Positions, velocities and spins now (between steps).
+    pub fn state(&self) -> Vec<(Vec2, Vec2, Real)> {
+        (0..self.position.len()).map(|i| (self.position[i], self.velocity[i], self.spin[i])).collect()
+    }
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    /// One step of length `h` from `self.now`: detect, sort, collide, drift (frames in between).
+    fn step(&mut self, h: Real, observer: &mut dyn Observer) {
+        self.survey(h);
+        let mut contacts = std::mem::take(&mut self.contacts);
+        // By time; ties (contacts overlapping at the step's start all have τ = 0) deepest
+        // first, then by disk numbers: deterministic, and no contact is starved for ever.
+        contacts.sort_unstable_by(|a, b| {
+            a.tau
+                .total_cmp(&b.tau)
+                .then(b.depth.total_cmp(&a.depth))
+                .then(a.first.cmp(&b.first))
+                .then(a.with.cmp(&b.with))
+        });
+        for contact in &contacts {
+            while self.setup.schedule.frame_time(self.frames_taken) - self.now <= contact.tau {
+                self.emit_frame(self.setup.schedule.frame_time(self.frames_taken) - self.now, observer);
+            }
+            let first = contact.first as usize;
+            let partner = match contact.with {
+                With::Disk(j) => Some(j as usize),
+                _ => None,
+            };
+            if self.used[first] || partner.is_some_and(|j| self.used[j]) {
+                self.unprocessed_contacts += 1;
+                continue;
+            }
+            match contact.with {
+                With::Disk(j) => self.collide_pair(first, j as usize, contact.tau, observer),
+                surface => self.collide_surface(first, surface, contact.tau, observer),
+            }
+        }
+        contacts.clear();
+        self.contacts = contacts;
+        while self.setup.schedule.frame_time(self.frames_taken) - self.now < h {
+            self.emit_frame(self.setup.schedule.frame_time(self.frames_taken) - self.now, observer);
+        }
+        let (width, periodic) = (self.setup.width, self.setup.periodic);
+        for i in 0..self.position.len() {
+            let (p, v) = self.drift(i, h);
+            self.position[i] = wrap(p, width, self.setup.height, periodic);
+            self.velocity[i] = v;
+            self.clock[i] = 0.0;
+            self.used[i] = false;
+        }
+    }
+
+    /// Bins the disks (all at the step's start), books overlaps of this state, and collects
+    /// the contacts predicted within `h` (none for h = 0).
+    fn survey(&mut self, h: Real) {
+        let r = self.setup.disk.radius;
+        let sigma = 2.0 * r;
+        let tolerance = OVERLAP_TOLERANCE_D * sigma;
+        let speed = self.velocity.iter().map(|v| v.norm()).fold(0.0, Real::max);
+        // Two disks close in by at most 2 v_max h within the step (gravity cancels).
+        self.cells.rebuild(&self.position, sigma + 2.0 * speed * h);
+        let mut contacts = std::mem::take(&mut self.contacts);
+        let mut deepest: Real = 0.0;
+        // Disks in cell order; the block of neighbouring cells is found once per occupied cell.
+        let (mut block, mut count, mut current) = ([0; 9], 0, usize::MAX);
+        for &i in self.cells.disks_by_cell() {
+            let cell = self.cells.cell_of(i as usize);
+            if cell != current {
+                (block, count) = self.cells.block(cell);
+                current = cell;
+            }
+            let (pi, vi) = (self.position[i as usize], self.velocity[i as usize]);
+            for &other in &block[..count] {
+                for &j in self.cells.members(other) {
+                    if j <= i {
+                        continue;
+                    }
+                    let dr = self.nearest_image(self.position[j as usize] - pi);
+                    let depth = sigma - dr.norm();
+                    if depth > 0.0 {
+                        deepest = deepest.max(depth);
+                        self.overlapping_pairs += u64::from(depth > tolerance);
+                    }
+                    if let Some(tau) = time_to_contact(dr, self.velocity[j as usize] - vi, sigma)
+                        && tau < h
+                    {
+                        contacts.push(Contact { tau, depth, first: i, with: With::Disk(j) });
+                    }
+                }
+            }
+        }
+        for i in 0..self.position.len() {
+            let depth = self.boundaries(i, h, &mut contacts);
+            if depth > 0.0 {
+                deepest = deepest.max(depth);
+                self.container_overlaps += u64::from(depth > tolerance);
+            }
+        }
+        self.max_overlap = self.max_overlap.max(deepest);
+        self.contacts = contacts;
+    }
+
+    /// Pushes disk `i`'s contacts with the container within `h`; returns how deep it reaches
+    /// into the container now (≤ 0 if not).
+    #[inline]
+    fn boundaries(&self, i: usize, h: Real, contacts: &mut Vec<Contact>) -> Real {
+        let r = self.setup.disk.radius;
+        let (p, v) = (self.position[i], self.velocity[i]);
+        let mut push = |tau: Option<Real>, depth: Real, with: With| {
+            if let Some(tau) = tau
+                && tau < h
+            {
+                contacts.push(Contact { tau, depth, first: i as u32, with });
+            }
+        };
+        let mut depth = Real::NEG_INFINITY;
+        if !self.setup.periodic.0 {
+            let (left, right) = (r - p.x, p.x + r - self.setup.width);
+            depth = depth.max(left).max(right);
+            push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::LeftWall);
+            push(time_to_vertical_wall(p.x, v.x, r, self.setup.width, false), right, With::RightWall);
+        }
+        if !self.setup.periodic.1 {
+            let t = self.now;
+            let g = self.setup.gravity;
+            let plate = self.drive.height(t);
+            let (floor_gap, lid_gap) = (p.y - r - plate, plate + self.setup.height - p.y - r);
+            depth = depth.max(-floor_gap).max(-lid_gap);
+            // How far the gap to a surface can close within the step: only then is it searched.
+            let reach = (v.y.abs() + self.plate_speed) * h + 0.5 * (g + self.drive.max_acceleration()) * h * h;
+            let motion = VerticalMotion { z: p.y, vz: v.y, g };
+            if floor_gap <= reach {
+                push(self.drive.time_to_bottom(t, motion, r, 0.0, h), -floor_gap, With::Bottom);
+            }
+            if lid_gap <= reach {
+                push(self.drive.time_to_lid(t, motion, r, self.setup.height, h), -lid_gap, With::Lid);
+            }
+        }
+        depth
+    }
+
+    /// Position and velocity of disk `i` at `offset` after the step's start, in free flight
+    /// from its stored state.
+    #[inline]
+    fn drift(&self, i: usize, offset: Real) -> (Vec2, Vec2) {
+        let g = self.setup.gravity;
+        let s = offset - self.clock[i];
+        let (p, v) = (self.position[i], self.velocity[i]);
+        (Vec2::new(p.x + v.x * s, p.y + (v.y - 0.5 * g * s) * s), Vec2::new(v.x, v.y - g * s))
+    }
+
+    /// Moves disk `i`'s stored state to `offset` and returns its motion there.
+    #[inline]
+    fn bring_to(&mut self, i: usize, offset: Real) -> Motion {
+        let (p, v) = self.drift(i, offset);
+        self.position[i] = p;
+        self.velocity[i] = v;
+        self.clock[i] = offset;
+        Motion { velocity: v, spin: self.spin[i] }
+    }
+
+    /// The nearest periodic image of a separation (itself on a walled axis).
+    #[inline]
+    fn nearest_image(&self, mut dr: Vec2) -> Vec2 {
+        if self.setup.periodic.0 {
+            let w = self.setup.width;
+            if dr.x > 0.5 * w {
+                dr.x -= w;
+            } else if dr.x < -0.5 * w {
+                dr.x += w;
+            }
+        }
+        if self.setup.periodic.1 {
+            let height = self.setup.height;
+            if dr.y > 0.5 * height {
+                dr.y -= height;
+            } else if dr.y < -0.5 * height {
+                dr.y += height;
+            }
+        }
+        dr
+    }
+
+    fn collide_pair(&mut self, i: usize, j: usize, tau: Real, observer: &mut dyn Observer) {
+        let (a, b) = (self.bring_to(i, tau), self.bring_to(j, tau));
+        let dr = self.nearest_image(self.position[j] - self.position[i]);
+        let n = dr / dr.norm();
+        let outcome = disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b);
+        if outcome.normal_speed <= 0.0 {
+            self.receding_contacts += 1;
+            return;
+        }
+        let (a, b) = outcome.apply(a, b);
+        self.set_motion(i, a);
+        self.set_motion(j, b);
+        self.collisions.disk_disk += 1;
+        self.ledger.dissipated_j += outcome.dissipated;
+        observer.collision(&CollisionEvent {
+            time: self.now + tau,
+            kind: CollisionKind::Pair(i, j),
+            normal_speed: outcome.normal_speed,
+            dissipated: outcome.dissipated,
+            work: 0.0,
+        });
+    }
+
+    fn collide_surface(&mut self, i: usize, surface: With, tau: Real, observer: &mut dyn Observer) {
+        let a = self.bring_to(i, tau);
+        let t = self.now + tau;
+        let (n, kind) = match surface {
+            With::LeftWall => (Vec2::new(-1.0, 0.0), CollisionKind::LeftWall(i)),
+            With::RightWall => (Vec2::new(1.0, 0.0), CollisionKind::RightWall(i)),
+            With::Bottom => (Vec2::new(0.0, -1.0), CollisionKind::Bottom(i)),
+            With::Lid => (Vec2::new(0.0, 1.0), CollisionKind::Lid(i)),
+            With::Disk(_) => unreachable!("not a surface"),
+        };
+        let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
+        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a);
+        if outcome.normal_speed <= 0.0 {
+            self.receding_contacts += 1;
+            return;
+        }
+        self.set_motion(i, outcome.apply(a));
+        match surface {
+            With::Bottom => self.collisions.plate += 1,
+            With::Lid => self.collisions.lid += 1,
+            _ => self.collisions.side_wall += 1,
+        }
+        self.ledger.dissipated_j += outcome.dissipated;
+        self.ledger.wall_work_j += outcome.work;
+        observer.collision(&CollisionEvent {
+            time: t,
+            kind,
+            normal_speed: outcome.normal_speed,
+            dissipated: outcome.dissipated,
+            work: outcome.work,
+        });
+    }
+
+    #[inline]
+    fn set_motion(&mut self, i: usize, motion: Motion) {
+        self.velocity[i] = motion.velocity;
+        self.spin[i] = motion.spin;
+        self.used[i] = true;
+    }
+
+    /// Hands the observer the next frame, at `offset` after the step's start: every disk
+    /// drifted there from its stored state (the state itself is not changed).
+    fn emit_frame(&mut self, offset: Real, observer: &mut dyn Observer) {
+        let (width, height, periodic) = (self.setup.width, self.setup.height, self.setup.periodic);
+        for i in 0..self.position.len() {
+            let (p, v) = self.drift(i, offset);
+            self.frame_positions[i] = wrap(p, width, height, periodic);
+            self.frame_velocities[i] = v;
+        }
+        let time = self.setup.schedule.frame_time(self.frames_taken);
+        observer.frame(&Frame {
+            time,
+            plate_height: self.drive.height(time),
+            plate_velocity: self.drive.velocity(time),
+            positions: &self.frame_positions,
+            velocities: &self.frame_velocities,
+            spins: &self.spin,
+        });
+        self.frames_taken += 1;
+    }
+
+    /// Frames handed to the observer.
+    pub fn frames_taken(&self) -> u64 {
+        self.frames_taken
+    }
+}
+
+/// `p` brought back into the box on periodic axes (a disk moves less than a period per step).
+#[inline]
+fn wrap(mut p: Vec2, width: Real, height: Real, periodic: (bool, bool)) -> Vec2 {
+    let fold = |x: Real, length: Real| {
+        if x < 0.0 {
+            let y = x + length;
+            if y >= length { 0.0 } else { y }
+        } else if x >= length {
+            x - length
+        } else {
+            x
+        }
+    };
+    if periodic.0 {
+        p.x = fold(p.x, width);
+    }
+    if periodic.1 {
+        p.y = fold(p.y, height);
+    }
+    p
+}
