@@ -36,7 +36,6 @@ fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
         sampling: Sampling { frames_per_period: 1, period_cycles: 1 },
         collapse: Collapse::default(),
         resting: Resting::default(),
-        statistics: Default::default(),
         statistics: Statistics::default(),
     }
 }

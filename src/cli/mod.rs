@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod run;
+pub mod validate;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -20,10 +21,14 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a scene (the paper's flat-bottom scene when none is given) and write DIR/summary.json.
+    /// Run a scene (the paper's flat-bottom scene when none is given) and write DIR/summary.json,
+    /// DIR/fields.csv and DIR/correlation.csv.
     Run(run::RunArgs),
     /// Validate a scene and print its derived quantities.
     Check(check::CheckArgs),
+    /// Run a scene with the event scheme and with the step scheme at each `--dt`, and
+    /// tabulate the differences (DIR/validate.csv).
+    Validate(validate::ValidateArgs),
 }
 
 /// Where a scene comes from and what to override in it; shared by every subcommand.
@@ -58,6 +63,7 @@ pub fn main(cli: Cli) -> ExitCode {
     let result = match cli.command {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
+        Command::Validate(args) => validate::validate(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -26,9 +26,9 @@ impl PendingDirectory {
         Ok(PendingDirectory { target: target.to_path_buf(), staging })
     }
 
-    /// Path of a file inside the (staging) directory.
-    pub fn file(&self, name: &str) -> PathBuf {
-        self.staging.join(name)
+    /// The (staging) directory to write files into.
+    pub fn path(&self) -> &Path {
+        &self.staging
     }
 
     /// Moves the finished directory into place, replacing an old one.

@@ -3,6 +3,9 @@
 use crate::event::Report;
 use crate::event::collapse::{CollapseLog, Episode};
 use crate::event::counters::{Counters, Ledger};
+use crate::math::{Real, Vec2};
+use crate::stats::Statistics;
+use crate::step::{StepCollisions, StepReport};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
@@ -39,6 +42,27 @@ impl From<&CollapseLog> for CollapseSummary {
     }
 }
 
+/// The time-driven scheme's own counts in summary.json (`step`).
+#[derive(Debug, Serialize)]
+pub struct StepSummary {
+    /// The time step, in s.
+    pub dt_s: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Steps per wall-clock second.
+    pub steps_per_second: f64,
+    /// Collisions processed, by kind.
+    pub collisions: StepCollisions,
+    /// Disk pairs found overlapping at a step boundary (once per pair and step).
+    pub overlapping_pairs: u64,
+    /// Disks found reaching into the container at a step boundary (once per disk and step).
+    pub container_overlaps: u64,
+    /// Contacts found in a step but not processed (one of the disks had collided in it).
+    pub unprocessed_contacts: u64,
+    /// Contacts found not approaching when processed.
+    pub receding_contacts: u64,
+}
+
 /// The whole summary.json.
 #[derive(Debug, Serialize)]
 pub struct Summary {
@@ -52,53 +76,108 @@ pub struct Summary {
     pub simulated_time_s: f64,
     /// Wall-clock time of the simulation loop, in s.
     pub wall_time_s: f64,
-    /// Events by kind.
-    pub events: Counters,
+    /// Events by kind (event scheme only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events: Option<Counters>,
+    /// Steps and what the scheme got wrong (step scheme only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub step: Option<StepSummary>,
     /// Collisions of every kind.
     pub collisions: u64,
-    /// Events handled per wall-clock second.
-    pub events_per_second: f64,
+    /// Events handled per wall-clock second (event scheme only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub events_per_second: Option<f64>,
     /// Collisions per wall-clock second.
     pub collisions_per_second: f64,
     /// Deepest overlap seen, in diameters (0 if none).
     pub max_overlap_d: f64,
     /// The energy ledger.
     pub energy: Ledger,
-    /// Collapse episodes and what was done about them.
-    pub collapse: CollapseSummary,
+    /// Collapse episodes and what was done about them (event scheme only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub collapse: Option<CollapseSummary>,
+    /// Frames fed to the statistics.
+    pub frames: u64,
+    /// λ in d from the first peak of C_xx (null without a peak).
+    pub wavelength_d: Option<f64>,
+    /// λ in d from the spectrum of the surface height (null without a clear peak).
+    pub wavelength_fft_d: Option<f64>,
     /// "completed", or why the run ended early.
     pub stopped: String,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
     pub state_sha256: String,
 }
 
+/// Count per wall-clock second (0 for an instant run).
+fn per_second(count: u64, wall_time_s: f64) -> f64 {
+    if wall_time_s > 0.0 { count as f64 / wall_time_s } else { 0.0 }
+}
+
 impl Summary {
-    /// The summary of an event-driven run of scene `name`.
-    pub fn of_event_run(name: &str, report: &Report) -> Self {
-        let per_second = |count: u64| if report.wall_time_s > 0.0 { count as f64 / report.wall_time_s } else { 0.0 };
+    /// The summary of an event-driven run of scene `name`, with its statistics.
+    pub fn of_event_run(name: &str, report: &Report, stats: &Statistics) -> Self {
+        let collisions = report.counters.collisions();
         Summary {
             scheme: "event",
             scene: name.to_string(),
             disks: report.disks,
             simulated_time_s: report.simulated_time,
             wall_time_s: report.wall_time_s,
-            events: report.counters,
-            collisions: report.counters.collisions(),
-            events_per_second: per_second(report.counters.total),
-            collisions_per_second: per_second(report.counters.collisions()),
+            events: Some(report.counters),
+            step: None,
+            collisions,
+            events_per_second: Some(per_second(report.counters.total, report.wall_time_s)),
+            collisions_per_second: per_second(collisions, report.wall_time_s),
             max_overlap_d: report.max_overlap_d,
             energy: report.ledger,
-            collapse: CollapseSummary::from(&report.collapse),
+            collapse: Some(CollapseSummary::from(&report.collapse)),
+            frames: stats.frames(),
+            wavelength_d: stats.wavelength_d(),
+            wavelength_fft_d: stats.wavelength_fft_d(),
             stopped: report.stop.describe(),
-            state_sha256: state_hash(report),
+            state_sha256: state_hash(&report.final_state),
+        }
+    }
+
+    /// The summary of a time-driven run of scene `name`, with its statistics.
+    pub fn of_step_run(name: &str, report: &StepReport, stats: &Statistics) -> Self {
+        let collisions = report.collisions.total();
+        Summary {
+            scheme: "step",
+            scene: name.to_string(),
+            disks: report.disks,
+            simulated_time_s: report.simulated_time,
+            wall_time_s: report.wall_time_s,
+            events: None,
+            step: Some(StepSummary {
+                dt_s: report.dt_s,
+                steps: report.steps,
+                steps_per_second: per_second(report.steps, report.wall_time_s),
+                collisions: report.collisions,
+                overlapping_pairs: report.overlapping_pairs,
+                container_overlaps: report.container_overlaps,
+                unprocessed_contacts: report.unprocessed_contacts,
+                receding_contacts: report.receding_contacts,
+            }),
+            collisions,
+            events_per_second: None,
+            collisions_per_second: per_second(collisions, report.wall_time_s),
+            max_overlap_d: report.max_overlap_d,
+            energy: report.ledger,
+            collapse: None,
+            frames: stats.frames(),
+            wavelength_d: stats.wavelength_d(),
+            wavelength_fft_d: stats.wavelength_fft_d(),
+            stopped: report.stop.describe(),
+            state_sha256: state_hash(&report.final_state),
         }
     }
 }
 
 /// SHA-256 over the little-endian bits of x, z, v_x, v_z and spin of every disk, in order.
-pub fn state_hash(report: &Report) -> String {
+pub fn state_hash(state: &[(Vec2, Vec2, Real)]) -> String {
     let mut hasher = Sha256::new();
-    for (position, velocity, spin) in &report.final_state {
+    for (position, velocity, spin) in state {
         for value in [position.x, position.y, velocity.x, velocity.y, *spin] {
             hasher.update(value.to_le_bytes());
         }

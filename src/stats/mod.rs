@@ -24,6 +24,7 @@ pub mod grid;
 pub mod moments;
 pub mod peak;
 pub mod phase;
+pub mod profiles;
 pub mod sound;
 pub mod surface;
 

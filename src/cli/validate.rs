@@ -1,0 +1,155 @@
+//! `vibrobed validate`: run a scene with the event scheme and with the time-driven scheme at
+//! several steps, from the same initial state, and tabulate how far the step scheme is from
+//! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
+
+use super::run::{Scheme, checked_dt, describe, simulate_scene, write_run};
+use super::{CliError, SceneArgs};
+use crate::output::directory::PendingDirectory;
+use crate::output::summary::Summary;
+use crate::scene::load::load_scene;
+use crate::stats::Statistics;
+use crate::stats::profiles::Profiles;
+use anyhow::Context;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Arguments of `vibrobed validate`.
+#[derive(Debug, clap::Args)]
+pub struct ValidateArgs {
+    #[command(flatten)]
+    /// The scene and overrides.
+    pub scene: SceneArgs,
+    /// Time steps of the step scheme in s, comma-separated (e.g. `1e-5,5e-6,2e-6`).
+    #[arg(long, value_name = "A,B,C", value_delimiter = ',', required = true)]
+    pub dt: Vec<f64>,
+    /// Output directory (default: out/validate-SCENE-NAME).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// One row of the table.
+struct Row {
+    summary: Summary,
+    /// Relative L2 distances of the area-fraction and temperature profiles from the event run.
+    density_l2: Option<f64>,
+    temperature_l2: Option<f64>,
+}
+
+const HEADER: &str = "scheme,dt_s,wall_time_s,steps_or_events,collisions,density_l2_rel,temperature_l2_rel,\
+                      wavelength_d,wavelength_fft_d,max_overlap_d,overlapping_pairs,unprocessed_contacts,stopped";
+
+impl Row {
+    fn csv(&self) -> String {
+        let s = &self.summary;
+        let option = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
+        let (dt, work, overlapping, unprocessed) = match (&s.step, &s.events) {
+            (Some(step), _) => (
+                format!("{:e}", step.dt_s),
+                step.steps,
+                step.overlapping_pairs.to_string(),
+                step.unprocessed_contacts.to_string(),
+            ),
+            (None, events) => (String::new(), events.map_or(0, |e| e.total), String::new(), String::new()),
+        };
+        format!(
+            "{},{dt},{:.3},{work},{},{},{},{},{},{:.3e},{overlapping},{unprocessed},\"{}\"",
+            s.scheme,
+            s.wall_time_s,
+            s.collisions,
+            option(self.density_l2),
+            option(self.temperature_l2),
+            option(s.wavelength_d),
+            option(s.wavelength_fft_d),
+            s.max_overlap_d,
+            s.stopped.replace('"', "'"),
+        )
+    }
+}
+
+/// Runs the comparison and writes its table.
+pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
+    let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
+    let scene = load_scene(args.scene.scene.as_deref(), &args.scene.overrides)?;
+    let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("validate-{}", scene.name)));
+    let directory = PendingDirectory::create(&target, args.force).map_err(|e| CliError::Input(format!("{e:#}")))?;
+
+    let write = |name: &str, summary: &Summary, stats: &Statistics| -> anyhow::Result<()> {
+        let dir = directory.path().join(name);
+        std::fs::create_dir(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_run(&dir, summary, stats)
+    };
+    let (event, event_stats) = simulate_scene(&scene, Scheme::Event { full_checks: false }, "event");
+    eprintln!("{}", describe(&event));
+    write("event", &event, &event_stats)?;
+    let reference = Profiles::of(&event_stats.fields());
+    let mut rows = vec![Row { summary: event, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
+    for dt in steps {
+        let (summary, stats) = simulate_scene(&scene, Scheme::Step { dt }, &format!("step dt = {dt:e} s"));
+        eprintln!("{}", describe(&summary));
+        write(&format!("step-{dt:e}"), &summary, &stats)?;
+        let profiles = Profiles::of(&stats.fields());
+        rows.push(Row {
+            summary,
+            density_l2: profiles.area_fraction_distance(&reference),
+            temperature_l2: profiles.temperature_distance(&reference),
+        });
+    }
+    let mut csv = String::from(HEADER);
+    csv.push('\n');
+    for row in &rows {
+        let _ = writeln!(csv, "{}", row.csv());
+    }
+    std::fs::write(directory.path().join("validate.csv"), &csv).context("writing validate.csv")?;
+    let written = directory.commit()?;
+    print!("{}", table(&rows));
+    println!("wrote {}", written.join("validate.csv").display());
+    Ok(())
+}
+
+/// The table for the terminal.
+fn table(rows: &[Row]) -> String {
+    let option = |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
+    let mut out = format!(
+        "{:<6} {:>9} {:>9} {:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10} {:>10} {:>11}\n",
+        "scheme",
+        "dt (s)",
+        "wall (s)",
+        "steps/events",
+        "collisions",
+        "Δν L2",
+        "ΔT L2",
+        "λ (d)",
+        "λfft",
+        "overlap d",
+        "overlaps",
+        "unprocessed"
+    );
+    for row in rows {
+        let s = &row.summary;
+        let (dt, work, overlapping, unprocessed) = match (&s.step, &s.events) {
+            (Some(step), _) => (
+                format!("{:.1e}", step.dt_s),
+                step.steps,
+                step.overlapping_pairs.to_string(),
+                step.unprocessed_contacts.to_string(),
+            ),
+            (None, events) => ("-".into(), events.map_or(0, |e| e.total), "-".into(), "-".into()),
+        };
+        let _ = writeln!(
+            out,
+            "{:<6} {dt:>9} {:>9.2} {work:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10.2e} {overlapping:>10} {unprocessed:>11}",
+            s.scheme,
+            s.wall_time_s,
+            s.collisions,
+            option(row.density_l2, 4),
+            option(row.temperature_l2, 4),
+            option(s.wavelength_d, 1),
+            option(s.wavelength_fft_d, 1),
+            s.max_overlap_d,
+        );
+    }
+    out
+}
