@@ -87,3 +87,70 @@ fn bad_input_exits_2_and_writes_nothing() {
     assert_eq!(out.status.code(), Some(2));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The step scheme writes the same files as the event scheme, with `scheme: "step"` and its
+/// step counts; a step scheme without `--dt` (or `--dt` without it) is bad input.
+#[test]
+fn step_scheme_writes_the_same_files_and_needs_a_time_step() {
+    let dir = scratch("step");
+    let small = ["--set", "disks.count=300", "--set", "run.transient_cycles=0", "--set", "run.cycles=2"];
+    let with = |extra: &[&str]| {
+        let mut args = extra.to_vec();
+        args.extend_from_slice(&small);
+        run(&dir, &args)
+    };
+    let out = with(&["--out", "step", "--scheme", "step", "--dt", "1e-5"]);
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let s = summary(&dir.join("step/summary.json"));
+    assert_eq!(s["scheme"], "step");
+    assert_eq!(s["step"]["steps"].as_u64(), Some(10_000));
+    assert_eq!(s["step"]["dt_s"].as_f64(), Some(1e-5));
+    assert!(s["events"].is_null() && s["collapse"].is_null());
+    assert_eq!(s["frames"].as_u64(), Some(50));
+    for key in ["wavelength_d", "wavelength_fft_d"] {
+        assert!(s.get(key).is_some(), "{key} missing");
+    }
+    for file in ["fields.csv", "correlation.csv"] {
+        let text = std::fs::read_to_string(dir.join("step").join(file)).expect("statistics written");
+        assert!(text.lines().count() > 10, "{file} is nearly empty");
+    }
+    for (args, message) in [
+        (&["--out", "no-dt", "--scheme", "step"][..], "--dt"),
+        (&["--out", "dt-only", "--dt", "1e-5"][..], "--scheme step"),
+        (&["--out", "bad-dt", "--scheme", "step", "--dt", "0"][..], "positive"),
+    ] {
+        let out = with(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(message), "{args:?}");
+        assert!(!dir.join(args[1]).exists(), "{args:?} wrote its directory");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `validate` runs the event scheme and the step scheme at each `--dt` from the same start
+/// and tabulates them: the event row compares with itself (0), and each step row has its dt.
+#[test]
+fn validate_tabulates_both_schemes() {
+    let dir = scratch("validate");
+    let out = Command::new(BIN)
+        .args(["validate", "--dt", "2e-5,1e-5", "--out", "v", "--set", "disks.count=300"])
+        .args(["--set", "run.transient_cycles=0", "--set", "run.cycles=2"])
+        .current_dir(&dir)
+        .output()
+        .expect("vibrobed runs");
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("v/validate.csv")).expect("validate.csv written");
+    let rows: Vec<Vec<&str>> = csv.lines().map(|line| line.split(',').collect()).collect();
+    assert_eq!(rows.len(), 4, "{csv}");
+    assert_eq!(rows[0][..3], ["scheme", "dt_s", "wall_time_s"]);
+    assert_eq!((rows[1][0], rows[1][5]), ("event", "0.000000e0"));
+    assert_eq!((rows[2][0], rows[2][1], rows[3][1]), ("step", "2e-5", "1e-5"));
+    for row in &rows[2..] {
+        let density: f64 = row[5].parse().expect("a density distance");
+        assert!(density > 0.0 && density < 1.0, "{row:?}");
+    }
+    for run in ["event", "step-2e-5", "step-1e-5"] {
+        assert!(dir.join("v").join(run).join("summary.json").exists(), "{run}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
