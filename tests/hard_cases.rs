@@ -192,15 +192,12 @@ fn disk_rides_a_plate_below_takeoff() {
 /// each other; alternate disks are offset by ±0.2 d so that the contacts are oblique and the
 /// walls take part) fall onto a fixed floor with e = 0.5. The column compacts: a 1D column of
 /// this length and restitution collapses inelastically (e below the N-disk threshold), and the
-/// engine has to get through it and leave a column at rest on the floor within 2 s.
+/// engine has to get through it and leave a column at rest on the floor within 2 s. Each disk
+/// leans on the one below and a wall: it comes to rest on the disk below (a stack, which slides
+/// as one body and bounces off the walls as one until it is slower than the resting speed).
+/// Regression: before stacks slid as one, the run stopped `pinned` at t = 5.57e-3 s (disk 1
+/// leaning on disk 0 while disk 0 still slid into the wall).
 #[test]
-#[ignore = "not handled yet: sliding contact. The run stops with Stop::Pinned at t = 5.57e-3 s: \
-            disk 0 rests on the floor against the left wall but still slides into it at 3.4e-4 m/s \
-            (above the resting speed, so it may not be stopped), and disk 1, leaning on it against \
-            the right wall, touches it with zero normal speed while gravity pushes it in: a disk \
-            sliding on another needs a continuous contact force, which impulses cannot give (1000 \
-            non-approaching contacts in a row at one instant). Stacks on disks at rest in the \
-            container are handled (upright_column_of_thirty_comes_to_rest_as_a_stack)"]
 fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
     let list = (0..30).map(|k| disk(if k % 2 == 0 { 0.55 } else { 0.95 }, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
     let mut scene = list_scene(list, 1.5, 40.0, 200.0);

@@ -837,9 +837,9 @@ where
     }
 
     /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
-    /// resting contact: one rests, at rest in the container, and the other lands on it from
-    /// above with a normal speed below the resting speed (or touches it, pushed in), while the
-    /// container pushes up (acceleration above −g). Returns (upper, lower).
+    /// resting contact: one rests, and the other lands on it from above with a normal speed
+    /// below the resting speed (or touches it, pushed in), while the container pushes up
+    /// (acceleration above −g). Returns (upper, lower).
     fn lands_on(&self, i: usize, j: usize, dr: Vec2, a: Motion, b: Motion) -> Option<(usize, usize)> {
         let (upper, lower) = match (self.disks[i].riding(), self.disks[j].riding()) {
             (false, true) if dr.y < 0.0 => (i, j),
@@ -847,8 +847,7 @@ where
             _ => return None,
         };
         let slow = (a.velocity - b.velocity).dot(&dr).abs() < self.setup.resting_speed * dr.norm();
-        let support_still = self.disks[lower].velocity.x == 0.0;
-        (slow && support_still && self.drive.acceleration(self.now) > -self.setup.gravity).then_some((upper, lower))
+        (slow && self.drive.acceleration(self.now) > -self.setup.gravity).then_some((upper, lower))
     }
 
     /// Disk `upper` comes to rest on the resting disk `lower`: it takes on `lower`'s velocity
@@ -900,13 +899,13 @@ where
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
-        if self.disks[i].riding()
-            && matches!(surface, Contact::LeftWall | Contact::RightWall)
-            && approach.abs() < self.setup.resting_speed
-        {
-            self.halt(i, observer, kind);
-            self.predict(i);
-            return Ok(());
+        if self.disks[i].riding() && matches!(surface, Contact::LeftWall | Contact::RightWall) {
+            let stack = self.stack_of(i);
+            let slow = approach.abs() < self.setup.resting_speed;
+            if slow || (stack.len() > 1 && approach > 0.0) {
+                self.bounce_stack(&stack, approach, slow, kind, observer);
+                return Ok(());
+            }
         }
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
         let lands = surface == Contact::Bottom
@@ -959,19 +958,65 @@ where
         if applied { self.watch_collapse(&[i]) } else { Ok(()) }
     }
 
-    /// A resting disk (brought to now) sliding into a side wall slower than the resting speed
-    /// stops there (e_n = 0) and stays resting, now at rest in the container, so that disks
-    /// can come to rest on it. Its sliding energy is dissipated.
-    fn halt(&mut self, i: usize, observer: &mut dyn Observer, kind: CollisionKind) {
-        let disk = &mut self.disks[i];
-        let speed = disk.velocity.x;
-        let dissipated = 0.5 * self.setup.disk.mass * speed * speed;
-        disk.velocity.x = 0.0;
-        disk.stamp = disk.stamp.wrapping_add(1);
-        self.counters.halt += 1;
+    /// The resting disks that slide as one body with the resting disk `i`: the disk at the foot
+    /// of its support chain (resting on the bottom) and every disk resting on it, transitively.
+    fn stack_of(&self, i: usize) -> Vec<usize> {
+        let mut foot = i;
+        while self.disks[foot].support != BOTTOM {
+            foot = self.disks[foot].support as usize;
+        }
+        let mut stack = vec![foot];
+        let mut k = 0;
+        while k < stack.len() {
+            let dependents = self.dependents_of(stack[k]);
+            stack.extend(dependents.iter().map(|&j| j as usize));
+            k += 1;
+        }
+        stack
+    }
+
+    /// The disks resting directly on disk `i` (all within its cell block: they touch it).
+    fn dependents_of(&self, i: usize) -> Vec<u32> {
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+        let mut dependents = Vec::new();
+        for &cell in &cells[..count] {
+            dependents.extend(self.grid.members(cell).iter().filter(|&&j| self.disks[j as usize].support == i as u32));
+        }
+        dependents
+    }
+
+    /// A stack of resting disks (all sliding with one horizontal velocity, a single resting
+    /// disk being a stack of one) meets a side wall with normal speed `approach`: it bounces as
+    /// one rigid body, v_x → −e(approach) v_x, and stays resting; `slow` (below the resting
+    /// speed) stops it (e = 0: at rest in the container, so that disks can come to rest on it).
+    /// The sliding energy lost is dissipated; the walls do no work horizontally.
+    fn bounce_stack(
+        &mut self,
+        stack: &[usize],
+        approach: Real,
+        slow: bool,
+        kind: CollisionKind,
+        observer: &mut dyn Observer,
+    ) {
+        let e = if slow { 0.0 } else { self.law.coefficient(approach.abs()) };
+        let mut dissipated = 0.0;
+        for &j in stack {
+            self.bring_to_now(j);
+            let disk = &mut self.disks[j];
+            let (before, after) = (disk.velocity.x, -e * disk.velocity.x);
+            dissipated += 0.5 * self.setup.disk.mass * (before * before - after * after);
+            disk.velocity.x = after;
+            disk.stamp = disk.stamp.wrapping_add(1);
+        }
         self.counters.side_wall += 1;
+        self.counters.halt += u64::from(slow);
         self.ledger.dissipated_j += dissipated;
-        observer.collision(&CollisionEvent { time: self.now, kind, normal_speed: speed.abs(), dissipated, work: 0.0 });
+        observer.collision(&CollisionEvent { time: self.now, kind, normal_speed: approach, dissipated, work: 0.0 });
+        for &j in stack {
+            self.predict(j);
+        }
     }
 
     /// Gives disk `i` (brought to now) a new motion in free flight; a resting disk leaves its
@@ -996,14 +1041,7 @@ where
     /// resting motion (and so, in turn, do the disks resting on them).
     #[inline(never)]
     fn release_dependents(&mut self, i: usize) {
-        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
-        let (c, r) = (column as isize, row as isize);
-        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
-        let mut dependents: Vec<u32> = Vec::new();
-        for &cell in &cells[..count] {
-            dependents.extend(self.grid.members(cell).iter().filter(|&&j| self.disks[j as usize].support == i as u32));
-        }
-        for j in dependents {
+        for j in self.dependents_of(i) {
             let motion = self.bring_to_now(j as usize);
             self.set_motion(j as usize, motion);
             self.counters.release += 1;
