@@ -1001,6 +1001,7 @@ fn box_text(scene: &Scene) -> String {
         (Sides::Walls, Bottom::Flat) => {
             format!("{w} d × {h} d box with walls on all four sides (`sides: Walls`, `bottom: Flat`, a lid)")
         }
+        (_, Bottom::Structured { .. }) => format!("{w} d × {h} d box with a structured bottom (`bottom: Structured`)"),
     }
 }
 

@@ -5,7 +5,8 @@
 //! from one `Pcg64` seeded with `scene.seed`: positions first (for `Random`), then velocities.
 
 use crate::math::{Real, Vec2};
-use crate::scene::model::{InitialVelocities, Placement, Scene};
+use crate::predict::profile::{Profile, SquareWave};
+use crate::scene::model::{Bottom, InitialVelocities, Placement, Scene};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -33,6 +34,22 @@ pub const CLOSE_PACKING: Real = 0.9069;
 /// Failed random trials in a row after which random sequential addition gives up.
 const MAX_TRIALS_PER_DISK: u64 = 2_000_000;
 
+/// The structured bottom of `scene` in diameters (None for a flat or periodic bottom).
+pub fn profile_d(scene: &Scene) -> Option<Profile> {
+    match scene.bottom {
+        Bottom::Structured { period_d, bump_d, height_d, offset_d, .. } => Some(Profile::new(
+            SquareWave { period: period_d, bump: bump_d, height: height_d, offset: offset_d },
+            scene.container.width_d,
+        )),
+        Bottom::Flat | Bottom::Periodic => None,
+    }
+}
+
+/// Whether a disk centred at (x, z) (in d, at t = 0) overlaps the scene's structured bottom.
+pub(crate) fn blocked_by(profile: &Option<Profile>) -> impl Fn(Real, Real) -> bool + '_ {
+    move |x, z| profile.as_ref().is_some_and(|p| p.overlap(x, z, 0.5) > 0.0)
+}
+
 /// The disks of a validated scene at t = 0 (deterministic for a given seed).
 ///
 /// Panics only if the scene did not pass validation (validation runs the same placement).
@@ -41,6 +58,8 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
     let (w, h) = (scene.container.width_d, scene.container.height_d);
     let mut rng = Pcg64::seed_from_u64(scene.seed);
     let velocities = scene.disks.velocities;
+    let profile = profile_d(scene);
+    let blocked = blocked_by(&profile);
     let generated = |sites: Vec<(Real, Real)>, rng: &mut Pcg64| -> Vec<InitialDisk> {
         let mut disks: Vec<InitialDisk> = sites
             .into_iter()
@@ -56,7 +75,7 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
     };
     match &scene.disks.placement {
         Placement::Random => {
-            let mut sites = random_sites(w, h, scene.disks.count, &mut rng).unwrap_or_else(|placed| {
+            let mut sites = random_sites(w, h, scene.disks.count, &blocked, &mut rng).unwrap_or_else(|placed| {
                 panic!("random placement stopped after {placed} disks: the scene was not validated")
             });
             // Number the disks row by row (rows one diameter high), so that neighbours in space
@@ -65,7 +84,7 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
             generated(sites, &mut rng)
         }
         Placement::Hexagonal(phi) => {
-            let sites = hexagonal_sites(w, h, *phi, scene.disks.count);
+            let sites = hexagonal_sites(w, h, *phi, scene.disks.count, &blocked);
             assert_eq!(sites.len(), scene.disks.count, "the lattice does not fit: the scene was not validated");
             generated(sites, &mut rng)
         }
@@ -82,8 +101,15 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
 
 /// Up to `count` sites (in d) of a triangular lattice with spacing a = sqrt(0.9069/φ) d (times
 /// 1 + 1e-9, so that close-packed neighbours do not touch), filled row by row from the bottom
-/// left, the first row at z = r + gap and x = r + gap, odd rows shifted by a/2.
-pub(crate) fn hexagonal_sites(width_d: Real, height_d: Real, phi: Real, count: usize) -> Vec<(Real, Real)> {
+/// left, the first row at z = r + gap and x = r + gap, odd rows shifted by a/2; sites where
+/// `blocked` (a structured bottom) are skipped.
+pub(crate) fn hexagonal_sites(
+    width_d: Real,
+    height_d: Real,
+    phi: Real,
+    count: usize,
+    blocked: &dyn Fn(Real, Real) -> bool,
+) -> Vec<(Real, Real)> {
     let a = (CLOSE_PACKING / phi).sqrt() * (1.0 + 1e-9);
     let row = a * 3f64.sqrt() / 2.0;
     let low = 0.5 + LATTICE_GAP_D;
@@ -97,7 +123,9 @@ pub(crate) fn hexagonal_sites(width_d: Real, height_d: Real, phi: Real, count: u
         }
         let mut x = low + if k % 2 == 1 { a / 2.0 } else { 0.0 };
         while x <= x_max && sites.len() < count {
-            sites.push((x, z));
+            if !blocked(x, z) {
+                sites.push((x, z));
+            }
             x += a;
         }
         k += 1;
@@ -107,11 +135,13 @@ pub(crate) fn hexagonal_sites(width_d: Real, height_d: Real, phi: Real, count: u
 
 /// `count` non-overlapping sites (in d) drawn uniformly in the container by random sequential
 /// addition, using a grid of 1 d cells for the overlap test. `Err(placed)` if a disk could not
-/// be placed after [`MAX_TRIALS_PER_DISK`] trials.
+/// be placed after [`MAX_TRIALS_PER_DISK`] trials. Sites where `blocked` (a structured bottom)
+/// are drawn again.
 pub(crate) fn random_sites(
     width_d: Real,
     height_d: Real,
     count: usize,
+    blocked: &dyn Fn(Real, Real) -> bool,
     rng: &mut Pcg64,
 ) -> Result<Vec<(Real, Real)>, usize> {
     let (span_x, span_z) = ((width_d - 1.0).max(0.0), (height_d - 1.0).max(0.0));
@@ -131,6 +161,9 @@ pub(crate) fn random_sites(
             trials += 1;
             let x = 0.5 + rng.random::<Real>() * span_x;
             let z = 0.5 + rng.random::<Real>() * span_z;
+            if blocked(x, z) {
+                continue;
+            }
             let (cx, cz) = cell(x, z);
             let free = (cz.saturating_sub(1)..=(cz + 1).min(nz - 1)).all(|jz| {
                 (cx.saturating_sub(1)..=(cx + 1).min(nx - 1)).all(|jx| {
@@ -254,6 +287,6 @@ mod tests {
         check_valid(&s, &disks);
         // Two disks cannot be placed at random in 2 d × 2 d (they only fit in opposite corners).
         let mut rng = Pcg64::seed_from_u64(3);
-        assert_eq!(random_sites(2.0, 2.0, 2, &mut rng), Err(1));
+        assert_eq!(random_sites(2.0, 2.0, 2, &|_, _| false, &mut rng), Err(1));
     }
 }

@@ -13,6 +13,12 @@ pub struct Counters {
     pub plate: u64,
     /// Collisions with the lid.
     pub lid: u64,
+    /// Collisions with a bump's top (structured bottom; its gap floors count as `plate`).
+    pub structure_top: u64,
+    /// Collisions with a vertical face of the structured bottom.
+    pub structure_face: u64,
+    /// Collisions with a convex corner of the structured bottom.
+    pub structure_corner: u64,
     /// A disk's centre moved to a neighbouring cell.
     pub cell_crossing: u64,
     /// Frames taken.
@@ -27,7 +33,8 @@ pub struct Counters {
     pub stacking: u64,
     /// Resting disks stopped sliding (slower than the resting speed on landing or at a wall).
     pub halt: u64,
-    /// Resting disks leaving the bottom as its acceleration falls below −g.
+    /// Resting disks leaving the bottom as its acceleration falls below −g, or sliding off the
+    /// end of a bump's top fast enough to leave its corner.
     pub takeoff: u64,
     /// Disks resting on a disk that left its support, set free with it.
     pub release: u64,
@@ -41,7 +48,13 @@ pub struct Counters {
 impl Counters {
     /// Collisions of every kind.
     pub fn collisions(&self) -> u64 {
-        self.disk_disk + self.side_wall + self.plate + self.lid
+        self.disk_disk
+            + self.side_wall
+            + self.plate
+            + self.lid
+            + self.structure_top
+            + self.structure_face
+            + self.structure_corner
     }
 }
 

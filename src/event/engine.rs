@@ -18,10 +18,13 @@ use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
 use crate::physics::tangential::{Frictionless, Tangential};
 use crate::predict::cell_crossing::{Face, time_to_exit};
+use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
 use crate::predict::disk_rider::{Rider, time_to_contact_with_rider};
+use crate::predict::profile::{Feature, Profile, SquareWave};
 
 /// Non-approaching contacts of one disk in a row at one instant that count as pinned.
 const PINNED_STREAK: u32 = 1000;
@@ -82,8 +85,17 @@ enum Contact {
     Takeoff,
     LeftWall,
     RightWall,
+    /// The plate: the flat bottom, or a gap floor of a structured bottom.
     Bottom,
     Lid,
+    /// A bump's top (structured bottom).
+    Top,
+    /// A vertical face of the structured bottom (index in `Profile::faces`).
+    Face(u32),
+    /// The convex corner on top of a face (index in `Profile::faces`).
+    Corner(u32),
+    /// A disk resting on a bump's top reaches its end.
+    Edge,
 }
 
 /// A disk's next contact and next cell crossing; the calendar holds the earlier of the two.
@@ -205,6 +217,38 @@ pub struct Setup {
     pub resting_speed: Real,
     /// Whether x (no side walls) and z (no bottom, no lid, no gravity) are periodic.
     pub periodic: (bool, bool),
+    /// The structured bottom, in m (None: a flat bottom).
+    pub structure: Option<SquareWave>,
+}
+
+/// The structured bottom as the engine uses it: the profile, and for each grid column the
+/// features a disk whose centre is in that column can touch.
+struct Structure {
+    profile: Profile,
+    features: Vec<Feature>,
+    /// `features[columns[c].0 as usize..columns[c].1 as usize]` for column c.
+    columns: Vec<(u32, u32)>,
+}
+
+impl Structure {
+    fn new(shape: SquareWave, grid: &Grid, width: Real, radius: Real) -> Structure {
+        let profile = Profile::new(shape, width);
+        let mut features = Vec::new();
+        let mut columns = Vec::with_capacity(grid.columns);
+        for column in 0..grid.columns {
+            let (xs, _) = grid.bounds(grid.index(column, 0));
+            let start = features.len() as u32;
+            features.extend(profile.features_in(xs.0, xs.1, radius));
+            columns.push((start, features.len() as u32));
+        }
+        Structure { profile, features, columns }
+    }
+
+    #[inline]
+    fn near(&self, column: usize) -> &[Feature] {
+        let (a, b) = self.columns[column];
+        &self.features[a as usize..b as usize]
+    }
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -241,6 +285,8 @@ pub struct Engine<R, T, D, C> {
     pub max_overlap: Real,
     /// Collapse episodes and TC collisions.
     pub collapse: CollapseLog,
+    /// The structured bottom (None: flat).
+    structure: Option<Structure>,
 }
 
 impl<R, T, D, C> Engine<R, T, D, C>
@@ -254,7 +300,9 @@ where
     pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
         let d = 2.0 * setup.disk.radius;
         let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d, setup.periodic);
-        let reach_bottom = setup.amplitude + setup.disk.radius;
+        // A structured bottom raises the band of rows that can reach the bottom by its height.
+        let raised = setup.structure.map_or(0.0, |s| s.height);
+        let reach_bottom = setup.amplitude + setup.disk.radius + raised;
         let mut bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
         let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
         let mut lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
@@ -264,6 +312,7 @@ where
         let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
         let half = |periodic: bool, length: Real| if periodic { 0.5 * length } else { Real::INFINITY };
         let n = initial.len();
+        let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
         let mut engine = Engine {
             law,
             tangential,
@@ -286,6 +335,7 @@ where
             ledger: Ledger::default(),
             max_overlap: 0.0,
             collapse: CollapseLog::new(setup.collapse, n),
+            structure,
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
@@ -604,16 +654,125 @@ where
             if self.disks[i].support == BOTTOM {
                 consider(Some(self.takeoff_after(t) - t), Contact::Takeoff, plan);
             }
+            if let Some(structure) = &self.structure
+                && row < self.bottom_rows
+            {
+                self.rider_meets_structure(i, structure.near(column), &structure.profile, position, velocity, plan);
+            }
             return;
         }
         let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
         // Cut at the crossing: boundaries are searched again after every crossing.
         let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
         if row < self.bottom_rows {
-            consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan);
+            match &self.structure {
+                None => consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan),
+                Some(structure) => self.meets_structure(structure.near(column), position, velocity, horizon, plan),
+            }
         }
         if row >= self.lid_row {
             consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
+        }
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact of a free disk (at `position`, `velocity`
+    /// now) with the structured bottom's `features` within `horizon`: each flat stretch searched
+    /// like the plate while the centre is over it, each face while the centre is between its
+    /// floor and top, each corner by the guaranteed root finder.
+    #[inline(never)]
+    fn meets_structure(&self, features: &[Feature], position: Vec2, velocity: Vec2, horizon: Real, plan: &mut Plan) {
+        let t = self.now;
+        let (r, g) = (self.setup.disk.radius, self.setup.gravity);
+        let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
+        for &feature in features {
+            let (tau, contact) = match feature {
+                Feature::Stretch { left, right, level } => {
+                    let Some((start, end)) = time_over_stretch(position.x, velocity.x, left, right, horizon) else {
+                        continue;
+                    };
+                    let motion = VerticalMotion {
+                        z: position.y + (velocity.y - 0.5 * g * start) * start,
+                        vz: velocity.y - g * start,
+                        g,
+                    };
+                    let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
+                    (tau, if level == 0.0 { Contact::Bottom } else { Contact::Top })
+                }
+                Feature::Face { index, x, bump_on_right } => {
+                    let face = FaceSpan { x, height, from_left: bump_on_right };
+                    let tau = time_to_face(position, velocity, g, face, &self.drive.surface(t, 0.0), r);
+                    (tau.filter(|&tau| tau <= horizon), Contact::Face(index))
+                }
+                Feature::Corner { index, x } => {
+                    let bump_on_right = self.structure.as_ref().is_some_and(|s| s.profile.faces[index as usize].1);
+                    let corner = CornerPoint { x, bump_on_right };
+                    let surface = self.drive.surface(t, height);
+                    (time_to_corner(position, velocity, g, corner, &surface, r, horizon), Contact::Corner(index))
+                }
+            };
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
+            }
+        }
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact of resting disk `i` (carried by the
+    /// bottom: relative to the profile it moves horizontally, in a straight line) with the
+    /// structure: a face (its centre between floor and top), a corner (its centre above the
+    /// tops), or, for a disk resting on a top, the top's end.
+    #[inline(never)]
+    fn rider_meets_structure(
+        &self,
+        i: usize,
+        features: &[Feature],
+        profile: &Profile,
+        position: Vec2,
+        velocity: Vec2,
+        plan: &mut Plan,
+    ) {
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let (offset, height) = (self.disks[i].position.y, profile.shape.height);
+        let mut consider = |tau: Option<Real>, contact: Contact| {
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
+            }
+        };
+        for &feature in features {
+            match feature {
+                Feature::Face { index, x, bump_on_right } if offset <= height => {
+                    let on_side = if bump_on_right { position.x < x } else { position.x > x };
+                    if on_side {
+                        consider(
+                            time_to_vertical_wall(position.x, velocity.x, r, x, !bump_on_right),
+                            Contact::Face(index),
+                        );
+                    }
+                }
+                Feature::Corner { index, x } if offset > height => {
+                    let dr = Vec2::new(x - position.x, height - offset);
+                    consider(time_to_contact(dr, Vec2::new(-velocity.x, 0.0), r), Contact::Corner(index));
+                }
+                _ => {}
+            }
+        }
+        if self.disks[i].support == BOTTOM && offset > height {
+            // Resting on a top: it reaches the top's end.
+            let (left, right, _) = profile.stretch_at(position.x);
+            let edge = if velocity.x > 0.0 && right < profile.width {
+                Some((right - position.x).max(0.0) / velocity.x)
+            } else if velocity.x < 0.0 && left > 0.0 {
+                Some((left - position.x).min(0.0) / velocity.x)
+            } else {
+                None
+            };
+            consider(edge, Contact::Edge);
         }
     }
 
@@ -708,8 +867,53 @@ where
                 observer.takeoff(i, self.now);
                 Ok(())
             }
+            Contact::Edge => {
+                if self.reach_edge(i) {
+                    observer.takeoff(i, self.now);
+                }
+                Ok(())
+            }
             surface => self.collide_surface(i, surface, observer),
         }
+    }
+
+    /// Disk `i`, resting on a bump's top, reaches its end (the corner). Fast enough to leave the
+    /// corner (|v_x|² > r (g + A ω²), so that it cannot touch it again before it collides:
+    /// `disk_corner`), it flies off freely; slower, it would roll over the corner, which hard
+    /// disks cannot do, and it stops there instead (with the disks resting on it), like a stack
+    /// too slow at a wall: a regularisation, like static friction. Returns whether it left.
+    fn reach_edge(&mut self, i: usize) -> bool {
+        let motion = self.bring_to_now(i);
+        let faces = &self.structure.as_ref().expect("edges belong to a structured bottom").profile.faces;
+        let x = self.disks[i].position.x;
+        let k = faces.partition_point(|f| f.0 < x);
+        let edge = [k.saturating_sub(1), k.min(faces.len() - 1)]
+            .into_iter()
+            .map(|k| faces[k].0)
+            .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
+            .expect("a top with an end has a face");
+        self.disks[i].position.x = edge;
+        let vx = motion.velocity.x;
+        let reach = self.setup.disk.radius * (self.setup.gravity + self.drive.max_acceleration());
+        if vx * vx > reach * (1.0 + 1e-6) {
+            self.set_motion(i, motion);
+            self.counters.takeoff += 1;
+            self.predict(i);
+            return true;
+        }
+        let stack = self.stack_of(i);
+        for &j in &stack {
+            self.bring_to_now(j);
+            let disk = &mut self.disks[j];
+            self.ledger.dissipated_j += 0.5 * self.setup.disk.mass * disk.velocity.x * disk.velocity.x;
+            disk.velocity.x = 0.0;
+            disk.stamp = disk.stamp.wrapping_add(1);
+        }
+        self.counters.halt += 1;
+        for &j in &stack {
+            self.predict(j);
+        }
+        false
     }
 
     /// A disk resting on the bottom leaves it and flies freely from its riding state.
@@ -889,17 +1093,34 @@ where
         let r = self.setup.disk.radius;
         let p = self.position_of(&self.disks[i], t);
         let plate = self.drive.height(t);
+        let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
+        let face = |k: u32| self.structure.as_ref().map_or((0.0, false), |s| s.profile.faces[k as usize]);
         let (n, gap, kind) = match surface {
             Contact::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r, CollisionKind::LeftWall(i)),
             Contact::RightWall => (Vec2::new(1.0, 0.0), self.setup.width - p.x - r, CollisionKind::RightWall(i)),
             Contact::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate, CollisionKind::Bottom(i)),
             Contact::Lid => (Vec2::new(0.0, 1.0), plate + self.setup.height - p.y - r, CollisionKind::Lid(i)),
-            Contact::Nothing | Contact::Disk { .. } | Contact::Takeoff => unreachable!("not a surface contact"),
+            // The structured bottom reports as the bottom; its counters tell the pieces apart.
+            Contact::Top => (Vec2::new(0.0, -1.0), p.y - r - plate - height, CollisionKind::Bottom(i)),
+            Contact::Face(k) => match face(k) {
+                (x, true) => (Vec2::new(1.0, 0.0), x - p.x - r, CollisionKind::Bottom(i)),
+                (x, false) => (Vec2::new(-1.0, 0.0), p.x - x - r, CollisionKind::Bottom(i)),
+            },
+            Contact::Corner(k) => {
+                let dr = Vec2::new(face(k).0, plate + height) - p;
+                let distance = dr.norm();
+                (dr / distance, distance - r, CollisionKind::Bottom(i))
+            }
+            Contact::Nothing | Contact::Disk { .. } | Contact::Takeoff | Contact::Edge => {
+                unreachable!("not a surface contact")
+            }
         };
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
-        if self.disks[i].riding() && matches!(surface, Contact::LeftWall | Contact::RightWall) {
+        if self.disks[i].riding()
+            && matches!(surface, Contact::LeftWall | Contact::RightWall | Contact::Face(_) | Contact::Corner(_))
+        {
             let stack = self.stack_of(i);
             let slow = approach.abs() < self.setup.resting_speed;
             if slow || (stack.len() > 1 && approach > 0.0) {
@@ -908,7 +1129,7 @@ where
             }
         }
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
-        let lands = surface == Contact::Bottom
+        let lands = matches!(surface, Contact::Bottom | Contact::Top)
             && approach.abs() < self.setup.resting_speed
             && self.drive.acceleration(t) > -self.setup.gravity;
         let outcome = if lands {
@@ -935,13 +1156,16 @@ where
             self.set_motion(i, outcome.apply(a));
             if lands {
                 let disk = &mut self.disks[i];
-                disk.position.y = r;
+                disk.position.y = if surface == Contact::Top { r + height } else { r };
                 disk.support = BOTTOM;
                 self.counters.landing += 1;
             }
             match surface {
                 Contact::Bottom => self.counters.plate += 1,
                 Contact::Lid => self.counters.lid += 1,
+                Contact::Top => self.counters.structure_top += 1,
+                Contact::Face(_) => self.counters.structure_face += 1,
+                Contact::Corner(_) => self.counters.structure_corner += 1,
                 _ => self.counters.side_wall += 1,
             }
             self.ledger.dissipated_j += outcome.dissipated;
@@ -1105,11 +1329,12 @@ where
         let r = self.setup.disk.radius;
         let plate = self.drive.height(self.now);
         let sides = if self.setup.periodic.0 { Real::NEG_INFINITY } else { (r - p.x).max(p.x + r - self.setup.width) };
-        let ends = if self.setup.periodic.1 {
-            Real::NEG_INFINITY
-        } else {
-            (plate + r - p.y).max(p.y + r - plate - self.setup.height)
+        let bottom = match &self.structure {
+            None => plate + r - p.y,
+            Some(structure) => structure.profile.overlap(p.x, p.y - plate, r),
         };
+        let ends =
+            if self.setup.periodic.1 { Real::NEG_INFINITY } else { bottom.max(p.y + r - plate - self.setup.height) };
         sides.max(ends)
     }
 

@@ -66,6 +66,22 @@ pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer
     dispatch(scene, Run::<C> { scene, options, observer, calendar: PhantomData })
 }
 
+/// The scene's structured bottom in metres (None for a flat or periodic bottom).
+pub fn structure_m(scene: &Scene) -> Option<crate::predict::profile::SquareWave> {
+    let d = scene.disks.diameter_m;
+    match scene.bottom {
+        model::Bottom::Structured { period_d, bump_d, height_d, offset_d, .. } => {
+            Some(crate::predict::profile::SquareWave {
+                period: period_d * d,
+                bump: bump_d * d,
+                height: height_d * d,
+                offset: offset_d * d,
+            })
+        }
+        model::Bottom::Flat | model::Bottom::Periodic => None,
+    }
+}
+
 /// The pieces of a run, handed to the effect dispatch.
 struct Run<'a, C> {
     scene: &'a Scene,
@@ -107,6 +123,7 @@ impl<C: Calendar> EffectVisitor for Run<'_, C> {
             },
             resting_speed: scene.resting.speed_m_s,
             periodic: (scene.container.sides == model::Sides::Periodic, scene.bottom == model::Bottom::Periodic),
+            structure: structure_m(scene),
         };
         let initial = initial_disks(scene);
         let mut engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);

@@ -247,6 +247,7 @@ pub enum Drive {
 
 /// Shape of the bottom.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
 pub enum Bottom {
     /// A flat plate.
     #[default]
@@ -254,6 +255,43 @@ pub enum Bottom {
     /// No bottom and no lid: periodic in z (needs gravity 0, a Fixed drive and height ≥ 3 d);
     /// with periodic sides, a fully periodic box for freely cooling gases.
     Periodic,
+    /// The structured bottom of the paper's section 3.2: a square-wave profile on the plate,
+    /// moving rigidly with it. Bumps `bump_d` wide and `height_d` high alternate with gaps
+    /// `gap_d` wide (their floors are the plate); the left edge of a bump is at `offset_d`
+    /// (modulo the period) from the left wall; bumps are cut off by the side walls. Disks meet
+    /// the bumps' horizontal tops, their vertical faces and their convex corners (points).
+    /// Needs side walls (`sides: Walls`).
+    Structured {
+        /// Period of the profile in d, one bump plus one gap (default 20, the paper).
+        #[serde(default = "default_structure_period_d")]
+        period_d: f64,
+        /// Width of a bump in d (default 10, the paper's x1).
+        #[serde(default = "default_structure_bump_d")]
+        bump_d: f64,
+        /// Width of a gap in d (default 10, the paper's x2); at least 1, so that a disk fits in.
+        #[serde(default = "default_structure_gap_d")]
+        gap_d: f64,
+        /// Height of a bump above the plate in d (default 8, the paper's Δh); at least 0.5.
+        #[serde(default = "default_structure_height_d")]
+        height_d: f64,
+        /// Distance in d from the left wall to the left edge of a bump, modulo the period
+        /// (default 0: a bump starts at the left wall).
+        #[serde(default)]
+        offset_d: f64,
+    },
+}
+
+impl Bottom {
+    /// The paper's structured bottom (period 20 d, bumps and gaps 10 d wide, 8 d high).
+    pub fn paper_structured() -> Bottom {
+        Bottom::Structured {
+            period_d: default_structure_period_d(),
+            bump_d: default_structure_bump_d(),
+            gap_d: default_structure_gap_d(),
+            height_d: default_structure_height_d(),
+            offset_d: 0.0,
+        }
+    }
 }
 
 /// The restitution law of MODEL.md, eq. 2.
@@ -362,6 +400,18 @@ fn default_correlation_bin_d() -> f64 {
 }
 fn default_close_packing_fraction() -> f64 {
     0.82
+}
+fn default_structure_period_d() -> f64 {
+    20.0
+}
+fn default_structure_bump_d() -> f64 {
+    10.0
+}
+fn default_structure_gap_d() -> f64 {
+    10.0
+}
+fn default_structure_height_d() -> f64 {
+    8.0
 }
 
 impl Drive {

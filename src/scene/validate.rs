@@ -6,7 +6,7 @@
 use super::model::{
     Bottom, CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene, Sides,
 };
-use crate::initial::{CLOSE_PACKING, RANDOM_MAX_AREA_FRACTION, hexagonal_sites, random_sites};
+use crate::initial::{CLOSE_PACKING, RANDOM_MAX_AREA_FRACTION, blocked_by, hexagonal_sites, profile_d, random_sites};
 use rand::SeedableRng;
 use std::f64::consts::PI;
 
@@ -63,6 +63,37 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
             v.issue("drive", "must be Fixed with a periodic bottom (there is no plate to drive)");
         }
     }
+    let mut bottom_ok = true;
+    if let Bottom::Structured { period_d, bump_d, gap_d, height_d, offset_d } = scene.bottom {
+        let widths_ok = v.positive("bottom.period_d", period_d)
+            & v.positive("bottom.bump_d", bump_d)
+            & v.at_least("bottom.gap_d", gap_d, 1.0);
+        if widths_ok && (period_d - bump_d - gap_d).abs() > 1e-9 * period_d {
+            v.related(
+                "bottom.period_d",
+                &["bottom.bump_d", "bottom.gap_d"],
+                format!("must equal bump_d + gap_d = {}, not {period_d}", bump_d + gap_d),
+            );
+            bottom_ok = false;
+        }
+        let height_fits = v.at_least("bottom.height_d", height_d, 0.5);
+        if height_fits && height_ok && height_d > c.height_d - 1.0 {
+            v.related(
+                "bottom.height_d",
+                &["container.height_d"],
+                format!(
+                    "must leave room for a disk above the bumps: at most container.height_d − 1 = {}, not {height_d}",
+                    c.height_d - 1.0
+                ),
+            );
+            bottom_ok = false;
+        }
+        let offset_ok = v.finite("bottom.offset_d", offset_d);
+        if c.sides == Sides::Periodic {
+            v.issue("container.sides", "must be Walls with a structured bottom");
+        }
+        bottom_ok &= widths_ok && height_fits && offset_ok;
+    }
     v.at_least("gravity_m_s2", scene.gravity_m_s2, 0.0);
     match scene.drive {
         Drive::Sine { frequency_hz, gamma } => {
@@ -114,7 +145,7 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
             &format!("must lie in (0, {CLOSE_PACKING}] (0.82, random close packing, by default), not {packing}"),
         );
     }
-    if diameter_ok && width_ok && height_ok {
+    if diameter_ok && width_ok && height_ok && bottom_ok {
         v.placement(scene);
     }
     v.issues
@@ -173,9 +204,13 @@ impl Checker {
     fn placement(&mut self, scene: &Scene) {
         let (w, h) = (scene.container.width_d, scene.container.height_d);
         let n = scene.disks.count;
+        let profile = profile_d(scene);
+        let blocked = blocked_by(&profile);
+        // The bumps of a structured bottom take part of the box.
+        let solid: f64 = profile.as_ref().map_or(0.0, |p| p.stretches.iter().map(|s| (s.1 - s.0) * s.2).sum());
         match &scene.disks.placement {
             Placement::Random => {
-                let fraction = n as f64 * PI / 4.0 / (w * h);
+                let fraction = n as f64 * PI / 4.0 / (w * h - solid);
                 if fraction > RANDOM_MAX_AREA_FRACTION {
                     self.related(
                         "disks.placement",
@@ -190,7 +225,7 @@ impl Checker {
                 }
                 // The limit is not enough in thin containers: run the placement itself.
                 let mut rng = rand_pcg::Pcg64::seed_from_u64(scene.seed);
-                if let Err(placed) = random_sites(w, h, n, &mut rng) {
+                if let Err(placed) = random_sites(w, h, n, &blocked, &mut rng) {
                     self.related(
                         "disks.placement",
                         &GEOMETRY,
@@ -211,7 +246,7 @@ impl Checker {
                     );
                     return;
                 }
-                let fits = hexagonal_sites(w, h, phi, n).len();
+                let fits = hexagonal_sites(w, h, phi, n, &blocked).len();
                 if fits < n {
                     self.related(
                         "disks.placement",
@@ -252,6 +287,14 @@ impl Checker {
                             );
                             ok = false;
                         }
+                    }
+                    if ok && blocked(s.x_d, s.z_d) {
+                        self.related(
+                            &at("z_d"),
+                            &["bottom", "container.width_d"],
+                            format!("disk {i} at ({}, {}) d overlaps the structured bottom", s.x_d, s.z_d),
+                        );
+                        ok = false;
                     }
                     inside.push(ok);
                 }

@@ -122,12 +122,14 @@ pub struct StepCollisions {
     pub plate: u64,
     /// Collisions with the lid.
     pub lid: u64,
+    /// Collisions with the structured bottom's tops, faces and corners (its floors: `plate`).
+    pub structure: u64,
 }
 
 impl StepCollisions {
     /// Collisions of every kind.
     pub fn total(&self) -> u64 {
-        self.disk_disk + self.side_wall + self.plate + self.lid
+        self.disk_disk + self.side_wall + self.plate + self.lid + self.structure
     }
 }
 
@@ -222,6 +224,7 @@ impl EffectVisitor for Run<'_> {
             dt: self.dt,
             schedule: Schedule::of(scene),
             max_steps: self.options.max_steps,
+            structure: crate::event::structure_m(scene),
         };
         let mut stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
         let started = Instant::now();

@@ -14,9 +14,12 @@ use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::tangential::Tangential;
+use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::VerticalMotion;
+use crate::predict::profile::{Feature, Profile, SquareWave};
 
 /// Overlaps shallower than this fraction of a diameter are round-off, not counted as
 /// overlapping (they still enter the deepest overlap).
@@ -36,6 +39,8 @@ pub(crate) struct Setup {
     pub dt: Real,
     pub schedule: Schedule,
     pub max_steps: Option<u64>,
+    /// The structured bottom, in m (None: flat).
+    pub structure: Option<SquareWave>,
 }
 
 /// What a contact found in a step is with. Disks are numbered in `u32`.
@@ -44,8 +49,15 @@ enum With {
     Disk(u32),
     LeftWall,
     RightWall,
+    /// The plate (a gap floor of a structured bottom).
     Bottom,
     Lid,
+    /// A bump's top.
+    Top,
+    /// A face of the structured bottom (index in `Profile::faces`).
+    Face(u32),
+    /// The corner on top of a face.
+    Corner(u32),
 }
 
 /// A contact predicted within the current step: disk `first` meets `with` at `tau` after the
@@ -74,6 +86,8 @@ pub(crate) struct Stepper<R, T, D> {
     used: Vec<bool>,
     cells: CellList,
     contacts: Vec<Contact>,
+    /// The structured bottom (None: flat).
+    profile: Option<Profile>,
     /// Bound on the plate's speed, A ω.
     plate_speed: Real,
     /// Frame buffers, reused.
@@ -107,6 +121,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             used: vec![false; n],
             cells: CellList::new(setup.width, setup.height, setup.periodic),
             contacts: Vec::new(),
+            profile: setup.structure.map(|shape| Profile::new(shape, setup.width)),
             plate_speed: (setup.amplitude * drive.max_acceleration()).sqrt(),
             frame_positions: vec![Vec2::zeros(); n],
             frame_velocities: vec![Vec2::zeros(); n],
@@ -301,18 +316,66 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             let g = self.setup.gravity;
             let plate = self.drive.height(t);
             let (floor_gap, lid_gap) = (p.y - r - plate, plate + self.setup.height - p.y - r);
-            depth = depth.max(-floor_gap).max(-lid_gap);
+            depth = depth.max(-lid_gap);
             // How far the gap to a surface can close within the step: only then is it searched.
             let reach = (v.y.abs() + self.plate_speed) * h + 0.5 * (g + self.drive.max_acceleration()) * h * h;
             let motion = VerticalMotion { z: p.y, vz: v.y, g };
-            if floor_gap <= reach {
-                push(self.drive.time_to_bottom(t, motion, r, 0.0, h), -floor_gap, With::Bottom);
+            match &self.profile {
+                None => {
+                    depth = depth.max(-floor_gap);
+                    if floor_gap <= reach {
+                        push(self.drive.time_to_bottom(t, motion, r, 0.0, h), -floor_gap, With::Bottom);
+                    }
+                }
+                Some(profile) => {
+                    let into = profile.overlap(p.x, p.y - plate, r);
+                    depth = depth.max(into);
+                    if floor_gap - profile.shape.height <= reach {
+                        let sweep = v.x.abs() * h;
+                        for feature in profile.features_in(p.x - sweep, p.x + sweep, r) {
+                            let (tau, with) = self.structure_contact(profile, feature, p, v, h);
+                            push(tau, into, with);
+                        }
+                    }
+                }
             }
             if lid_gap <= reach {
                 push(self.drive.time_to_lid(t, motion, r, self.setup.height, h), -lid_gap, With::Lid);
             }
         }
         depth
+    }
+
+    /// Time within `h` until a disk at `p`, `v` (the step's start) touches one feature of the
+    /// structured bottom, by the event engine's predictors.
+    fn structure_contact(
+        &self,
+        profile: &Profile,
+        feature: Feature,
+        p: Vec2,
+        v: Vec2,
+        h: Real,
+    ) -> (Option<Real>, With) {
+        let (t, g, r) = (self.now, self.setup.gravity, self.setup.disk.radius);
+        let height = profile.shape.height;
+        match feature {
+            Feature::Stretch { left, right, level } => {
+                let Some((start, end)) = time_over_stretch(p.x, v.x, left, right, h) else {
+                    return (None, With::Bottom);
+                };
+                let motion = VerticalMotion { z: p.y + (v.y - 0.5 * g * start) * start, vz: v.y - g * start, g };
+                let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
+                (tau, if level == 0.0 { With::Bottom } else { With::Top })
+            }
+            Feature::Face { index, x, bump_on_right } => {
+                let face = FaceSpan { x, height, from_left: bump_on_right };
+                (time_to_face(p, v, g, face, &self.drive.surface(t, 0.0), r), With::Face(index))
+            }
+            Feature::Corner { index, x } => {
+                let corner = CornerPoint { x, bump_on_right: profile.faces[index as usize].1 };
+                (time_to_corner(p, v, g, corner, &self.drive.surface(t, height), r, h), With::Corner(index))
+            }
+        }
     }
 
     /// Position and velocity of disk `i` at `offset` after the step's start, in free flight
@@ -383,11 +446,18 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     fn collide_surface(&mut self, i: usize, surface: With, tau: Real, observer: &mut dyn Observer) {
         let a = self.bring_to(i, tau);
         let t = self.now + tau;
+        let face = |k: u32| self.profile.as_ref().map_or((0.0, false), |p| p.faces[k as usize]);
         let (n, kind) = match surface {
             With::LeftWall => (Vec2::new(-1.0, 0.0), CollisionKind::LeftWall(i)),
             With::RightWall => (Vec2::new(1.0, 0.0), CollisionKind::RightWall(i)),
-            With::Bottom => (Vec2::new(0.0, -1.0), CollisionKind::Bottom(i)),
+            With::Bottom | With::Top => (Vec2::new(0.0, -1.0), CollisionKind::Bottom(i)),
             With::Lid => (Vec2::new(0.0, 1.0), CollisionKind::Lid(i)),
+            With::Face(k) => (Vec2::new(if face(k).1 { 1.0 } else { -1.0 }, 0.0), CollisionKind::Bottom(i)),
+            With::Corner(k) => {
+                let height = self.profile.as_ref().map_or(0.0, |p| p.shape.height);
+                let dr = Vec2::new(face(k).0, self.drive.height(t) + height) - self.position[i];
+                (dr / dr.norm(), CollisionKind::Bottom(i))
+            }
             With::Disk(_) => unreachable!("not a surface"),
         };
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
@@ -400,6 +470,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         match surface {
             With::Bottom => self.collisions.plate += 1,
             With::Lid => self.collisions.lid += 1,
+            With::Top | With::Face(_) | With::Corner(_) => self.collisions.structure += 1,
             _ => self.collisions.side_wall += 1,
         }
         self.ledger.dissipated_j += outcome.dissipated;
