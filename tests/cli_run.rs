@@ -133,7 +133,7 @@ fn step_scheme_writes_the_same_files_and_needs_a_time_step() {
 fn validate_tabulates_both_schemes() {
     let dir = scratch("validate");
     let out = Command::new(BIN)
-        .args(["validate", "--dt", "2e-5,1e-5", "--out", "v", "--set", "disks.count=300"])
+        .args(["validate", "--dt", "2e-5,1e-5", "--seeds", "7", "--out", "v", "--set", "disks.count=300"])
         .args(["--set", "run.transient_cycles=0", "--set", "run.cycles=2"])
         .current_dir(&dir)
         .output()
@@ -141,15 +141,16 @@ fn validate_tabulates_both_schemes() {
     assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("v/validate.csv")).expect("validate.csv written");
     let rows: Vec<Vec<&str>> = csv.lines().map(|line| line.split(',').collect()).collect();
-    assert_eq!(rows.len(), 4, "{csv}");
-    assert_eq!(rows[0][..3], ["scheme", "dt_s", "wall_time_s"]);
-    assert_eq!((rows[1][0], rows[1][5]), ("event", "0.000000e0"));
-    assert_eq!((rows[2][0], rows[2][1], rows[3][1]), ("step", "2e-5", "1e-5"));
+    assert_eq!(rows.len(), 5, "{csv}");
+    assert_eq!(rows[0][..4], ["scheme", "seed", "dt_s", "wall_time_s"]);
+    assert_eq!((rows[1][0], rows[1][1], rows[1][6]), ("event", "1", "0.000000e0"));
+    assert_eq!((rows[2][0], rows[2][1]), ("event", "7"));
+    assert_eq!((rows[3][0], rows[3][2], rows[4][2]), ("step", "2e-5", "1e-5"));
     for row in &rows[2..] {
-        let density: f64 = row[5].parse().expect("a density distance");
+        let density: f64 = row[6].parse().expect("a density distance");
         assert!(density > 0.0 && density < 1.0, "{row:?}");
     }
-    for run in ["event", "step-2e-5", "step-1e-5"] {
+    for run in ["event", "event-seed-7", "step-2e-5", "step-1e-5"] {
         assert!(dir.join("v").join(run).join("summary.json").exists(), "{run}");
     }
     let _ = std::fs::remove_dir_all(&dir);

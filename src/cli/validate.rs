@@ -1,6 +1,7 @@
 //! `vibrobed validate`: run a scene with the event scheme and with the time-driven scheme at
 //! several steps, from the same initial state, and tabulate how far the step scheme is from
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
+//! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
 use super::run::{Scheme, checked_dt, describe, simulate_scene, write_run};
 use super::{CliError, SceneArgs};
@@ -22,6 +23,9 @@ pub struct ValidateArgs {
     /// Time steps of the step scheme in s, comma-separated (e.g. `1e-5,5e-6,2e-6`).
     #[arg(long, value_name = "A,B,C", value_delimiter = ',', required = true)]
     pub dt: Vec<f64>,
+    /// Seeds of extra event runs whose distance from the first is the noise floor (e.g. `2,3`).
+    #[arg(long, value_name = "S,T", value_delimiter = ',')]
+    pub seeds: Vec<u64>,
     /// Output directory (default: out/validate-SCENE-NAME).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -33,12 +37,13 @@ pub struct ValidateArgs {
 /// One row of the table.
 struct Row {
     summary: Summary,
+    seed: u64,
     /// Relative L2 distances of the area-fraction and temperature profiles from the event run.
     density_l2: Option<f64>,
     temperature_l2: Option<f64>,
 }
 
-const HEADER: &str = "scheme,dt_s,wall_time_s,steps_or_events,collisions,density_l2_rel,temperature_l2_rel,\
+const HEADER: &str = "scheme,seed,dt_s,wall_time_s,steps_or_events,collisions,density_l2_rel,temperature_l2_rel,\
                       wavelength_d,wavelength_fft_d,max_overlap_d,overlapping_pairs,unprocessed_contacts,stopped";
 
 impl Row {
@@ -55,8 +60,9 @@ impl Row {
             (None, events) => (String::new(), events.map_or(0, |e| e.total), String::new(), String::new()),
         };
         format!(
-            "{},{dt},{:.3},{work},{},{},{},{},{},{:.3e},{overlapping},{unprocessed},\"{}\"",
+            "{},{},{dt},{:.3},{work},{},{},{},{},{},{:.3e},{overlapping},{unprocessed},\"{}\"",
             s.scheme,
+            self.seed,
             s.wall_time_s,
             s.collisions,
             option(self.density_l2),
@@ -85,7 +91,21 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     eprintln!("{}", describe(&event));
     write("event", &event, &event_stats)?;
     let reference = Profiles::of(&event_stats.fields());
-    let mut rows = vec![Row { summary: event, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
+    let mut rows = vec![Row { summary: event, seed: scene.seed, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
+    for &seed in &args.seeds {
+        let reseeded = crate::scene::model::Scene { seed, ..scene.clone() };
+        let label = format!("event, seed {seed}");
+        let (summary, stats) = simulate_scene(&reseeded, Scheme::Event { full_checks: false }, &label);
+        eprintln!("{} (seed {seed})", describe(&summary));
+        write(&format!("event-seed-{seed}"), &summary, &stats)?;
+        let profiles = Profiles::of(&stats.fields());
+        rows.push(Row {
+            summary,
+            seed,
+            density_l2: profiles.area_fraction_distance(&reference),
+            temperature_l2: profiles.temperature_distance(&reference),
+        });
+    }
     for dt in steps {
         let (summary, stats) = simulate_scene(&scene, Scheme::Step { dt }, &format!("step dt = {dt:e} s"));
         eprintln!("{}", describe(&summary));
@@ -93,6 +113,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,
+            seed: scene.seed,
             density_l2: profiles.area_fraction_distance(&reference),
             temperature_l2: profiles.temperature_distance(&reference),
         });
@@ -113,8 +134,9 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
 fn table(rows: &[Row]) -> String {
     let option = |v: Option<f64>, digits: usize| v.map_or("-".to_string(), |v| format!("{v:.digits$}"));
     let mut out = format!(
-        "{:<6} {:>9} {:>9} {:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10} {:>10} {:>11}\n",
+        "{:<6} {:>5} {:>9} {:>9} {:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10} {:>10} {:>11}\n",
         "scheme",
+        "seed",
         "dt (s)",
         "wall (s)",
         "steps/events",
@@ -140,8 +162,9 @@ fn table(rows: &[Row]) -> String {
         };
         let _ = writeln!(
             out,
-            "{:<6} {dt:>9} {:>9.2} {work:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10.2e} {overlapping:>10} {unprocessed:>11}",
+            "{:<6} {:>5} {dt:>9} {:>9.2} {work:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10.2e} {overlapping:>10} {unprocessed:>11}",
             s.scheme,
+            row.seed,
             s.wall_time_s,
             s.collisions,
             option(row.density_l2, 4),
