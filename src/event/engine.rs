@@ -755,7 +755,9 @@ where
                         );
                     }
                 }
-                Feature::Corner { index, x } if offset > height => {
+                // Only a disk whose centre is less than r above the tops can meet a corner
+                // (one resting on a top touches its corner only tangentially, at its end).
+                Feature::Corner { index, x } if offset > height && offset < height + r * (1.0 - 1e-9) => {
                     let dr = Vec2::new(x - position.x, height - offset);
                     consider(time_to_contact(dr, Vec2::new(-velocity.x, 0.0), r), Contact::Corner(index));
                 }
