@@ -8,7 +8,7 @@ use vibrobed::math::Vec2;
 use vibrobed::observer::{Frame, Observer};
 use vibrobed::scene::load::load_scene_str;
 use vibrobed::scene::model::TemperatureEstimate;
-use vibrobed::stats::files::{CORRELATION_HEADER, FIELDS_HEADER};
+use vibrobed::stats::files::{CORRELATION_HEADER, FIELDS_HEADER, ONSET_HEADER, SHOCKS_HEADER, SNAPSHOT_HEADER};
 use vibrobed::stats::sound::SoundModel;
 use vibrobed::stats::{Statistics, StatsConfig};
 
@@ -30,6 +30,7 @@ fn config(width_d: f64, height_d: f64) -> StatsConfig {
         close_packing_fraction: 0.82,
         correlation_bin_d: 1.0,
         temperature: TemperatureEstimate::Pooled,
+        onset_threshold_d: 1.0,
     }
 }
 
@@ -301,6 +302,7 @@ fn scene_options_reach_the_statistics() {
     assert_eq!(config.close_packing_fraction, 0.82);
     assert_eq!(config.temperature, TemperatureEstimate::Pooled);
     assert_eq!(config.restitution, 0.75);
+    assert_eq!(config.onset_threshold_d, 2.5);
     assert!((config.frame_spacing_s - 0.002).abs() < 1e-15);
     let set = [
         "restitution=Constant(0.9)",
@@ -317,6 +319,10 @@ fn scene_options_reach_the_statistics() {
     );
     let bad = load_scene_str("huang-fig1.ron", &text, &["statistics.correlation_bin_d=-1".into()]);
     assert!(bad.unwrap_err().to_string().contains("statistics.correlation_bin_d"));
+    let scene = load_scene_str("huang-fig1.ron", &text, &["statistics.onset_threshold_d=4".into()]).unwrap();
+    assert_eq!(StatsConfig::for_scene(&scene).onset_threshold_d, 4.0);
+    let bad = load_scene_str("huang-fig1.ron", &text, &["statistics.onset_threshold_d=0".into()]);
+    assert!(bad.unwrap_err().to_string().contains("statistics.onset_threshold_d"));
 }
 
 #[test]
@@ -344,4 +350,96 @@ fn files_have_one_row_per_cell_and_bin() {
     assert_eq!(lines[0], CORRELATION_HEADER);
     assert_eq!(lines.len(), 1 + 10);
     assert!(lines[1].starts_with("0,"));
+}
+
+#[test]
+fn a_shock_where_a_falling_cold_layer_meets_a_hot_layer_at_rest() {
+    // Layers 0–5: disks at rest on average with T = 0.01 m²/s² (Ma ≈ 0); layers 6–9: disks falling
+    // at 1 m/s onto the plate (at rest) with T = 1e-6 m²/s² (c ≈ 2e-3 m/s, Ma ≫ 1). The column
+    // averaged Ma crosses 1 between the centres of layers 5 and 6.
+    let mut rng = Pcg64::seed_from_u64(21);
+    let mut stats = Statistics::new(config(20.0, 20.0));
+    for j in 0..80 {
+        let mut positions = Vec::new();
+        let mut velocities = Vec::new();
+        // One disk per cell and frame on average: ν = 0.39, well below ν_m.
+        for _ in 0..100 {
+            let (x, z) = (rng.random::<f64>() * 20.0, rng.random::<f64>() * 10.0);
+            let (mean, t): (f64, f64) = if z < 6.0 { (0.0, 0.01) } else { (-1.0, 1e-6) };
+            positions.push(Vec2::new(x * D, z * D));
+            velocities.push(Vec2::new(0.0, mean) + t.sqrt() * Vec2::new(normal(&mut rng), normal(&mut rng)));
+        }
+        feed(&mut stats, (50 * j) as f64 * SPACING, (0.0, 0.0), &positions, &velocities);
+    }
+    let shocks = vibrobed::stats::shocks::shocks(&stats.fields());
+    assert_eq!(shocks.len(), 50);
+    let s = &shocks[0];
+    let front = s.front.expect("a shock");
+    assert_eq!(front.layer, 6);
+    assert!(front.height_d > 5.5 && front.height_d < 5.6, "{}", front.height_d);
+    assert!(s.max_mach.unwrap().0 > 100.0);
+    assert_eq!(s.columns_with_shock, 10);
+    // Phases without frames have no Mach number at all, hence no shock.
+    assert_eq!((shocks[1].front, shocks[1].max_mach), (None, None));
+}
+
+#[test]
+fn onset_is_the_period_from_which_the_surface_stays_modulated() {
+    // A layer 6 d deep whose surface wave (λ = 20 d) grows period by period: amplitudes 0, 0, 1,
+    // 6, 8, 8 d. The 0.9-quantile surface of a wave of amplitude a has σ ≈ 0.9 a/√2 over the
+    // columns: 0.6 d, then 3.8 d > 2.5 d from the fourth period (cycle 6) on.
+    let mut rng = Pcg64::seed_from_u64(5);
+    let mut stats = Statistics::new(StatsConfig { onset_threshold_d: 2.5, ..config(100.0, 40.0) });
+    for (period, amplitude) in [0.0, 0.0, 1.0, 6.0, 8.0, 8.0].into_iter().enumerate() {
+        for k in [0, 12, 25, 37] {
+            let positions = wavy_layer(&mut rng, 2000, 100.0, (20.0, 10.0, amplitude, 0.3), 0.0);
+            let velocities = vec![Vec2::zeros(); positions.len()];
+            feed(&mut stats, (50 * period + k) as f64 * SPACING, (0.0, 0.0), &positions, &velocities);
+        }
+    }
+    let onset = stats.onset();
+    let periods = onset.periods();
+    assert_eq!(periods.len(), 6);
+    assert!(periods.iter().all(|p| p.frames == 4));
+    assert_eq!(periods.iter().map(|p| p.cycle).collect::<Vec<_>>(), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+    assert!(periods[1].modulation_d < 0.5, "{:?}", periods[1]);
+    assert!((periods[2].modulation_d - 0.64).abs() < 0.3, "{:?}", periods[2]);
+    assert!((periods[4].modulation_d - 5.1).abs() < 0.6, "{:?}", periods[4]);
+    assert_eq!(onset.onset_cycle(), Some(6.0));
+}
+
+#[test]
+fn the_snapshot_is_the_last_frame_at_1_84_pi() {
+    // Phase 23 of 50 over two cycles is 1.84π; frames at phases 22–24 of three periods.
+    let mut stats = Statistics::new(config(10.0, 10.0));
+    assert!(stats.snapshot().is_none());
+    for period in 0..3 {
+        for k in 22..25 {
+            let m = 50 * period + k;
+            let positions = [Vec2::new(1.0 * D, (2.0 + m as f64) * D), Vec2::new(5.0 * D, 1.5 * D)];
+            feed(&mut stats, m as f64 * SPACING, (0.5 * D, 0.1), &positions, &[Vec2::zeros(); 2]);
+        }
+    }
+    let s = stats.snapshot().unwrap();
+    assert_eq!((s.phase, s.phase_pi), (23, 1.84));
+    assert!((s.time_s - 123.0 * SPACING).abs() < 1e-15);
+    let dir = std::env::temp_dir().join(format!("vibrobed-stats-snapshot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    stats.write_files(&dir).unwrap();
+    let text = std::fs::read_to_string(dir.join("snapshot.csv")).unwrap();
+    let shocks = std::fs::read_to_string(dir.join("shocks.csv")).unwrap();
+    let onset = std::fs::read_to_string(dir.join("onset.csv")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], SNAPSHOT_HEADER);
+    assert_eq!(lines.len(), 3);
+    // x from the left wall, z above the plate surface (at 0.5 d), in d.
+    let first: Vec<f64> = lines[1].split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first[..2], [0.0, 1.0]);
+    assert!((first[2] - (2.0 + 123.0 - 0.5)).abs() < 1e-9);
+    assert_eq!(first[7..], [23.0, 1.84, 0.5, 0.1]);
+    assert_eq!(shocks.lines().next(), Some(SHOCKS_HEADER));
+    assert_eq!(shocks.lines().count(), 51);
+    assert_eq!(onset.lines().next(), Some(ONSET_HEADER));
+    assert_eq!(onset.lines().count(), 4);
 }

@@ -2,6 +2,7 @@
 //! 0 success, 2 bad input (file:line:col and the field), 1 anything else.
 
 pub mod check;
+pub mod plot;
 pub mod run;
 pub mod validate;
 
@@ -22,13 +23,16 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scene (the paper's flat-bottom scene when none is given) and write DIR/summary.json,
-    /// DIR/fields.csv and DIR/correlation.csv.
+    /// DIR/scene.ron and the statistics (fields, correlation, shocks, Mach profiles, onset,
+    /// snapshot).
     Run(run::RunArgs),
     /// Validate a scene and print its derived quantities.
     Check(check::CheckArgs),
     /// Run a scene with the event scheme and with the step scheme at each `--dt`, and
     /// tabulate the differences (DIR/validate.csv).
     Validate(validate::ValidateArgs),
+    /// Draw the paper's Figs. 1–3 (PNG and SVG) from one or more run directories.
+    Plot(plot::PlotArgs),
 }
 
 /// Where a scene comes from and what to override in it; shared by every subcommand.
@@ -64,6 +68,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
         Command::Validate(args) => validate::validate(&args),
+        Command::Plot(args) => plot::plot_command(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

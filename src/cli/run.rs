@@ -1,5 +1,6 @@
 //! `vibrobed run`: simulate a scene with either scheme and write DIR/summary.json and the
-//! statistics files (fields.csv, correlation.csv).
+//! statistics files (fields.csv, correlation.csv, shocks.csv, mach_profile.csv, onset.csv,
+//! snapshot.csv) and scene.ron.
 
 use super::{CliError, SceneArgs};
 use crate::event::{Options, simulate};

@@ -102,6 +102,12 @@ pub struct Summary {
     pub wavelength_d: Option<f64>,
     /// λ in d from the spectrum of the surface height (null without a clear peak).
     pub wavelength_fft_d: Option<f64>,
+    /// Drive cycle (from t = 0) at the start of the sampling period from which on the surface
+    /// modulation exceeds `onset_threshold_d` to the end of the run (null if the last period does
+    /// not; see `stats::onset`).
+    pub onset_cycle: Option<f64>,
+    /// The onset threshold, in d (σ of the surface height over the columns).
+    pub onset_threshold_d: f64,
     /// "completed", or why the run ended early.
     pub stopped: String,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
@@ -134,6 +140,8 @@ impl Summary {
             frames: stats.frames(),
             wavelength_d: stats.wavelength_d(),
             wavelength_fft_d: stats.wavelength_fft_d(),
+            onset_cycle: stats.onset().onset_cycle(),
+            onset_threshold_d: stats.onset().threshold_d(),
             stopped: report.stop.describe(),
             state_sha256: state_hash(&report.final_state),
         }
@@ -168,6 +176,8 @@ impl Summary {
             frames: stats.frames(),
             wavelength_d: stats.wavelength_d(),
             wavelength_fft_d: stats.wavelength_fft_d(),
+            onset_cycle: stats.onset().onset_cycle(),
+            onset_threshold_d: stats.onset().threshold_d(),
             stopped: report.stop.describe(),
             state_sha256: state_hash(&report.final_state),
         }

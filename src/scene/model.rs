@@ -59,6 +59,10 @@ pub struct Statistics {
     /// How a cell's temperature is formed from its velocities (default `Pooled`).
     #[serde(default)]
     pub temperature: TemperatureEstimate,
+    /// Onset of the surface waves: the sampling period from which on the mean standard deviation
+    /// of the surface height over the columns exceeds this, in d (default 2.5; see `stats::onset`).
+    #[serde(default = "default_onset_threshold_d")]
+    pub onset_threshold_d: f64,
 }
 
 impl Default for Statistics {
@@ -67,6 +71,7 @@ impl Default for Statistics {
             correlation_bin_d: default_correlation_bin_d(),
             close_packing_fraction: default_close_packing_fraction(),
             temperature: TemperatureEstimate::default(),
+            onset_threshold_d: default_onset_threshold_d(),
         }
     }
 }
@@ -412,6 +417,9 @@ fn default_structure_gap_d() -> f64 {
 }
 fn default_structure_height_d() -> f64 {
     8.0
+}
+fn default_onset_threshold_d() -> f64 {
+    2.5
 }
 
 impl Drive {

@@ -145,6 +145,7 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
             &format!("must lie in (0, {CLOSE_PACKING}] (0.82, random close packing, by default), not {packing}"),
         );
     }
+    v.positive("statistics.onset_threshold_d", stats.onset_threshold_d);
     if diameter_ok && width_ok && height_ok && bottom_ok {
         v.placement(scene);
     }
@@ -369,6 +370,11 @@ mod tests {
         assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
         s.statistics.close_packing_fraction = f64::NAN;
         assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
+        let mut s = paper();
+        s.statistics.onset_threshold_d = 0.0;
+        assert_eq!(first(&s).unwrap().path, "statistics.onset_threshold_d");
+        s.statistics.onset_threshold_d = f64::INFINITY;
+        assert_eq!(first(&s).unwrap().path, "statistics.onset_threshold_d");
     }
 
     #[test]

@@ -1,8 +1,14 @@
-//! The statistics' files: `fields.csv` (one row per phase, column and layer) and
-//! `correlation.csv` (C_xx per bin). Unknown values (an always empty cell) are empty fields.
+//! The statistics' files: `fields.csv` (one row per phase, column and layer),
+//! `correlation.csv` (C_xx per bin), `shocks.csv` (one row per phase), `mach_profile.csv` (one
+//! row per phase and layer), `onset.csv` (one row per sampling period), `snapshot.csv` (one row
+//! per disk) and `scene.ron`. Unknown values (an always empty cell, no shock) are empty fields.
 
 use super::correlation::Correlation;
 use super::fields::Fields;
+use super::onset::Onset;
+use super::shocks::Shock;
+use super::snapshot::SnapshotFrame;
+use crate::scene::model::Scene;
 use anyhow::Context;
 use std::fmt::Display;
 use std::fs::File;
@@ -14,6 +20,20 @@ pub const FIELDS_HEADER: &str = "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_
 
 /// Header of `correlation.csv`.
 pub const CORRELATION_HEADER: &str = "L_d,C_xx,C_xx_fluct";
+
+/// Header of `shocks.csv`: heights in d above the plate surface (see `stats::shocks`).
+pub const SHOCKS_HEADER: &str =
+    "phase,phase_pi,shock_layer,shock_layer_d,max_mach,max_mach_layer_d,columns_with_shock,column_shock_median_d";
+
+/// Header of `mach_profile.csv`: the column-averaged Ma per layer (centre `z_d`).
+pub const MACH_PROFILE_HEADER: &str = "phase,phase_pi,layer,z_d,Ma,count";
+
+/// Header of `onset.csv`.
+pub const ONSET_HEADER: &str = "period,cycle,frames,modulation_d,max_modulation_d";
+
+/// Header of `snapshot.csv`: x from the left wall and z above the plate surface, both in d;
+/// velocities in the lab frame; the frame's time, phase and plate position on every row.
+pub const SNAPSHOT_HEADER: &str = "disk,x_d,z_d,v_x_m_s,v_z_m_s,spin_rad_s,time_s,phase,phase_pi,plate_z_d,plate_v_m_s";
 
 /// Writes `fields.csv`.
 pub fn write_fields(path: &Path, fields: &Fields) -> anyhow::Result<()> {
@@ -48,6 +68,82 @@ pub fn write_correlation(path: &Path, correlation: &Correlation) -> anyhow::Resu
         }
         Ok(())
     })
+}
+
+/// Writes `shocks.csv`.
+pub fn write_shocks(path: &Path, shocks: &[Shock]) -> anyhow::Result<()> {
+    write_csv(path, SHOCKS_HEADER, |out| {
+        for s in shocks {
+            writeln!(
+                out,
+                "{},{},{},{},{},{},{},{}",
+                s.phase,
+                s.phase_pi,
+                maybe(s.front.map(|c| c.layer)),
+                maybe(s.front.map(|c| c.height_d)),
+                maybe(s.max_mach.map(|m| m.0)),
+                maybe(s.max_mach.map(|m| m.1)),
+                s.columns_with_shock,
+                maybe(s.column_median_d)
+            )?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes `mach_profile.csv`.
+pub fn write_mach_profiles(path: &Path, shocks: &[Shock]) -> anyhow::Result<()> {
+    write_csv(path, MACH_PROFILE_HEADER, |out| {
+        for s in shocks {
+            for (layer, (ma, count)) in s.profile.iter().zip(&s.layer_count).enumerate() {
+                writeln!(out, "{},{},{layer},{},{},{count}", s.phase, s.phase_pi, layer as f64 + 0.5, maybe(*ma))?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Writes `onset.csv`.
+pub fn write_onset(path: &Path, onset: &Onset) -> anyhow::Result<()> {
+    write_csv(path, ONSET_HEADER, |out| {
+        for p in onset.periods() {
+            writeln!(out, "{},{},{},{},{}", p.period, p.cycle, p.frames, p.modulation_d, p.max_d)?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes `snapshot.csv` (only the header when no frame came) for disks of diameter `d` (m).
+pub fn write_snapshot(path: &Path, snapshot: Option<&SnapshotFrame>, d: f64) -> anyhow::Result<()> {
+    write_csv(path, SNAPSHOT_HEADER, |out| {
+        let Some(s) = snapshot else { return Ok(()) };
+        let disks = s.positions.iter().zip(&s.velocities).zip(&s.spins).enumerate();
+        for (i, ((p, v), spin)) in disks {
+            writeln!(
+                out,
+                "{i},{},{},{},{},{spin},{},{},{},{},{}",
+                p.x / d,
+                (p.y - s.plate_height_m) / d,
+                v.x,
+                v.y,
+                s.time_s,
+                s.phase,
+                s.phase_pi,
+                s.plate_height_m / d,
+                s.plate_velocity_m_s
+            )?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes the scene as RON (`scene.ron`): what was run, after `--set` overrides.
+pub fn write_scene(path: &Path, scene: &Scene) -> anyhow::Result<()> {
+    let config = ron::ser::PrettyConfig::new().struct_names(true);
+    let text = ron::ser::to_string_pretty(scene, config).context("encoding scene.ron")?;
+    let header =
+        format!("// The scene of this run, after overrides (written by vibrobed {}).\n", env!("CARGO_PKG_VERSION"));
+    std::fs::write(path, header + &text + "\n").with_context(|| format!("cannot write {}", path.display()))
 }
 
 fn write_csv(

@@ -14,6 +14,9 @@
 //!   x_j|, also with periodic sides), and the per-frame correlations are averaged (see
 //!   [`correlation`]); λ from the first peak of its fluctuation part. A second λ comes from the
 //!   power spectrum of the surface height profile, averaged over frames (see [`surface`]).
+//! - Shock fronts per phase from the fields ([`shocks`]); the onset of the surface waves from the
+//!   per-frame spread of the surface height ([`onset`]); the snapshot of Fig. 2, the last frame
+//!   at 1.84π ([`snapshot`]).
 //! - Cost per frame: O(N) for the cells and the surface, O(M log M) for C_xx (M = 5 W/Δ fine
 //!   bins); about 0.13 ms for 2500 disks in the paper's box.
 
@@ -22,9 +25,12 @@ pub mod fields;
 pub mod files;
 pub mod grid;
 pub mod moments;
+pub mod onset;
 pub mod peak;
 pub mod phase;
 pub mod profiles;
+pub mod shocks;
+pub mod snapshot;
 pub mod sound;
 pub mod surface;
 
@@ -34,7 +40,9 @@ use correlation::{Correlation, PairCorrelation};
 use fields::Fields;
 use grid::Grid;
 use moments::Moments;
+use onset::Onset;
 use phase::Phases;
+use snapshot::Snapshot;
 use sound::SoundModel;
 use std::path::Path;
 use surface::SurfaceSpectrum;
@@ -62,6 +70,8 @@ pub struct StatsConfig {
     pub correlation_bin_d: f64,
     /// Pooled or per-frame temperature.
     pub temperature: TemperatureEstimate,
+    /// Surface modulation (σ of the surface height, d) that marks the onset of the waves.
+    pub onset_threshold_d: f64,
 }
 
 impl StatsConfig {
@@ -83,6 +93,7 @@ impl StatsConfig {
             close_packing_fraction: scene.statistics.close_packing_fraction,
             correlation_bin_d: scene.statistics.correlation_bin_d,
             temperature: scene.statistics.temperature,
+            onset_threshold_d: scene.statistics.onset_threshold_d,
         }
     }
 }
@@ -96,7 +107,11 @@ pub struct Statistics {
     moments: Moments,
     correlation: PairCorrelation,
     surface: SurfaceSpectrum,
+    snapshot: Snapshot,
+    onset: Onset,
+    scene: Option<Box<Scene>>,
     cells: Vec<usize>,
+    profile_d: Vec<f64>,
 }
 
 impl Statistics {
@@ -109,16 +124,25 @@ impl Statistics {
             moments: Moments::new(phases.count(), grid.cells()),
             correlation: PairCorrelation::new(config.width_d, config.correlation_bin_d),
             surface: SurfaceSpectrum::new(&grid),
+            snapshot: Snapshot::new(&phases),
+            onset: Onset::new(
+                config.frame_spacing_s,
+                config.frames_per_period,
+                config.period_cycles,
+                config.onset_threshold_d,
+            ),
+            scene: None,
             cells: Vec::new(),
+            profile_d: Vec::new(),
             grid,
             phases,
             config,
         }
     }
 
-    /// Empty statistics for a (validated) scene.
+    /// Empty statistics for a (validated) scene; the scene is kept and written as `scene.ron`.
     pub fn for_scene(scene: &Scene) -> Statistics {
-        Statistics::new(StatsConfig::for_scene(scene))
+        Statistics { scene: Some(Box::new(scene.clone())), ..Statistics::new(StatsConfig::for_scene(scene)) }
     }
 
     /// The configuration.
@@ -151,10 +175,32 @@ impl Statistics {
         self.surface.wavelength_d()
     }
 
-    /// Writes `dir/fields.csv` and `dir/correlation.csv` (the directory must exist).
+    /// The snapshot of Fig. 2 (None before the first frame).
+    pub fn snapshot(&self) -> Option<&snapshot::SnapshotFrame> {
+        self.snapshot.frame()
+    }
+
+    /// The surface modulation per sampling period and the onset.
+    pub fn onset(&self) -> &Onset {
+        &self.onset
+    }
+
+    /// Writes `fields.csv`, `correlation.csv`, `shocks.csv`, `mach_profile.csv`, `onset.csv`,
+    /// `snapshot.csv` and (for statistics made for a scene) `scene.ron` into `dir`, which must
+    /// exist.
     pub fn write_files(&self, dir: &Path) -> anyhow::Result<()> {
-        files::write_fields(&dir.join("fields.csv"), &self.fields())?;
-        files::write_correlation(&dir.join("correlation.csv"), &self.correlation())
+        let fields = self.fields();
+        files::write_fields(&dir.join("fields.csv"), &fields)?;
+        files::write_correlation(&dir.join("correlation.csv"), &self.correlation())?;
+        let shocks = shocks::shocks(&fields);
+        files::write_shocks(&dir.join("shocks.csv"), &shocks)?;
+        files::write_mach_profiles(&dir.join("mach_profile.csv"), &shocks)?;
+        files::write_onset(&dir.join("onset.csv"), &self.onset)?;
+        files::write_snapshot(&dir.join("snapshot.csv"), self.snapshot(), self.config.diameter_m)?;
+        if let Some(scene) = &self.scene {
+            files::write_scene(&dir.join("scene.ron"), scene)?;
+        }
+        Ok(())
     }
 }
 
@@ -171,5 +217,10 @@ impl Observer for Statistics {
         );
         self.correlation.add_frame(frame.positions, self.config.diameter_m);
         self.surface.add_frame(&self.grid, frame.positions, frame.plate_height);
+        let d = self.config.diameter_m;
+        self.profile_d.clear();
+        self.profile_d.extend(self.surface.last_profile().iter().map(|h| h / d));
+        self.onset.add_frame(frame.time, &self.profile_d);
+        self.snapshot.add_frame(phase, self.phases.phase_pi(phase), frame);
     }
 }

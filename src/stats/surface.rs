@@ -92,6 +92,11 @@ impl SurfaceSpectrum {
         &self.profile
     }
 
+    /// The profile of the last frame added (m above the plate surface, full columns).
+    pub fn last_profile(&self) -> &[f64] {
+        &self.profile
+    }
+
     /// Adds one frame's profile to the averaged power spectrum.
     pub fn add_frame(&mut self, grid: &Grid, positions: &[Vec2], plate_height: f64) {
         self.profile(grid, positions, plate_height);

@@ -1,0 +1,37 @@
+//! `vibrobed plot DIR... [--out FIGDIR] [--column C]`: the paper's Figs. 1–3 from run
+//! directories written by `vibrobed run` (see `output::plot`).
+
+use super::CliError;
+use crate::output::plot::{PlotError, PlotOptions, plot};
+use std::path::PathBuf;
+
+/// Arguments of `vibrobed plot`.
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// Run directories (each with summary.json, scene.ron, fields.csv, correlation.csv and
+    /// snapshot.csv); several are overlaid in Figs. 2 and 3.
+    #[arg(required = true, value_name = "DIR")]
+    pub dirs: Vec<PathBuf>,
+    /// Where the figures go (default: DIR/figures for one run; required for several).
+    #[arg(long, value_name = "FIGDIR")]
+    pub out: Option<PathBuf>,
+    /// First 2d column of Fig. 1's one-wavelength window (the paper shows L = 30…55).
+    #[arg(long, default_value_t = 30)]
+    pub column: usize,
+}
+
+/// Draws the figures.
+pub fn plot_command(args: &PlotArgs) -> Result<(), CliError> {
+    let out = match (&args.out, args.dirs.as_slice()) {
+        (Some(out), _) => out.clone(),
+        (None, [dir]) => dir.join("figures"),
+        (None, _) => return Err(CliError::Input("several run directories need --out FIGDIR".into())),
+    };
+    let options = PlotOptions { start_column: args.column };
+    let written = plot(&args.dirs, &out, &options).map_err(|e| match e {
+        PlotError::Input(message) => CliError::Input(message),
+        PlotError::Other(error) => CliError::Other(error),
+    })?;
+    println!("wrote {} files to {}", written.len(), out.display());
+    Ok(())
+}

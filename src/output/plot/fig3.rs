@@ -1,0 +1,115 @@
+//! Fig. 3's analogue: C_xx(L) (eq. 11) and its fluctuation part C_xx_fluct of one or more runs,
+//! overlaid, for 0 < L ≤ W/2, with each run's λ (summary.json `wavelength_d`) and 2λ dashed.
+
+use super::draw::{FONT, Figure, SERIES_COLORS, plot_error};
+use super::input::RunData;
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The correlation figure.
+pub struct Fig3<'a> {
+    runs: &'a [RunData],
+}
+
+impl<'a> Fig3<'a> {
+    /// The figure of `runs` (at least one).
+    pub fn new(runs: &'a [RunData]) -> Fig3<'a> {
+        Fig3 { runs }
+    }
+
+    fn max_lag(&self) -> f64 {
+        self.runs.iter().map(|r| r.scene.container.width_d / 2.0).fold(1.0, f64::max)
+    }
+
+    fn points(run: &RunData, which: usize, max_lag: f64) -> Vec<(f64, f64)> {
+        run.correlation
+            .iter()
+            .filter(|c| c.0 > 0.0 && c.0 <= max_lag)
+            .map(|&(l, c, f)| (l, if which == 0 { c } else { f }))
+            .collect()
+    }
+
+    fn panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, which: usize) -> Result<()> {
+        let max_lag = self.max_lag();
+        let values: Vec<f64> = self
+            .runs
+            .iter()
+            .flat_map(|r| Self::points(r, which, max_lag))
+            .map(|p| p.1)
+            .filter(|v| v.is_finite())
+            .collect();
+        let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        let (lo, hi) = if lo < hi { (lo, hi) } else { (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0) };
+        let pad = 0.05 * (hi - lo);
+        let (lo, hi) = (lo - pad, hi + pad);
+        let (title, y) = if which == 0 {
+            ("C_xx(L), eq. 11 (1 for uniform disks)", "C_xx")
+        } else {
+            ("C_xx_fluct(L): the density fluctuation part (λ from its first peak)", "C_xx_fluct")
+        };
+        let mut chart = ChartBuilder::on(area)
+            .caption(title, (FONT, 18))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..max_lag, lo..hi)
+            .map_err(plot_error)?;
+        chart
+            .configure_mesh()
+            .light_line_style(WHITE.mix(0.0))
+            .x_desc("L (d)")
+            .y_desc(y)
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 16))
+            .draw()
+            .map_err(plot_error)?;
+        if which == 1 {
+            chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (max_lag, 0.0)], BLACK.mix(0.4))).map_err(plot_error)?;
+        }
+        for (k, run) in self.runs.iter().enumerate() {
+            let color = SERIES_COLORS[k % SERIES_COLORS.len()];
+            let label = match run.wavelength_d {
+                Some(l) => format!("{} (λ = {l:.1} d)", run.label),
+                None => format!("{} (no λ)", run.label),
+            };
+            chart
+                .draw_series(LineSeries::new(Self::points(run, which, max_lag), color.stroke_width(2)))
+                .map_err(plot_error)?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+            if let Some(lambda) = run.wavelength_d {
+                for n in 1..=3 {
+                    let l = n as f64 * lambda;
+                    if l <= max_lag {
+                        chart
+                            .draw_series(DashedLineSeries::new(vec![(l, lo), (l, hi)], 6, 5, color.stroke_width(1)))
+                            .map_err(plot_error)?;
+                    }
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font((FONT, 14))
+            .draw()
+            .map_err(plot_error)?;
+        Ok(())
+    }
+}
+
+impl Figure for Fig3<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1000, 800)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let areas = root.split_evenly((2, 1));
+        self.panel(&areas[0], 0)?;
+        self.panel(&areas[1], 1)
+    }
+}
