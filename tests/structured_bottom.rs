@@ -481,3 +481,59 @@ fn paper_structured_scene_two_cycles() {
     );
     assert!(c.structure_top > 0 && c.structure_face > 0 && c.structure_corner > 0, "{c:?}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The scene format.
+
+/// What validation says about structured bottoms: each rule names its field.
+#[test]
+fn structured_bottoms_are_validated() {
+    let structured = |f: &dyn Fn(&mut Scene)| {
+        let mut s = paper(&[]);
+        s.bottom = Bottom::paper_structured();
+        f(&mut s);
+        validate(&s).into_iter().next().map(|issue| issue.path)
+    };
+    assert_eq!(structured(&|_| {}), None);
+    let set = |period_d: f64, bump_d: f64, gap_d: f64, height_d: f64| {
+        move |s: &mut Scene| s.bottom = Bottom::Structured { period_d, bump_d, gap_d, height_d, offset_d: 3.0 }
+    };
+    assert_eq!(structured(&set(20.0, 10.0, 10.0, 8.0)), None);
+    assert_eq!(structured(&set(18.0, 10.0, 10.0, 8.0)).as_deref(), Some("bottom.period_d"));
+    assert_eq!(structured(&set(10.5, 10.0, 0.5, 8.0)).as_deref(), Some("bottom.gap_d"));
+    assert_eq!(structured(&set(20.0, 0.0, 20.0, 8.0)).as_deref(), Some("bottom.bump_d"));
+    assert_eq!(structured(&set(20.0, 10.0, 10.0, 0.2)).as_deref(), Some("bottom.height_d"));
+    assert_eq!(structured(&set(20.0, 10.0, 10.0, 99.5)).as_deref(), Some("bottom.height_d"));
+    assert_eq!(structured(&|s| s.container.sides = Sides::Periodic).as_deref(), Some("container.sides"));
+    let inside = |s: &mut Scene| s.disks.placement = Placement::List(vec![disk(5.0, 4.0, 0.0, 0.0)]);
+    assert_eq!(structured(&inside).as_deref(), Some("disks.placement[0].z_d"));
+    let corner = |s: &mut Scene| s.disks.placement = Placement::List(vec![disk(10.3, 8.3, 0.0, 0.0)]);
+    assert_eq!(structured(&corner).as_deref(), Some("disks.placement[0].z_d"));
+    let clear = |s: &mut Scene| s.disks.placement = Placement::List(vec![disk(10.5, 0.5, 0.0, 0.0)]);
+    assert_eq!(structured(&clear), None);
+    // `--set` reaches the variant's fields.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/huang-fig2-structured.ron");
+    let scene = load_scene(Some(&path), &["bottom.height_d=4".to_string()]).expect("a lower profile");
+    assert!(matches!(scene.bottom, Bottom::Structured { height_d: 4.0, .. }), "{:?}", scene.bottom);
+}
+
+/// Random and hexagonal placements leave the bumps free.
+#[test]
+fn placements_avoid_the_bumps() {
+    for placement in [Placement::Random, Placement::Hexagonal(0.6)] {
+        let mut s = paper(&["disks.count=1500"]);
+        s.bottom = Bottom::paper_structured();
+        s.disks.placement = placement.clone();
+        assert_eq!(validate(&s), vec![], "{placement:?}");
+        let profile = vibrobed::initial::profile_d(&s).expect("structured");
+        let disks = vibrobed::initial::initial_disks(&s);
+        assert_eq!(disks.len(), 1500);
+        let deepest =
+            disks.iter().map(|k| profile.overlap(k.position.x / D, k.position.y / D, 0.5)).fold(Real::MIN, Real::max);
+        assert!(deepest <= 0.0, "{placement:?}: a disk reaches {deepest} d into the profile");
+        if let Placement::Hexagonal(_) = placement {
+            // Filled from the bottom: the gaps hold disks.
+            assert!(disks.iter().any(|k| k.position.y < 2.0 * D), "no disk in the gaps");
+        }
+    }
+}

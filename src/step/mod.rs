@@ -82,7 +82,10 @@
 //! - `scene.run.max_events`: the step budget is [`StepOptions::max_steps`].
 //!
 //! Periodic sides and a periodic bottom work as in the event engine (nearest image, folded
-//! positions).
+//! positions). A structured bottom too: its tops, floors, faces and corners near a disk's
+//! sweep over the step are asked by the event engine's predictors, collided with the same
+//! normals, and counted in `collisions.structure` (floors in `plate`); its overlaps enter the
+//! container overlaps.
 
 mod cells;
 mod scheme;
