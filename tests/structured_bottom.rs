@@ -440,6 +440,32 @@ fn step_scheme_finds_the_same_structure_contacts() {
     assert!(step.max_overlap_d <= MAX_OVERLAP_D, "step overlap {:e} d", step.max_overlap_d);
 }
 
+/// Head-on hard cases on a vibrating structured bottom with the paper's law and rough disks
+/// (e_w = 1), Γ = 3, f = 20 Hz, 20 cycles, bumps [1.2, 11.2] d, [21.2, 31.2] d (offset 1.2 d), so
+/// that a slot 1.2 d wide is left between the left wall and the first bump: one disk dropped
+/// into the slot (it rattles between the wall, the face and the floor, the corner trap of issue
+/// 3 with a second wall), one dropped exactly above a convex corner (x = 11.2 d: head-on, met as
+/// the top's end), one dropped onto the corner at 21.2 d along its diagonal. Bounded events,
+/// no overlap, the ledger closed.
+#[test]
+fn corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate() {
+    let mut scene = paper(&["drive.gamma=3", "run.transient_cycles=0", "run.cycles=20"]);
+    scene.name = "structured hard cases".into();
+    scene.container = Container { width_d: 40.0, height_d: 30.0, sides: Sides::Walls };
+    scene.bottom = Bottom::Structured { period_d: 20.0, bump_d: 10.0, gap_d: 10.0, height_d: HEIGHT_D, offset_d: 1.2 };
+    let diagonal = 21.2 - 3.0 / 2f64.sqrt();
+    scene.disks.placement = Placement::List(vec![
+        disk(0.6, 12.0, 0.0, 0.0),
+        disk(11.2, 14.0, 0.0, 0.0),
+        disk(diagonal, HEIGHT_D + 3.0 / 2f64.sqrt(), 0.05, -0.05),
+    ]);
+    let budget = 3_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    let c = &report.counters;
+    assert!(c.structure_corner > 0 && c.structure_face > 0 && c.structure_top > 0, "{c:?}");
+}
+
 /// The hard case left open by issue 3: the paper's scene (rough disks, eq. 2, Γ = 3, f = 20 Hz)
 /// with 200 disks on the structured bottom for 10 cycles. Disks are wedged between faces and
 /// floors (concave corners), between the bump at the left wall and the wall, and knocked off
