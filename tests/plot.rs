@@ -74,7 +74,9 @@ fn a_tiny_run_is_plotted() {
     }
     let out = vibrobed(&dir, &["plot", "run", "again"]);
     assert_eq!(out.status.code(), Some(2), "several runs need --out");
-    ok(&vibrobed(&dir, &["plot", "run", "again", "--out", "both", "--column", "5"]));
+    ok(&vibrobed(&dir, &["plot", "run", "again", "--out", "both", "--column", "5", "--wavelength-d", "40"]));
+    let out = vibrobed(&dir, &["plot", "run", "--wavelength-d", "-3"]);
+    assert_eq!(out.status.code(), Some(2));
     figures_exist(
         &dir.join("both"),
         &[

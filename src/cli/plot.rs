@@ -1,4 +1,4 @@
-//! `vibrobed plot DIR... [--out FIGDIR] [--column C]`: the paper's Figs. 1–3 from run
+//! `vibrobed plot DIR... [--out FIGDIR] [--column C] [--wavelength-d L]`: the paper's Figs. 1–3 from run
 //! directories written by `vibrobed run` (see `output::plot`).
 
 use super::CliError;
@@ -18,6 +18,9 @@ pub struct PlotArgs {
     /// First 2d column of Fig. 1's one-wavelength window (the paper shows L = 30…55).
     #[arg(long, default_value_t = 30)]
     pub column: usize,
+    /// Width of Fig. 1's window in d (default: the run's λ from C_xx, else 46 d).
+    #[arg(long, value_name = "L")]
+    pub wavelength_d: Option<f64>,
 }
 
 /// Draws the figures.
@@ -27,7 +30,12 @@ pub fn plot_command(args: &PlotArgs) -> Result<(), CliError> {
         (None, [dir]) => dir.join("figures"),
         (None, _) => return Err(CliError::Input("several run directories need --out FIGDIR".into())),
     };
-    let options = PlotOptions { start_column: args.column };
+    if let Some(l) = args.wavelength_d
+        && !(l.is_finite() && l > 0.0)
+    {
+        return Err(CliError::Input(format!("--wavelength-d: must be a positive length in d, not {l}")));
+    }
+    let options = PlotOptions { start_column: args.column, wavelength_d: args.wavelength_d };
     let written = plot(&args.dirs, &out, &options).map_err(|e| match e {
         PlotError::Input(message) => CliError::Input(message),
         PlotError::Other(error) => CliError::Other(error),

@@ -68,14 +68,14 @@ pub fn plate_velocity(run: &RunData, phase_pi: f64) -> f64 {
 }
 
 impl<'a> Fig1<'a> {
-    /// The figure over one wavelength starting at column `start` (moved left if the wavelength
-    /// does not fit).
-    pub fn new(run: &'a RunData, kind: Kind, start: usize) -> Fig1<'a> {
+    /// The figure over one wavelength (`wavelength_d`, else the run's λ from C_xx, else
+    /// [`FALLBACK_WAVELENGTH_D`]) starting at column `start` (moved left if it does not fit).
+    pub fn new(run: &'a RunData, kind: Kind, start: usize, wavelength_d: Option<f64>) -> Fig1<'a> {
         let f = &run.fields;
         let sampling = &run.scene.sampling;
         let bins = Phases::new(1.0, sampling.frames_per_period as usize, sampling.period_cycles);
         let phases: Vec<usize> = PHASES_PI.iter().map(|&p| nearest_phase(&bins, p).min(f.phases - 1)).collect();
-        let lambda = run.wavelength_d.unwrap_or(FALLBACK_WAVELENGTH_D);
+        let lambda = wavelength_d.or(run.wavelength_d).unwrap_or(FALLBACK_WAVELENGTH_D);
         let width = ((lambda / 2.0).round() as usize).max(4).min(f.columns);
         let start = start.min(f.columns - width);
         let columns = start..start + width;
@@ -84,13 +84,13 @@ impl<'a> Fig1<'a> {
                 .iter()
                 .flat_map(|&k| columns.clone().flat_map(move |i| (0..f.layers).filter_map(move |j| f.get(k, i, j))))
         };
-        // The highest layer whose area fraction, averaged over the window, reaches 0.02.
+        // The highest layer whose area fraction, averaged over the window, reaches 0.05.
         let top = phases
             .iter()
             .flat_map(|&k| (0..f.layers).map(move |j| (k, j)))
             .filter(|&(k, j)| {
                 let nu: f64 = columns.clone().filter_map(|i| f.get(k, i, j)).map(|c| c.area_fraction).sum();
-                nu >= 0.02 * width as f64
+                nu >= 0.05 * width as f64
             })
             .map(|(_, j)| j + 1)
             .max()

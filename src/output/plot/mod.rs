@@ -30,11 +30,13 @@ pub enum PlotError {
 pub struct PlotOptions {
     /// First column of Fig. 1's window (the paper shows L = 30…55).
     pub start_column: usize,
+    /// Width of Fig. 1's window in d (default: each run's λ from C_xx, else 46 d).
+    pub wavelength_d: Option<f64>,
 }
 
 impl Default for PlotOptions {
     fn default() -> Self {
-        PlotOptions { start_column: 30 }
+        PlotOptions { start_column: 30, wavelength_d: None }
     }
 }
 
@@ -68,7 +70,7 @@ pub fn plot(dirs: &[PathBuf], out: &Path, options: &PlotOptions) -> Result<Vec<P
     for run in &runs {
         let suffix = if runs.len() > 1 { format!("-{}", file_label(&run.label)) } else { String::new() };
         for (kind, name) in [(fig1::Kind::DensityVelocity, "fig1-density-velocity"), (fig1::Kind::Mach, "fig1-mach")] {
-            let figure = fig1::Fig1::new(run, kind, options.start_column);
+            let figure = fig1::Fig1::new(run, kind, options.start_column, options.wavelength_d);
             written.extend(draw::save(&out.join(format!("{name}{suffix}")), &figure)?);
         }
     }
