@@ -46,19 +46,25 @@ struct Row {
 const HEADER: &str = "scheme,seed,dt_s,wall_time_s,steps_or_events,collisions,density_l2_rel,temperature_l2_rel,\
                       wavelength_d,wavelength_fft_d,max_overlap_d,overlapping_pairs,unprocessed_contacts,stopped";
 
+/// The scheme-specific columns of a row: dt, steps or events, overlapping pairs and
+/// unprocessed contacts (the step scheme's), each as text or `blank` for the event scheme.
+fn scheme_columns(s: &Summary, dt_format: fn(f64) -> String, blank: &str) -> (String, u64, String, String) {
+    match (&s.step, &s.events) {
+        (Some(step), _) => (
+            dt_format(step.dt_s),
+            step.steps,
+            step.overlapping_pairs.to_string(),
+            step.unprocessed_contacts.to_string(),
+        ),
+        (None, events) => (blank.into(), events.map_or(0, |e| e.total), blank.into(), blank.into()),
+    }
+}
+
 impl Row {
     fn csv(&self) -> String {
         let s = &self.summary;
         let option = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6e}"));
-        let (dt, work, overlapping, unprocessed) = match (&s.step, &s.events) {
-            (Some(step), _) => (
-                format!("{:e}", step.dt_s),
-                step.steps,
-                step.overlapping_pairs.to_string(),
-                step.unprocessed_contacts.to_string(),
-            ),
-            (None, events) => (String::new(), events.map_or(0, |e| e.total), String::new(), String::new()),
-        };
+        let (dt, work, overlapping, unprocessed) = scheme_columns(s, |dt| format!("{dt:e}"), "");
         format!(
             "{},{},{dt},{:.3},{work},{},{},{},{},{},{:.3e},{overlapping},{unprocessed},\"{}\"",
             s.scheme,
@@ -151,15 +157,7 @@ fn table(rows: &[Row]) -> String {
     );
     for row in rows {
         let s = &row.summary;
-        let (dt, work, overlapping, unprocessed) = match (&s.step, &s.events) {
-            (Some(step), _) => (
-                format!("{:.1e}", step.dt_s),
-                step.steps,
-                step.overlapping_pairs.to_string(),
-                step.unprocessed_contacts.to_string(),
-            ),
-            (None, events) => ("-".into(), events.map_or(0, |e| e.total), "-".into(), "-".into()),
-        };
+        let (dt, work, overlapping, unprocessed) = scheme_columns(s, |dt| format!("{dt:.1e}"), "-");
         let _ = writeln!(
             out,
             "{:<6} {:>5} {dt:>9} {:>9.2} {work:>12} {:>11} {:>9} {:>9} {:>7} {:>7} {:>10.2e} {overlapping:>10} {unprocessed:>11}",
