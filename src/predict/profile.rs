@@ -194,7 +194,7 @@ mod tests {
         assert!((p.overlap(10.25, 4.0, r) - 0.25).abs() < 1e-15); // into a face
         let c = 0.5 / 2f64.sqrt();
         assert!(p.overlap(10.0 + c, 8.0 + c, r).abs() < 1e-15); // touching a corner
-        assert!(p.overlap(10.4, 8.4, r) > 0.0 && p.overlap(10.4, 8.4, r) < 0.5);
+        assert!(p.overlap(10.3, 8.3, r) > 0.0 && p.overlap(10.3, 8.3, r) < 0.5);
         assert!(p.overlap(5.0, 4.0, r) > r); // inside a bump
         assert!(p.overlap(15.0, 2.0, r) < 0.0);
     }
