@@ -9,9 +9,10 @@
 //! and with the energy ledger (initial + wall work − dissipated = final) closed to 1e-10 of the
 //! energies in play.
 //!
-//! Not covered yet: the corner between a side wall and a *structured* bottom (a square-wave
-//! profile with vertical faces and point corners, MODEL.md): the scene format only has
-//! `bottom: Flat`, so that case cannot be built. Add it here when the structured bottom exists.
+//! The structured-bottom cases (a corner hit head-on, the slot between a bump and a side wall,
+//! the paper's model on the square-wave bottom) live beside the structure's other tests, in
+//! `tests/structured_bottom.rs` (`corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate`,
+//! `paper_model_on_the_structured_bottom_with_200_disks`), with the same bounds.
 
 use vibrobed::event::engine::Stop;
 use vibrobed::event::{Options, Report, simulate};
@@ -707,5 +708,4 @@ fn corner_trap_is_resolved_by_tc() {
     assert_completed(&report, budget);
 }
 
-// 12. The corner between a side wall and a structured bottom is not tested: the scene format
-// has no structured bottom yet (`bottom: Flat` only); see the module doc.
+// 12. The structured-bottom corner cases: see the module doc (tests/structured_bottom.rs).
