@@ -119,44 +119,78 @@ fn per_second(count: u64, wall_time_s: f64) -> f64 {
     if wall_time_s > 0.0 { count as f64 / wall_time_s } else { 0.0 }
 }
 
+/// What every run reports, whatever its scheme.
+struct RunFacts<'a> {
+    disks: usize,
+    simulated_time_s: f64,
+    wall_time_s: f64,
+    collisions: u64,
+    max_overlap_d: f64,
+    energy: Ledger,
+    stopped: String,
+    final_state: &'a [(Vec2, Vec2, Real)],
+}
+
 impl Summary {
-    /// The summary of an event-driven run of scene `name`, with its statistics.
-    pub fn of_event_run(name: &str, report: &Report, stats: &Statistics) -> Self {
-        let collisions = report.counters.collisions();
+    /// The scheme-independent part of a summary; the scheme's own keys are left empty.
+    fn of_run(scheme: &'static str, name: &str, facts: RunFacts<'_>, stats: &Statistics) -> Self {
         Summary {
-            scheme: "event",
+            scheme,
             scene: name.to_string(),
-            disks: report.disks,
-            simulated_time_s: report.simulated_time,
-            wall_time_s: report.wall_time_s,
-            events: Some(report.counters),
+            disks: facts.disks,
+            simulated_time_s: facts.simulated_time_s,
+            wall_time_s: facts.wall_time_s,
+            events: None,
             step: None,
-            collisions,
-            events_per_second: Some(per_second(report.counters.total, report.wall_time_s)),
-            collisions_per_second: per_second(collisions, report.wall_time_s),
-            max_overlap_d: report.max_overlap_d,
-            energy: report.ledger,
-            collapse: Some(CollapseSummary::from(&report.collapse)),
+            collisions: facts.collisions,
+            events_per_second: None,
+            collisions_per_second: per_second(facts.collisions, facts.wall_time_s),
+            max_overlap_d: facts.max_overlap_d,
+            energy: facts.energy,
+            collapse: None,
             frames: stats.frames(),
             wavelength_d: stats.wavelength_d(),
             wavelength_fft_d: stats.wavelength_fft_d(),
             onset_cycle: stats.onset().onset_cycle(),
             onset_threshold_d: stats.onset().threshold_d(),
+            stopped: facts.stopped,
+            state_sha256: state_hash(facts.final_state),
+        }
+    }
+
+    /// The summary of an event-driven run of scene `name`, with its statistics.
+    pub fn of_event_run(name: &str, report: &Report, stats: &Statistics) -> Self {
+        let facts = RunFacts {
+            disks: report.disks,
+            simulated_time_s: report.simulated_time,
+            wall_time_s: report.wall_time_s,
+            collisions: report.counters.collisions(),
+            max_overlap_d: report.max_overlap_d,
+            energy: report.ledger,
             stopped: report.stop.describe(),
-            state_sha256: state_hash(&report.final_state),
+            final_state: &report.final_state,
+        };
+        Summary {
+            events: Some(report.counters),
+            events_per_second: Some(per_second(report.counters.total, report.wall_time_s)),
+            collapse: Some(CollapseSummary::from(&report.collapse)),
+            ..Summary::of_run("event", name, facts, stats)
         }
     }
 
     /// The summary of a time-driven run of scene `name`, with its statistics.
     pub fn of_step_run(name: &str, report: &StepReport, stats: &Statistics) -> Self {
-        let collisions = report.collisions.total();
-        Summary {
-            scheme: "step",
-            scene: name.to_string(),
+        let facts = RunFacts {
             disks: report.disks,
             simulated_time_s: report.simulated_time,
             wall_time_s: report.wall_time_s,
-            events: None,
+            collisions: report.collisions.total(),
+            max_overlap_d: report.max_overlap_d,
+            energy: report.ledger,
+            stopped: report.stop.describe(),
+            final_state: &report.final_state,
+        };
+        Summary {
             step: Some(StepSummary {
                 dt_s: report.dt_s,
                 steps: report.steps,
@@ -167,19 +201,7 @@ impl Summary {
                 unprocessed_contacts: report.unprocessed_contacts,
                 receding_contacts: report.receding_contacts,
             }),
-            collisions,
-            events_per_second: None,
-            collisions_per_second: per_second(collisions, report.wall_time_s),
-            max_overlap_d: report.max_overlap_d,
-            energy: report.ledger,
-            collapse: None,
-            frames: stats.frames(),
-            wavelength_d: stats.wavelength_d(),
-            wavelength_fft_d: stats.wavelength_fft_d(),
-            onset_cycle: stats.onset().onset_cycle(),
-            onset_threshold_d: stats.onset().threshold_d(),
-            stopped: report.stop.describe(),
-            state_sha256: state_hash(&report.final_state),
+            ..Summary::of_run("step", name, facts, stats)
         }
     }
 }
