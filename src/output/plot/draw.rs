@@ -2,7 +2,9 @@
 
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
@@ -144,3 +146,33 @@ pub const SERIES_COLORS: [RGBColor; 6] = [
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
 ];
+
+/// A chart over (x, z) in diameters with plain axes (no grid), as the field and snapshot panels
+/// draw it: the caption, label areas `label_px` = (x axis, y axis) in pixels, `x_desc` under it.
+pub fn d_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: (&str, u32),
+    label_px: (u32, u32),
+    ranges: (Range<f64>, Range<f64>),
+    x_desc: &str,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption.0, (FONT, caption.1))
+        .margin(10)
+        .x_label_area_size(label_px.0)
+        .y_label_area_size(label_px.1)
+        .build_cartesian_2d(ranges.0, ranges.1)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_desc)
+        .y_desc("z (d)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(chart)
+}

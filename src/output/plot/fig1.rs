@@ -4,7 +4,7 @@
 //! number shaded (blue subsonic, white sonic, red supersonic) with the shock front of
 //! `stats::shocks` (all columns) dashed.
 
-use super::draw::{ColorMap, FONT, Figure, NO_DATA, colorbar, plot_error};
+use super::draw::{ColorMap, FONT, Figure, NO_DATA, colorbar, d_chart, plot_error};
 use super::fig2::bumps;
 use super::input::RunData;
 use crate::scene::model::Drive;
@@ -143,24 +143,9 @@ impl<'a> Fig1<'a> {
         let f = &self.run.fields;
         let phase_pi = f.get(phase, 0, 0).map_or(0.0, |c| c.phase_pi);
         let (c0, c1) = (self.columns.start as f64, self.columns.end as f64);
-        let mut chart = ChartBuilder::on(area)
-            .caption(format!("phase {phase_pi:.2}π"), (FONT, 18))
-            .margin(10)
-            .x_label_area_size(X_AREA)
-            .y_label_area_size(Y_AREA)
-            .build_cartesian_2d(c0..c1, 0.0..self.layers as f64)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("L (2d columns)")
-            .y_desc("z (d)")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 14))
-            .draw()
-            .map_err(plot_error)?;
+        let caption = format!("phase {phase_pi:.2}π");
+        let ranges = (c0..c1, 0.0..self.layers as f64);
+        let mut chart = d_chart(area, (&caption, 18), (X_AREA, Y_AREA), ranges, "L (2d columns)")?;
         let map = self.map();
         let cells: Vec<&CellField> = self
             .columns

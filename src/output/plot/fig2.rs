@@ -2,7 +2,7 @@
 //! drawn to scale as circles above the bottom: a line for a flat plate, the square wave of a
 //! structured bottom. Heights are above the plate surface (the floor of the gaps).
 
-use super::draw::{FONT, Figure, plot_error};
+use super::draw::{Figure, d_chart, plot_error};
 use super::input::RunData;
 use crate::scene::model::{Bottom, Scene};
 use anyhow::Result;
@@ -70,24 +70,8 @@ impl<'a> Fig2<'a> {
             s.phase_pi,
             s.centres_d.len()
         );
-        let mut chart = ChartBuilder::on(area)
-            .caption(caption, (FONT, 17))
-            .margin(10)
-            .x_label_area_size(X_AREA)
-            .y_label_area_size(Y_AREA)
-            .build_cartesian_2d(0.0..self.width_d, -BOTTOM_D..top_d)
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x (d)")
-            .y_desc("z (d)")
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .label_style((FONT, 13))
-            .axis_desc_style((FONT, 14))
-            .draw()
-            .map_err(plot_error)?;
+        let ranges = (0.0..self.width_d, -BOTTOM_D..top_d);
+        let mut chart = d_chart(area, (&caption, 17), (X_AREA, Y_AREA), ranges, "x (d)")?;
         let wall = RGBColor(110, 110, 110);
         let w = run.scene.container.width_d;
         chart
