@@ -14,22 +14,17 @@
 //! `tests/structured_bottom.rs` (`corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate`,
 //! `paper_model_on_the_structured_bottom_with_200_disks`), with the same bounds.
 
+mod common;
+
+use common::event_runs::{Log, MAX_LEDGER_ERROR, assert_completed, assert_sound, disk, paper, run};
+use vibrobed::event::Report;
 use vibrobed::event::engine::Stop;
-use vibrobed::event::{Options, Report, simulate};
 use vibrobed::math::{Real, Vec2};
-use vibrobed::observer::{CollisionEvent, CollisionKind, Frame, Observer};
-use vibrobed::scene::load::{BUILTIN_ORIGIN, PAPER_SCENE, load_scene_str};
+use vibrobed::observer::CollisionKind;
 use vibrobed::scene::model::*;
-use vibrobed::scene::validate::validate;
 
 const D: Real = 3.0e-4;
 const G: Real = 9.81;
-const MAX_OVERLAP_D: Real = 1e-10;
-const MAX_LEDGER_ERROR: Real = 1e-10;
-
-fn disk(x_d: f64, z_d: f64, vx_m_s: f64, vz_m_s: f64) -> DiskStart {
-    DiskStart { x_d, z_d, vx_m_s, vz_m_s, spin_rad_s: 0.0 }
-}
 
 /// Smooth disks listed one by one in a fixed container; gravity on, elastic, 10 frames per
 /// "cycle" of 10 ms; the paper's defaults for everything else.
@@ -55,74 +50,6 @@ fn list_scene(list: Vec<DiskStart>, width_d: f64, height_d: f64, cycles: f64) ->
         // Everything else (collapse rules, bottom, options added later) as the paper's scene.
         ..paper(&[])
     }
-}
-
-/// The paper's scene (built in) with `--set` overrides.
-fn paper(overrides: &[&str]) -> Scene {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &overrides).expect("valid overrides")
-}
-
-/// Every collision and, for each frame, the time and the first disk's height above the plate.
-#[derive(Default)]
-struct Log {
-    collisions: Vec<CollisionEvent>,
-    frames: Vec<(Real, Real)>,
-}
-
-impl Observer for Log {
-    fn collision(&mut self, event: &CollisionEvent) {
-        self.collisions.push(*event);
-    }
-    fn frame(&mut self, frame: &Frame<'_>) {
-        self.frames.push((frame.time, frame.positions[0].y - frame.plate_height));
-    }
-}
-
-impl Log {
-    fn pairs(&self) -> usize {
-        self.collisions.iter().filter(|c| matches!(c.kind, CollisionKind::Pair(..))).count()
-    }
-}
-
-/// Runs a validated `scene` with an event budget of `budget`.
-fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
-    assert_eq!(validate(&scene), vec![], "the test scene must be valid");
-    scene.run.max_events = Some(budget);
-    let mut log = Log::default();
-    let report = simulate(&scene, &Options::default(), &mut log);
-    eprintln!(
-        "{}: {} events ({} collisions) to t = {:.6e} s, stop: {}, overlap {:.2e} d, ledger {:.2e}, \
-         episodes {}, TC collisions {}",
-        scene.name,
-        report.counters.total,
-        report.counters.collisions(),
-        report.simulated_time,
-        report.stop.describe(),
-        report.max_overlap_d,
-        report.ledger.ledger_error_rel,
-        report.collapse.episodes,
-        report.collapse.tc_collisions
-    );
-    eprintln!("  {:?}", report.counters);
-    (report, log)
-}
-
-/// The bounds every case must meet, whatever its stop: the budget was not reached, no overlap
-/// deeper than 1e-10 d, the ledger closed to `ledger_bound`.
-fn assert_sound(report: &Report, budget: u64, ledger_bound: Real) {
-    assert!(
-        report.counters.total < budget && !matches!(report.stop, Stop::EventBudget(_)),
-        "event budget {budget} reached: {}",
-        report.stop.describe()
-    );
-    assert!(report.max_overlap_d <= MAX_OVERLAP_D, "overlap {:e} d", report.max_overlap_d);
-    assert!(report.ledger.ledger_error_rel <= ledger_bound, "ledger error {:e}", report.ledger.ledger_error_rel);
-}
-
-fn assert_completed(report: &Report, budget: u64) {
-    assert_sound(report, budget, MAX_LEDGER_ERROR);
-    assert_eq!(report.stop, Stop::Completed, "{}", report.stop.describe());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -182,7 +109,7 @@ fn disk_rides_a_plate_below_takeoff() {
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
     // The highest bounce: relative speed at most A ω (1 + e) ≈ 0.11 m/s, i.e. < 3 d.
-    let highest = log.frames.iter().map(|f| f.1).fold(0.0, Real::max);
+    let highest = log.frames.iter().map(|f| f.1.y - f.2).fold(0.0, Real::max);
     assert!(highest / D < 3.0, "the disk rose {} d above the plate", highest / D);
 }
 
@@ -639,7 +566,7 @@ fn disk_bouncing_along_a_cell_face() {
     // Fall of 2.875 d = 7.0 mm: 37.8 ms per bounce, so 2 or 3 bounces in 0.1 s.
     assert!(report.counters.plate >= 2, "{:?}", report.counters);
     assert_eq!(report.final_state[0].0.x, 4.5 * d);
-    let highest = log.frames.iter().map(|f| f.1).fold(0.0, Real::max);
+    let highest = log.frames.iter().map(|f| f.1.y - f.2).fold(0.0, Real::max);
     assert!(highest <= 3.375 * d * (1.0 + 1e-12), "rose to {} d", highest / d);
     assert!((report.ledger.final_j - report.ledger.initial_j).abs() <= 1e-12 * report.ledger.initial_j);
 }

@@ -19,14 +19,15 @@
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use std::path::Path;
-use vibrobed::event::engine::Stop;
+mod common;
+
+use common::event_runs::{Log, MAX_OVERLAP_D, assert_completed, disk, paper, run};
 use vibrobed::event::{Options, Report, simulate};
 use vibrobed::math::{Real, Vec2};
-use vibrobed::observer::{CollisionEvent, Frame, Observer};
 use vibrobed::predict::disk_corner::{CornerPoint, time_to_corner};
 use vibrobed::predict::disk_face::{FaceSpan, time_to_face};
 use vibrobed::predict::disk_plate::OscillatingSurface;
-use vibrobed::scene::load::{BUILTIN_ORIGIN, PAPER_SCENE, load_scene, load_scene_str};
+use vibrobed::scene::load::load_scene;
 use vibrobed::scene::model::*;
 use vibrobed::scene::validate::validate;
 use vibrobed::step::{StepOptions, simulate_step};
@@ -35,8 +36,6 @@ const D: Real = 3.0e-4;
 const R: Real = 0.5 * D;
 const G: Real = 9.81;
 const OMEGA: Real = 2.0 * PI * 20.0;
-const MAX_OVERLAP_D: Real = 1e-10;
-const MAX_LEDGER_ERROR: Real = 1e-10;
 /// Bump height of the paper's profile, in d.
 const HEIGHT_D: Real = 8.0;
 
@@ -230,16 +229,6 @@ fn corner_search_starts_where_the_corner_can_be_met() {
 // ---------------------------------------------------------------------------------------------
 // Scenes.
 
-fn disk(x_d: f64, z_d: f64, vx_m_s: f64, vz_m_s: f64) -> DiskStart {
-    DiskStart { x_d, z_d, vx_m_s, vz_m_s, spin_rad_s: 0.0 }
-}
-
-/// The paper's scene (built in) with `--set` overrides.
-fn paper(overrides: &[&str]) -> Scene {
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &overrides).expect("valid overrides")
-}
-
 /// Smooth disks listed one by one in a fixed container 40 d × 20 d on the paper's profile
 /// (bumps [0, 10] d, [20, 30] d; gaps [10, 20] d, [30, 40] d), elastic, 10 frames per "cycle"
 /// of 10 ms.
@@ -263,52 +252,6 @@ fn list_scene(list: Vec<DiskStart>, gravity: Real, cycles: f64) -> Scene {
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         ..paper(&[])
     }
-}
-
-#[derive(Default)]
-struct Log {
-    collisions: Vec<CollisionEvent>,
-    first_disk: Vec<(Real, Vec2)>,
-}
-
-impl Observer for Log {
-    fn collision(&mut self, event: &CollisionEvent) {
-        self.collisions.push(*event);
-    }
-    fn frame(&mut self, frame: &Frame<'_>) {
-        self.first_disk.push((frame.time, frame.positions[0]));
-    }
-}
-
-fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
-    assert_eq!(validate(&scene), vec![], "the test scene must be valid");
-    scene.run.max_events = Some(budget);
-    let mut log = Log::default();
-    let report = simulate(&scene, &Options::default(), &mut log);
-    let c = &report.counters;
-    eprintln!(
-        "{}: {} events ({} collisions) to t = {:.6e} s in {:.2} s, stop: {}, overlap {:.2e} d, ledger {:.2e}, \
-         episodes {}, TC collisions {}\n  {:?}",
-        scene.name,
-        c.total,
-        c.collisions(),
-        report.simulated_time,
-        report.wall_time_s,
-        report.stop.describe(),
-        report.max_overlap_d,
-        report.ledger.ledger_error_rel,
-        report.collapse.episodes,
-        report.collapse.tc_collisions,
-        c
-    );
-    (report, log)
-}
-
-fn assert_completed(report: &Report, budget: u64) {
-    assert!(report.counters.total < budget, "event budget {budget} reached: {}", report.stop.describe());
-    assert_eq!(report.stop, Stop::Completed, "{}", report.stop.describe());
-    assert!(report.max_overlap_d <= MAX_OVERLAP_D, "overlap {:e} d", report.max_overlap_d);
-    assert!(report.ledger.ledger_error_rel <= MAX_LEDGER_ERROR, "ledger error {:e}", report.ledger.ledger_error_rel);
 }
 
 /// A smooth elastic disk in the gap [10, 20] d, 4 d above the floor, moving right at 0.1 m/s
@@ -365,7 +308,7 @@ fn corner_hit_head_on_sends_the_disk_straight_back() {
     assert_eq!(report.counters.structure_corner, 1, "{:?}", report.counters);
     assert!((hit.normal_speed - speed).abs() < 1e-12, "normal speed {}", hit.normal_speed);
     // Straight back along the diagonal: at a frame after the hit the disk is back on it.
-    let &(t, p) = log.first_disk.iter().find(|f| f.0 > hit.time && f.0 < 2.0 * want).expect("a frame");
+    let &(t, p, _) = log.frames.iter().find(|f| f.0 > hit.time && f.0 < 2.0 * want).expect("a frame");
     let back = Vec2::new(x0 * D, (HEIGHT_D + 20.0 - x0) * D) + Vec2::new(c, -c) * (2.0 * want - t);
     assert!((p - back).norm() < 1e-9 * D, "at {t} s: {p:?}, expected {back:?}");
 }

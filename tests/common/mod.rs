@@ -3,4 +3,5 @@
 
 #![allow(dead_code)]
 
+pub mod event_runs;
 pub mod reference;
