@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Sensitivity of λ, the shock fronts and the Mach numbers to the model's and the statistics'
+# free choices (issue 5: "find out why vibrobed differs from the paper"): one change at a time
+# against the defaults, seeds 1–3 (1–2 for the width scan), 20 transient + 100 sampled cycles
+# (half the paper's sampling, to fit the scan into about 40 min on 2 cores). Runs go to
+# out/sensitivity/<variant>-seed-<s>/; a run whose summary.json exists is not repeated, so an
+# interrupted scan resumes. Then sensitivity.py writes validation/paper/sensitivity.md.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release --quiet
+out=out/sensitivity
+mkdir -p "$out"
+
+# variant | scene | seeds | overrides (each a --set argument; none for the defaults)
+variants=$(cat <<'TABLE'
+g4-default        huang-fig1            1,2,3
+g4-walls-smooth   huang-fig1            1,2,3  rotation.walls=Smooth
+g4-rotation-off   huang-fig1            1,2,3  rotation=Off
+g4-delta-disk     huang-fig1            1,2,3  rotation.delta=0.3333333333333333
+g4-tc-1e-7        huang-fig1            1,2,3  collapse.response=Tc(contact_s:1e-7)
+g4-resting-off    huang-fig1            1,2,3  resting.speed_m_s=0
+g4-resting-1e-3   huang-fig1            1,2,3  resting.speed_m_s=1e-3
+g4-depth-10       huang-fig1            1,2,3  disks.count=2000
+g4-depth-15       huang-fig1            1,2,3  disks.count=3000
+g4-periodic       huang-fig1            1,2,3  container.sides=Periodic
+g4-width-160      huang-fig1            1,2    container.width_d=160 disks.count=2000
+g4-width-180      huang-fig1            1,2    container.width_d=180 disks.count=2250
+g4-width-220      huang-fig1            1,2    container.width_d=220 disks.count=2750
+g4-width-240      huang-fig1            1,2    container.width_d=240 disks.count=3000
+g3-default        huang-fig2-flat       1,2,3
+g3-walls-smooth   huang-fig2-flat       1,2,3  rotation.walls=Smooth
+g3-periodic       huang-fig2-flat       1,2,3  container.sides=Periodic
+g3-depth-10       huang-fig2-flat       1,2,3  disks.count=2000
+g3-depth-15       huang-fig2-flat       1,2,3  disks.count=3000
+TABLE
+)
+
+jobs=()
+while read -r variant scene seeds sets; do
+    [ -z "$variant" ] && continue
+    for seed in ${seeds//,/ }; do
+        [ -f "$out/$variant-seed-$seed/summary.json" ] && continue
+        args="--set seed=$seed --set run.cycles=100"
+        for s in $sets; do args="$args --set $s"; done
+        jobs+=("$variant-seed-$seed scenarios/$scene.ron $args")
+    done
+done <<< "$variants"
+echo "${#jobs[@]} runs to do"
+printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
+    'dir=$0; scene=$1; shift; target/release/vibrobed run "$scene" "$@" --out "'"$out"'/$dir" --force \
+         > "'"$out"'/$dir.log" 2>&1 || echo "$dir failed (see '"$out"'/$dir.log)"'
+python3 validation/paper/sensitivity.py "$out" > validation/paper/sensitivity.md
+echo "wrote validation/paper/sensitivity.md"
