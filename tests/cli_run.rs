@@ -46,6 +46,23 @@ fn paper_scene_runs_two_cycles_to_completion() {
     }
     assert!(energy["ledger_error_rel"].as_f64().unwrap() < 1e-10);
     assert_eq!(s["state_sha256"].as_str().unwrap().len(), 64);
+    assert!(s.get("wavelength_above_d").is_none(), "a flat bottom has no C_xx above the bumps");
+    assert!(!dir.join("two/correlation_above.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_structured_bottom_adds_the_correlation_above_the_bumps() {
+    let dir = scratch("structured");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
+    let small = ["--set", "disks.count=600", "--set", "run.transient_cycles=0", "--set", "run.cycles=2"];
+    let out = run(&dir, &[&[scene, "--out", "s"][..], &small[..]].concat());
+    assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    let s = summary(&dir.join("s/summary.json"));
+    assert!(s.as_object().unwrap().contains_key("wavelength_above_d"));
+    let text = std::fs::read_to_string(dir.join("s/correlation_above.csv")).expect("correlation_above.csv");
+    assert_eq!(text.lines().next(), Some("L_d,C_xx,C_xx_fluct"));
+    assert!(text.lines().count() > 100);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -90,6 +90,24 @@ fn a_tiny_run_is_plotted() {
 }
 
 #[test]
+fn cells_of_another_size_are_plotted_in_d() {
+    // 4 d × 0.5 d cells: 50 columns of 4 d, layers of half a diameter; the figures follow.
+    let dir = scratch("cells");
+    let mut args =
+        vec!["run", "--out", "run", "--set", "statistics.cell_width_d=4", "--set", "statistics.cell_height_d=0.5"];
+    args.extend_from_slice(&TINY);
+    ok(&vibrobed(&dir, &args));
+    let fields = std::fs::read_to_string(dir.join("run/fields.csv")).unwrap();
+    let last: Vec<&str> = fields.lines().last().unwrap().split(',').collect();
+    assert_eq!(last[2], "49", "50 columns of 4 d in 200 d");
+    let profile = std::fs::read_to_string(dir.join("run/mach_profile.csv")).unwrap();
+    assert_eq!(profile.lines().nth(2).unwrap().split(',').nth(3), Some("0.75"), "layer 1's centre");
+    ok(&vibrobed(&dir, &["plot", "run"]));
+    figures_exist(&dir.join("run/figures"), &["fig1-density-velocity", "fig1-mach"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn missing_or_bad_files_are_bad_input_naming_the_file() {
     let dir = scratch("bad");
     std::fs::create_dir(dir.join("empty")).unwrap();

@@ -9,6 +9,7 @@ use vibrobed::observer::{Frame, Observer};
 use vibrobed::scene::load::load_scene_str;
 use vibrobed::scene::model::TemperatureEstimate;
 use vibrobed::stats::files::{CORRELATION_HEADER, FIELDS_HEADER, ONSET_HEADER, SHOCKS_HEADER, SNAPSHOT_HEADER};
+use vibrobed::stats::grid::CellSize;
 use vibrobed::stats::sound::SoundModel;
 use vibrobed::stats::{Statistics, StatsConfig};
 
@@ -31,6 +32,9 @@ fn config(width_d: f64, height_d: f64) -> StatsConfig {
         correlation_bin_d: 1.0,
         temperature: TemperatureEstimate::Pooled,
         onset_threshold_d: 1.0,
+        cell: CellSize::PAPER,
+        mach_min_count: 0.0,
+        correlation_above_d: None,
     }
 }
 
@@ -245,6 +249,83 @@ fn mach_number_uses_the_plate_velocity_of_the_phase() {
     assert!((cell.temperature_m2_s2.unwrap() / (a * a / 2.0) - 1.0).abs() < 1e-12);
     assert!((cell.mach.unwrap() - (w - v_p).abs() / c).abs() < 1e-12 * cell.mach.unwrap());
     assert!((cell.phase_pi - 7.0 * 0.08).abs() < 1e-12);
+}
+
+#[test]
+fn a_cell_below_the_least_count_has_no_mach_number() {
+    // Cell (1, 4) holds two disks in every frame of phase 7, cell (3, 4) one disk in one frame of
+    // four (count 0.25). With `mach_min_count` 0.5 only the first keeps its Ma, unchanged.
+    let fields = |min: f64| {
+        let mut stats = Statistics::new(StatsConfig { mach_min_count: min, ..config(10.0, 10.0) });
+        for j in 0..4 {
+            let t = (7 + 50 * j) as f64 * SPACING;
+            let mut positions = vec![Vec2::new(2.5 * D, 4.5 * D), Vec2::new(3.5 * D, 4.2 * D)];
+            let mut velocities = vec![Vec2::new(0.02, -0.1), Vec2::new(-0.02, -0.1)];
+            if j == 0 {
+                positions.push(Vec2::new(6.5 * D, 4.5 * D));
+                velocities.push(Vec2::new(0.0, 0.3));
+            }
+            feed(&mut stats, t, (0.0, 0.0), &positions, &velocities);
+        }
+        stats.fields()
+    };
+    let (all, dense) = (fields(0.0), fields(0.5));
+    assert_eq!(all.get(7, 3, 4).unwrap().count, 0.25);
+    assert!(all.get(7, 3, 4).unwrap().mach.is_none(), "a lone disk has T = 0 and no Ma");
+    assert!(all.get(7, 1, 4).unwrap().mach.is_some());
+    assert_eq!(dense.get(7, 1, 4).unwrap().mach, all.get(7, 1, 4).unwrap().mach);
+    assert_eq!(fields(2.5).get(7, 1, 4).unwrap().mach, None);
+    assert_eq!(fields(2.0).get(7, 1, 4).unwrap().mach, all.get(7, 1, 4).unwrap().mach);
+}
+
+#[test]
+fn cells_of_another_size() {
+    // 4 d × 0.5 d cells in a 10 d box: a disk at x = 5 d, 2.3 d above the plate is in column 1,
+    // layer 4, area fraction (π/4) / 2; the last column is 2 d wide; the shock height is in d
+    // (layer centres 0.25, 0.75, ... d).
+    let cell = CellSize { width_d: 4.0, height_d: 0.5 };
+    let mut stats = Statistics::new(StatsConfig { cell, ..config(10.0, 10.0) });
+    let plate = 1.1 * D;
+    let positions = [Vec2::new(5.0 * D, plate + 2.3 * D), Vec2::new(9.0 * D, plate + 0.3 * D)];
+    feed(&mut stats, 0.0, (plate, 0.0), &positions, &[Vec2::zeros(); 2]);
+    let fields = stats.fields();
+    assert_eq!((fields.columns, fields.cell), (3, cell));
+    let c = fields.get(0, 1, 4).unwrap();
+    assert_eq!(c.count, 1.0);
+    assert!((c.area_fraction - PI / 4.0 / 2.0).abs() < 1e-15);
+    assert!((fields.get(0, 2, 0).unwrap().area_fraction - PI / 4.0).abs() < 1e-15);
+    assert_eq!(fields.get(0, 1, 3).unwrap().count, 0.0);
+    let rise = vibrobed::stats::shocks::first_rise(&[Some(0.5), Some(1.5)], cell).unwrap();
+    assert!((rise.height_d - 0.5).abs() < 1e-15);
+}
+
+#[test]
+fn the_correlation_above_the_bumps_sees_the_wave_not_the_gaps() {
+    // Below z = 8.5 d: disks in 10 d gaps every 20 d (the bump period, about as many as on the
+    // paper's bottom); above: a layer whose depth follows a standing wave of λ = 46 d. All disks
+    // together peak at a multiple of the 20 d period; the disks above the bumps alone show the
+    // wave.
+    let mut rng = Pcg64::seed_from_u64(21);
+    let width = 200.0;
+    let mut stats = Statistics::new(StatsConfig { correlation_above_d: Some(8.5), ..config(width, 60.0) });
+    for j in 0..200 {
+        let t = j as f64 * SPACING;
+        let sign = (PI * F * t).cos();
+        let mut positions: Vec<Vec2> = (0..800)
+            .map(|_| {
+                let x = 20.0 * rng.random_range(0..10) as f64 + 10.0 + 10.0 * rng.random::<f64>();
+                Vec2::new(x * D, (0.5 + 7.5 * rng.random::<f64>()) * D)
+            })
+            .collect();
+        positions.extend(wavy_layer(&mut rng, 1500, width, (46.0, 4.0, 3.0 * sign, 0.4), 8.5 * D));
+        let velocities = vec![Vec2::zeros(); positions.len()];
+        feed(&mut stats, t, (0.0, 0.0), &positions, &velocities);
+    }
+    let all = stats.wavelength_d().expect("a peak of C_xx of all disks");
+    let above = stats.wavelength_above_d().expect("a peak of C_xx above the bumps");
+    assert!((all / 20.0 - (all / 20.0).round()).abs() < 0.05, "all disks: {all}");
+    assert!((above - 46.0).abs() < 1.0, "above the bumps: {above}");
+    assert!(Statistics::new(config(width, 60.0)).correlation_above().is_none());
 }
 
 #[test]

@@ -130,9 +130,11 @@ pub fn describe(summary: &Summary) -> String {
         (None, None) => String::new(),
     };
     let wavelength = |w: Option<f64>| w.map_or("none".to_string(), |w| format!("{w:.1} d"));
+    let above =
+        summary.wavelength_above_d.map_or(String::new(), |w| format!(" / {} (C_xx above the bumps)", wavelength(w)));
     format!(
         "{}: {} after {:.4} s simulated in {:.2} s wall: {work}, {} collisions ({:.3e}/s), deepest overlap \
-         {:.3e} d, ledger error {:.2e}, λ {} (C_xx) / {} (spectrum)",
+         {:.3e} d, ledger error {:.2e}, λ {} (C_xx) / {} (spectrum){above}",
         summary.scene,
         summary.stopped,
         summary.simulated_time_s,

@@ -102,6 +102,10 @@ pub struct Summary {
     pub wavelength_d: Option<f64>,
     /// λ in d from the spectrum of the surface height (null without a clear peak).
     pub wavelength_fft_d: Option<f64>,
+    /// λ in d from the C_xx of the disks above a structured bottom's bumps (absent on other
+    /// bottoms, null without a peak).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wavelength_above_d: Option<Option<f64>>,
     /// Drive cycle (from t = 0) at the start of the sampling period from which on the surface
     /// modulation exceeds `onset_threshold_d` to the end of the run (null if the last period does
     /// not; see `stats::onset`).
@@ -151,6 +155,7 @@ impl Summary {
             frames: stats.frames(),
             wavelength_d: stats.wavelength_d(),
             wavelength_fft_d: stats.wavelength_fft_d(),
+            wavelength_above_d: stats.correlation_above().map(|c| c.wavelength_d()),
             onset_cycle: stats.onset().onset_cycle(),
             onset_threshold_d: stats.onset().threshold_d(),
             stopped: facts.stopped,

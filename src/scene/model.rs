@@ -63,6 +63,17 @@ pub struct Statistics {
     /// of the surface height over the columns exceeds this, in d (default 2.5; see `stats::onset`).
     #[serde(default = "default_onset_threshold_d")]
     pub onset_threshold_d: f64,
+    /// Width of a cell (a column) in d (default 2, the paper's).
+    #[serde(default = "default_cell_width_d")]
+    pub cell_width_d: f64,
+    /// Height of a cell (a layer) in d (default 1, the paper's).
+    #[serde(default = "default_cell_height_d")]
+    pub cell_height_d: f64,
+    /// A cell gets a Mach number only where its mean count per frame (the paper's D) is at least
+    /// this (default 0: wherever a disk ever was). The paper says nothing; a cell that a disk
+    /// visits in few frames has a pooled T from few samples and c → 0 there.
+    #[serde(default)]
+    pub mach_min_count: f64,
 }
 
 impl Default for Statistics {
@@ -72,6 +83,9 @@ impl Default for Statistics {
             close_packing_fraction: default_close_packing_fraction(),
             temperature: TemperatureEstimate::default(),
             onset_threshold_d: default_onset_threshold_d(),
+            cell_width_d: default_cell_width_d(),
+            cell_height_d: default_cell_height_d(),
+            mach_min_count: 0.0,
         }
     }
 }
@@ -405,6 +419,12 @@ fn default_correlation_bin_d() -> f64 {
 }
 fn default_close_packing_fraction() -> f64 {
     0.82
+}
+fn default_cell_width_d() -> f64 {
+    2.0
+}
+fn default_cell_height_d() -> f64 {
+    1.0
 }
 fn default_structure_period_d() -> f64 {
     20.0

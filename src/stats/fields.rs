@@ -1,7 +1,7 @@
 //! Phase-resolved fields per cell: density, area fraction, mean velocity, temperature, sound
 //! speed and Mach number (eqs. 7–10), built from the pooled moments.
 
-use super::grid::Grid;
+use super::grid::{CellSize, Grid};
 use super::moments::Moments;
 use super::phase::Phases;
 use super::sound::SoundModel;
@@ -30,15 +30,27 @@ pub struct CellField {
     pub temperature_m2_s2: Option<f64>,
     /// Sound speed c in m/s, finite and ≥ 0 (None for an always empty cell).
     pub sound_speed_m_s: Option<f64>,
-    /// Mach number |v_bz − v_p| / c (None where c is unknown or 0).
+    /// Mach number |v_bz − v_p| / c (None where c is unknown or 0, or the count is below
+    /// `statistics.mach_min_count`).
     pub mach: Option<f64>,
     /// ν ≥ ν_m: c is a lower bound evaluated just below ν_m (see `sound`).
     pub jammed: bool,
 }
 
+/// How the fields are formed from the moments (the scene's `statistics` options).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldOptions {
+    /// Pooled or per-frame temperature.
+    pub temperature: TemperatureEstimate,
+    /// Least mean count per frame of a cell with a Mach number.
+    pub mach_min_count: f64,
+}
+
 /// Every (phase, column, layer) up to the highest layer that ever held a disk.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fields {
+    /// Size of the cells.
+    pub cell: CellSize,
     /// Number of phases N_p.
     pub phases: usize,
     /// Number of columns.
@@ -51,13 +63,7 @@ pub struct Fields {
 
 impl Fields {
     /// Builds the table from the moments.
-    pub fn build(
-        grid: &Grid,
-        phases: &Phases,
-        moments: &Moments,
-        sound: &SoundModel,
-        t: TemperatureEstimate,
-    ) -> Fields {
+    pub fn build(grid: &Grid, phases: &Phases, moments: &Moments, sound: &SoundModel, options: FieldOptions) -> Fields {
         let layers = (0..grid.layers())
             .rev()
             .find(|&k| (0..grid.columns()).any(|i| moments.ever_occupied(i * grid.layers() + k)))
@@ -67,18 +73,20 @@ impl Fields {
         for phase in 0..phases.count() {
             let plate_velocity = moments.plate_velocity(phase);
             for column in 0..grid.columns() {
-                let cell_area_d2 = grid.column_width_d(column);
                 for layer in 0..layers {
                     let m = moments.cell(phase, column * grid.layers() + layer);
+                    let cell_area_d2 = grid.column_width_d(column) * grid.layer_height_d(layer);
                     let area_fraction = m.count * disk_area_d2 / cell_area_d2;
-                    let temperature = match t {
+                    let temperature = match options.temperature {
                         TemperatureEstimate::Pooled => m.pooled_temperature,
                         TemperatureEstimate::PerFrame => m.per_frame_temperature,
                     };
                     let sound = temperature.map(|t| sound.sound(t, area_fraction));
                     let c = sound.map(|s| s.speed_m_s);
                     let mach = match (m.mean_velocity, c) {
-                        (Some(v), Some(c)) if c > 0.0 => Some(((v.y - plate_velocity) / c).abs()),
+                        (Some(v), Some(c)) if c > 0.0 && m.count >= options.mach_min_count => {
+                            Some(((v.y - plate_velocity) / c).abs())
+                        }
                         _ => None,
                     };
                     cells.push(CellField {
@@ -97,7 +105,7 @@ impl Fields {
                 }
             }
         }
-        Fields { phases: phases.count(), columns: grid.columns(), layers, cells }
+        Fields { cell: grid.cell_size(), phases: phases.count(), columns: grid.columns(), layers, cells }
     }
 
     /// The cell at (phase, column, layer); None out of range (layers from `self.layers` on were

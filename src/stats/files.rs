@@ -5,6 +5,7 @@
 
 use super::correlation::Correlation;
 use super::fields::Fields;
+use super::grid::CellSize;
 use super::onset::Onset;
 use super::shocks::Shock;
 use super::snapshot::SnapshotFrame;
@@ -91,12 +92,19 @@ pub fn write_shocks(path: &Path, shocks: &[Shock]) -> anyhow::Result<()> {
     })
 }
 
-/// Writes `mach_profile.csv`.
-pub fn write_mach_profiles(path: &Path, shocks: &[Shock]) -> anyhow::Result<()> {
+/// Writes `mach_profile.csv` for layers of `cell`.
+pub fn write_mach_profiles(path: &Path, shocks: &[Shock], cell: CellSize) -> anyhow::Result<()> {
     write_csv(path, MACH_PROFILE_HEADER, |out| {
         for s in shocks {
             for (layer, (ma, count)) in s.profile.iter().zip(&s.layer_count).enumerate() {
-                writeln!(out, "{},{},{layer},{},{},{count}", s.phase, s.phase_pi, layer as f64 + 0.5, maybe(*ma))?;
+                writeln!(
+                    out,
+                    "{},{},{layer},{},{},{count}",
+                    s.phase,
+                    s.phase_pi,
+                    cell.layer_centre_d(layer),
+                    maybe(*ma)
+                )?;
             }
         }
         Ok(())

@@ -3,16 +3,19 @@
 //!
 //! - Frames come N_p per sampling period; a frame's phase is k = round(t / Δt) mod N_p (see
 //!   [`phase`]).
-//! - Cells are 2d × d, columns from the left wall, layers from the plate surface, moving with it
-//!   (see [`grid`]).
+//! - Cells are 2d × d (scene options `statistics.cell_width_d`, `cell_height_d`), columns from
+//!   the left wall, layers from the plate surface, moving with it (see [`grid`]).
 //! - Per (cell, phase), Σ1, Σv and Σ|v|² are pooled over all frames of that phase: density (mean
 //!   count per frame), area fraction, mean velocity v_b and T = (Σ|v|²/n − |v_b|²)/2 (eqs. 7–8), or
 //!   the per-frame eq. 7 averaged over frames (scene option `statistics.temperature`); then the
 //!   sound speed (eq. 10, [`sound`]) and Ma = |v_bz − v_p| / c (eq. 9) with v_p the plate velocity
-//!   at that phase, averaged over the phase's frames.
+//!   at that phase, averaged over the phase's frames; only in cells holding on average at least
+//!   `statistics.mach_min_count` disks per frame (default 0).
 //! - C_xx (eq. 11) uses all disks of every frame (as eq. 11 reads; separations are plain |x_i −
 //!   x_j|, also with periodic sides), and the per-frame correlations are averaged (see
-//!   [`correlation`]); λ from the first peak of its fluctuation part. A second λ comes from the
+//!   [`correlation`]); λ from the first peak of its fluctuation part. On a structured bottom a
+//!   second C_xx counts only the disks wholly above the bumps' tops (centre ≥ height + d/2): the
+//!   disks in the gaps repeat with the bump period and can hide the wave in the first. A second λ comes from the
 //!   power spectrum of the surface height profile, averaged over frames (see [`surface`]).
 //! - Shock fronts per phase from the fields ([`shocks`]); the onset of the surface waves from the
 //!   per-frame spread of the surface height ([`onset`]); the snapshot of Fig. 2, the last frame
@@ -34,11 +37,12 @@ pub mod snapshot;
 pub mod sound;
 pub mod surface;
 
+use crate::math::Vec2;
 use crate::observer::{Frame, Observer};
-use crate::scene::model::{Restitution, Scene, TemperatureEstimate};
+use crate::scene::model::{Bottom, Restitution, Scene, TemperatureEstimate};
 use correlation::{Correlation, PairCorrelation};
-use fields::Fields;
-use grid::Grid;
+use fields::{FieldOptions, Fields};
+use grid::{CellSize, Grid};
 use moments::Moments;
 use onset::Onset;
 use phase::Phases;
@@ -72,6 +76,13 @@ pub struct StatsConfig {
     pub temperature: TemperatureEstimate,
     /// Surface modulation (σ of the surface height, d) that marks the onset of the waves.
     pub onset_threshold_d: f64,
+    /// Size of the cells.
+    pub cell: CellSize,
+    /// Least mean count per frame of a cell with a Mach number.
+    pub mach_min_count: f64,
+    /// Least centre height above the plate surface (d) of the disks in the second C_xx (None:
+    /// no second C_xx; a structured bottom's height + ½).
+    pub correlation_above_d: Option<f64>,
 }
 
 impl StatsConfig {
@@ -94,6 +105,12 @@ impl StatsConfig {
             correlation_bin_d: scene.statistics.correlation_bin_d,
             temperature: scene.statistics.temperature,
             onset_threshold_d: scene.statistics.onset_threshold_d,
+            cell: CellSize { width_d: scene.statistics.cell_width_d, height_d: scene.statistics.cell_height_d },
+            mach_min_count: scene.statistics.mach_min_count,
+            correlation_above_d: match scene.bottom {
+                Bottom::Structured { height_d, .. } => Some(height_d + 0.5),
+                Bottom::Flat | Bottom::Periodic => None,
+            },
         }
     }
 }
@@ -106,6 +123,8 @@ pub struct Statistics {
     sound: SoundModel,
     moments: Moments,
     correlation: PairCorrelation,
+    correlation_above: Option<PairCorrelation>,
+    above: Vec<Vec2>,
     surface: SurfaceSpectrum,
     snapshot: Snapshot,
     onset: Onset,
@@ -117,12 +136,16 @@ pub struct Statistics {
 impl Statistics {
     /// Empty statistics for `config`.
     pub fn new(config: StatsConfig) -> Statistics {
-        let grid = Grid::new(config.diameter_m, config.width_d, config.height_d);
+        let grid = Grid::new(config.diameter_m, config.width_d, config.height_d, config.cell);
         let phases = Phases::new(config.frame_spacing_s, config.frames_per_period, config.period_cycles);
         Statistics {
             sound: SoundModel::new(config.restitution, config.close_packing_fraction),
             moments: Moments::new(phases.count(), grid.cells()),
             correlation: PairCorrelation::new(config.width_d, config.correlation_bin_d),
+            correlation_above: config
+                .correlation_above_d
+                .map(|_| PairCorrelation::new(config.width_d, config.correlation_bin_d)),
+            above: Vec::new(),
             surface: SurfaceSpectrum::new(&grid),
             snapshot: Snapshot::new(&phases),
             onset: Onset::new(
@@ -157,7 +180,8 @@ impl Statistics {
 
     /// The phase-resolved fields.
     pub fn fields(&self) -> Fields {
-        Fields::build(&self.grid, &self.phases, &self.moments, &self.sound, self.config.temperature)
+        let options = FieldOptions { temperature: self.config.temperature, mach_min_count: self.config.mach_min_count };
+        Fields::build(&self.grid, &self.phases, &self.moments, &self.sound, options)
     }
 
     /// C_xx averaged over the frames.
@@ -168,6 +192,16 @@ impl Statistics {
     /// λ in d from the first peak of C_xx (None without a peak).
     pub fn wavelength_d(&self) -> Option<f64> {
         self.correlation().wavelength_d()
+    }
+
+    /// C_xx of the disks above a structured bottom's bumps (None on other bottoms).
+    pub fn correlation_above(&self) -> Option<Correlation> {
+        self.correlation_above.as_ref().map(PairCorrelation::result)
+    }
+
+    /// λ in d from the first peak of the C_xx above the bumps (None without it or a peak).
+    pub fn wavelength_above_d(&self) -> Option<f64> {
+        self.correlation_above().and_then(|c| c.wavelength_d())
     }
 
     /// λ in d from the surface height spectrum (None without a clear peak).
@@ -185,16 +219,19 @@ impl Statistics {
         &self.onset
     }
 
-    /// Writes `fields.csv`, `correlation.csv`, `shocks.csv`, `mach_profile.csv`, `onset.csv`,
-    /// `snapshot.csv` and (for statistics made for a scene) `scene.ron` into `dir`, which must
-    /// exist.
+    /// Writes `fields.csv`, `correlation.csv` (and `correlation_above.csv` on a structured bottom),
+    /// `shocks.csv`, `mach_profile.csv`, `onset.csv`, `snapshot.csv` and (for statistics made for a
+    /// scene) `scene.ron` into `dir`, which must exist.
     pub fn write_files(&self, dir: &Path) -> anyhow::Result<()> {
         let fields = self.fields();
         files::write_fields(&dir.join("fields.csv"), &fields)?;
         files::write_correlation(&dir.join("correlation.csv"), &self.correlation())?;
+        if let Some(above) = self.correlation_above() {
+            files::write_correlation(&dir.join("correlation_above.csv"), &above)?;
+        }
         let shocks = shocks::shocks(&fields);
         files::write_shocks(&dir.join("shocks.csv"), &shocks)?;
-        files::write_mach_profiles(&dir.join("mach_profile.csv"), &shocks)?;
+        files::write_mach_profiles(&dir.join("mach_profile.csv"), &shocks, fields.cell)?;
         files::write_onset(&dir.join("onset.csv"), &self.onset)?;
         files::write_snapshot(&dir.join("snapshot.csv"), self.snapshot(), self.config.diameter_m)?;
         if let Some(scene) = &self.scene {
@@ -216,6 +253,12 @@ impl Observer for Statistics {
             self.cells.iter().copied().zip(frame.velocities.iter().copied()),
         );
         self.correlation.add_frame(frame.positions, self.config.diameter_m);
+        if let (Some(correlation), Some(above_d)) = (&mut self.correlation_above, self.config.correlation_above_d) {
+            let floor = frame.plate_height + above_d * self.config.diameter_m;
+            self.above.clear();
+            self.above.extend(frame.positions.iter().filter(|p| p.y >= floor));
+            correlation.add_frame(&self.above, self.config.diameter_m);
+        }
         self.surface.add_frame(&self.grid, frame.positions, frame.plate_height);
         let d = self.config.diameter_m;
         self.profile_d.clear();

@@ -99,7 +99,7 @@ mod tests {
                 jammed: false,
             })
             .collect();
-        Fields { phases: 1, columns: 1, layers: values.len(), cells }
+        Fields { cell: crate::stats::grid::CellSize::PAPER, phases: 1, columns: 1, layers: values.len(), cells }
     }
 
     #[test]

@@ -13,6 +13,7 @@
 //! median of their shock heights.
 
 use super::fields::Fields;
+use super::grid::CellSize;
 
 /// The shock of one phase.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,8 +45,9 @@ pub struct Crossing {
     pub height_d: f64,
 }
 
-/// The first rise of `profile` (values per layer, from the plate up) from below 1 to above 1.
-pub fn first_rise(profile: &[Option<f64>]) -> Option<Crossing> {
+/// The first rise of `profile` (values per layer of `cell`, from the plate up) from below 1 to
+/// above 1.
+pub fn first_rise(profile: &[Option<f64>], cell: CellSize) -> Option<Crossing> {
     let mut below: Option<(usize, f64)> = None;
     for (layer, value) in profile.iter().enumerate() {
         let Some(ma) = *value else { continue };
@@ -54,7 +56,7 @@ pub fn first_rise(profile: &[Option<f64>]) -> Option<Crossing> {
         } else if ma > 1.0
             && let Some((j, low)) = below
         {
-            let (zb, za) = (j as f64 + 0.5, layer as f64 + 0.5);
+            let (zb, za) = (cell.layer_centre_d(j), cell.layer_centre_d(layer));
             let height_d = zb + (1.0 - low) / (ma - low) * (za - zb);
             return Some(Crossing { layer, height_d });
         }
@@ -89,17 +91,17 @@ pub fn shocks(fields: &Fields) -> Vec<Shock> {
 /// The shock at one phase.
 pub fn shock(fields: &Fields, phase: usize) -> Shock {
     let (profile, layer_count) = mach_profile(fields, phase);
-    let front = first_rise(&profile);
+    let front = first_rise(&profile, fields.cell);
     let max_mach = profile
         .iter()
         .enumerate()
-        .filter_map(|(layer, v)| v.map(|ma| (ma, layer as f64 + 0.5)))
+        .filter_map(|(layer, v)| v.map(|ma| (ma, fields.cell.layer_centre_d(layer))))
         .max_by(|a, b| a.0.total_cmp(&b.0));
     let mut heights: Vec<f64> = (0..fields.columns)
         .filter_map(|column| {
             let column_profile: Vec<Option<f64>> =
                 (0..fields.layers).map(|layer| fields.get(phase, column, layer).and_then(|c| c.mach)).collect();
-            first_rise(&column_profile).map(|c| c.height_d)
+            first_rise(&column_profile, fields.cell).map(|c| c.height_d)
         })
         .collect();
     heights.sort_by(f64::total_cmp);
@@ -138,26 +140,26 @@ mod tests {
                 });
             }
         }
-        Fields { phases: 1, columns: columns.len(), layers, cells }
+        Fields { cell: CellSize::PAPER, phases: 1, columns: columns.len(), layers, cells }
     }
 
     #[test]
     fn rise_is_interpolated_between_layer_centres() {
         // 0.2 at layer 1 (centre 1.5 d), 3.0 at layer 2 (centre 2.5 d): Ma = 1 at 1.5 + 0.8/2.8.
-        let c = first_rise(&[Some(0.1), Some(0.2), Some(3.0), Some(0.5)]).unwrap();
+        let c = first_rise(&[Some(0.1), Some(0.2), Some(3.0), Some(0.5)], CellSize::PAPER).unwrap();
         assert_eq!(c.layer, 2);
         assert!((c.height_d - (1.5 + 0.8 / 2.8)).abs() < 1e-12);
     }
 
     #[test]
     fn a_profile_supersonic_from_the_plate_needs_a_dip_first() {
-        assert_eq!(first_rise(&[Some(2.0), Some(1.5)]), None);
-        let c = first_rise(&[Some(2.0), Some(0.5), None, Some(1.0), Some(1.5)]).unwrap();
+        assert_eq!(first_rise(&[Some(2.0), Some(1.5)], CellSize::PAPER), None);
+        let c = first_rise(&[Some(2.0), Some(0.5), None, Some(1.0), Some(1.5)], CellSize::PAPER).unwrap();
         // The last subsonic layer is 1 (exactly 1 is neither), the rise is at layer 4.
         assert_eq!(c.layer, 4);
         assert!((c.height_d - (1.5 + 0.5 / 1.0 * 3.0)).abs() < 1e-12);
-        assert_eq!(first_rise(&[None, Some(0.5), Some(0.9)]), None);
-        assert_eq!(first_rise(&[]), None);
+        assert_eq!(first_rise(&[None, Some(0.5), Some(0.9)], CellSize::PAPER), None);
+        assert_eq!(first_rise(&[], CellSize::PAPER), None);
     }
 
     #[test]

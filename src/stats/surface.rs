@@ -1,13 +1,13 @@
 //! The surface height profile and the wavelength at the peak of its power spectrum.
 //!
-//! Surface height of a column (2d wide) in one frame: the height above the plate surface of the
-//! disk centre at the [`SURFACE_QUANTILE`] quantile of the column's centre heights (rank
-//! ⌈0.9 n⌉ of n, so the few highest, saltating disks do not count); 0 for an empty column. Only
-//! full 2d columns are used. Each frame's profile, less its mean, is multiplied by a Hann window
+//! Surface height of a column (2d wide in the paper's grid) in one frame: the height above the
+//! plate surface of the disk centre at the [`SURFACE_QUANTILE`] quantile of the column's centre
+//! heights (rank ⌈0.9 n⌉ of n, so the few highest, saltating disks do not count); 0 for an empty
+//! column. Only full-width columns are used. Each frame's profile, less its mean, is multiplied by a Hann window
 //! (suppressing leakage from the finite box), zero-padded to [`PADDING`] times its length and
 //! Fourier transformed; the power spectra are averaged over frames.
 
-use super::grid::{COLUMN_WIDTH_D, Grid};
+use super::grid::Grid;
 use super::peak::parabolic_offset;
 use crate::math::Vec2;
 use rustfft::num_complex::Complex;
@@ -27,6 +27,7 @@ pub const PEAK_OVER_MEDIAN: f64 = 4.0;
 /// Accumulates the power spectrum of the surface height profile.
 pub struct SurfaceSpectrum {
     columns: usize,
+    column_width_d: f64,
     width_d: f64,
     window: Vec<f64>,
     fft: Arc<dyn Fft<f64>>,
@@ -48,6 +49,7 @@ impl SurfaceSpectrum {
         let window = (0..columns).map(|i| (PI * (i as f64 + 0.5) / columns as f64).sin().powi(2)).collect();
         SurfaceSpectrum {
             columns,
+            column_width_d: grid.cell_size().width_d,
             width_d: grid.width_d(),
             window,
             scratch: vec![Complex::default(); fft.get_inplace_scratch_len()],
@@ -121,8 +123,8 @@ impl SurfaceSpectrum {
             return None;
         }
         let size = self.power.len() as f64;
-        // Bin q is the wavelength size · 2d / q.
-        let lo = (2.0 * size * COLUMN_WIDTH_D / self.width_d).ceil() as usize;
+        // Bin q is the wavelength size · w / q for columns w wide.
+        let lo = (2.0 * size * self.column_width_d / self.width_d).ceil() as usize;
         let hi = self.power.len() / 2;
         if lo + 2 > hi {
             return None;
@@ -137,18 +139,19 @@ impl SurfaceSpectrum {
         }
         let ln = |k: usize| band[k].max(f64::MIN_POSITIVE).ln();
         let q = (lo + top) as f64 + parabolic_offset(ln(top - 1), ln(top), ln(top + 1));
-        Some(size * COLUMN_WIDTH_D / q)
+        Some(size * self.column_width_d / q)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stats::grid::CellSize;
 
     #[test]
     fn quantile_height() {
         let d = 1.0;
-        let grid = Grid::new(d, 6.0, 30.0);
+        let grid = Grid::new(d, 6.0, 30.0, CellSize::PAPER);
         let mut s = SurfaceSpectrum::new(&grid);
         // Column 0: ten disks at heights 1..=10 (0.9 quantile: the 9th, 9); column 1: one disk at
         // 4; column 2 empty. The plate is at 2.

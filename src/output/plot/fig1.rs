@@ -76,7 +76,7 @@ impl<'a> Fig1<'a> {
         let bins = Phases::new(1.0, sampling.frames_per_period as usize, sampling.period_cycles);
         let phases: Vec<usize> = PHASES_PI.iter().map(|&p| nearest_phase(&bins, p).min(f.phases - 1)).collect();
         let lambda = wavelength_d.or(run.wavelength_d).unwrap_or(FALLBACK_WAVELENGTH_D);
-        let width = ((lambda / 2.0).round() as usize).max(4).min(f.columns);
+        let width = ((lambda / f.cell.width_d).round() as usize).max(4).min(f.columns);
         let start = start.min(f.columns - width);
         let columns = start..start + width;
         let cells = || {
@@ -84,7 +84,8 @@ impl<'a> Fig1<'a> {
                 .iter()
                 .flat_map(|&k| columns.clone().flat_map(move |i| (0..f.layers).filter_map(move |j| f.get(k, i, j))))
         };
-        // The highest layer whose area fraction, averaged over the window, reaches 0.05.
+        // The highest layer whose area fraction, averaged over the window, reaches 0.05; at least
+        // 8 d are drawn.
         let top = phases
             .iter()
             .flat_map(|&k| (0..f.layers).map(move |j| (k, j)))
@@ -95,13 +96,14 @@ impl<'a> Fig1<'a> {
             .map(|(_, j)| j + 1)
             .max()
             .unwrap_or(0);
-        let layers = (top + 2).max(8).min(f.layers.max(8));
+        let least = (8.0 / f.cell.height_d).ceil() as usize;
+        let layers = (top + 2).max(least).min(f.layers.max(least));
         let speed_ref = cells()
             .filter(|c| c.count >= ARROW_MIN_COUNT)
             .filter_map(|c| relative_velocity(run, c).map(|(x, z)| x.hypot(z)))
             .fold(0.0, f64::max);
-        let px_per_d = f64::from(PANEL_WIDTH_PX) / (2.0 * width as f64);
-        let plot_height = (layers as f64 * px_per_d).round() as u32;
+        let px_per_d = f64::from(PANEL_WIDTH_PX) / (f.cell.width_d * width as f64);
+        let plot_height = (layers as f64 * f.cell.height_d * px_per_d).round() as u32;
         Fig1 {
             run,
             kind,
@@ -144,8 +146,10 @@ impl<'a> Fig1<'a> {
         let phase_pi = f.get(phase, 0, 0).map_or(0.0, |c| c.phase_pi);
         let (c0, c1) = (self.columns.start as f64, self.columns.end as f64);
         let caption = format!("phase {phase_pi:.2}π");
-        let ranges = (c0..c1, 0.0..self.layers as f64);
-        let mut chart = d_chart(area, (&caption, 18), (X_AREA, Y_AREA), ranges, "L (2d columns)")?;
+        let (w, h) = (f.cell.width_d, f.cell.height_d);
+        let ranges = (c0..c1, 0.0..self.layers as f64 * h);
+        let x_label = format!("L ({w} d columns)");
+        let mut chart = d_chart(area, (&caption, 18), (X_AREA, Y_AREA), ranges, &x_label)?;
         let map = self.map();
         let cells: Vec<&CellField> = self
             .columns
@@ -162,15 +166,15 @@ impl<'a> Fig1<'a> {
                         None => WHITE,
                     },
                 };
-                let (x, z) = (c.column as f64, c.layer as f64);
-                Rectangle::new([(x, z), (x + 1.0, z + 1.0)], color.filled())
+                let (x, z) = (c.column as f64, c.layer as f64 * h);
+                Rectangle::new([(x, z), (x + 1.0, z + h)], color.filled())
             }))
             .map_err(plot_error)?;
-        // The bumps of a structured bottom, in the columns' units (2 d).
+        // The bumps of a structured bottom, x in the columns' units.
         let gray = RGBColor(150, 150, 150);
         chart
             .draw_series(bumps(&self.run.scene).into_iter().filter_map(|(a, b, h)| {
-                let (a, b) = ((a / 2.0).max(c0), (b / 2.0).min(c1));
+                let (a, b) = ((a / w).max(c0), (b / w).min(c1));
                 (a < b).then(|| Rectangle::new([(a, 0.0), (b, h)], gray.filled()))
             }))
             .map_err(plot_error)?;
@@ -179,11 +183,11 @@ impl<'a> Fig1<'a> {
                 let scale = ARROW_D / self.speed_ref;
                 for c in cells.iter().filter(|c| c.count >= ARROW_MIN_COUNT) {
                     let Some((vx, vz)) = relative_velocity(self.run, c) else { continue };
-                    let (x, z) = (2.0 * c.column as f64 + 1.0, c.layer as f64 + 0.5);
+                    let (x, z) = (w * (c.column as f64 + 0.5), f.cell.layer_centre_d(c.layer));
                     let (dx, dz) = (vx * scale, vz * scale);
                     let tip = (x + dx, z + dz);
                     let len = dx.hypot(dz);
-                    let to_plot = |(x, z): (f64, f64)| (x / 2.0, z);
+                    let to_plot = |(x, z): (f64, f64)| (x / w, z);
                     chart
                         .draw_series(std::iter::once(PathElement::new(vec![to_plot((x, z)), to_plot(tip)], BLACK)))
                         .map_err(plot_error)?;

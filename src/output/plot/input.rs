@@ -6,6 +6,7 @@ use crate::math::Vec2;
 use crate::scene::load::load_scene_str;
 use crate::scene::model::Scene;
 use crate::stats::fields::{CellField, Fields};
+use crate::stats::grid::CellSize;
 use std::path::{Path, PathBuf};
 
 /// Everything the figures need from one run directory.
@@ -63,7 +64,8 @@ pub fn read_run(dir: &Path) -> Result<RunData, PlotError> {
     let scene_path = dir.join("scene.ron");
     let scene = load_scene_str(&scene_path.display().to_string(), &read_text(&scene_path)?, &[])
         .map_err(|e| PlotError::Input(e.to_string()))?;
-    let fields = read_fields(&dir.join("fields.csv"))?;
+    let cell = CellSize { width_d: scene.statistics.cell_width_d, height_d: scene.statistics.cell_height_d };
+    let fields = read_fields(&dir.join("fields.csv"), cell)?;
     let correlation = read_correlation(&dir.join("correlation.csv"))?;
     let snapshot = read_snapshot(&dir.join("snapshot.csv"))?;
     Ok(RunData {
@@ -158,8 +160,9 @@ impl<'a> Csv<'a> {
     }
 }
 
-/// Reads `fields.csv` back into [`Fields`] (rows in any order; every cell must be present).
-pub fn read_fields(path: &Path) -> Result<Fields, PlotError> {
+/// Reads `fields.csv` of cells of size `cell` back into [`Fields`] (rows in any order; every cell
+/// must be present).
+pub fn read_fields(path: &Path, cell: CellSize) -> Result<Fields, PlotError> {
     const NAMES: [&str; 12] = [
         "phase", "phase_pi", "column", "layer", "count", "nu", "v_x_m_s", "v_z_m_s", "T_m2_s2", "c_m_s", "Ma", "jammed",
     ];
@@ -194,7 +197,7 @@ pub fn read_fields(path: &Path) -> Result<Fields, PlotError> {
         ));
     }
     cells.sort_by_key(|c| (c.phase, c.column, c.layer));
-    Ok(Fields { phases, columns, layers, cells })
+    Ok(Fields { cell, phases, columns, layers, cells })
 }
 
 /// Reads `correlation.csv`: (L, C_xx, C_xx_fluct) per bin.
