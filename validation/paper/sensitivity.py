@@ -1,6 +1,7 @@
 """Collects the runs of sensitivity.sh into Markdown tables (stdout), one per scene.
 
-For each variant (directories <variant>-seed-<s>): λ from C_xx and from the surface spectrum,
+For each variant (directories <variant>-seed-<s>): λ from C_xx (on the structured bottom also
+from the C_xx of the disks above the bumps) and from the surface spectrum,
 the shock height (Ma crosses 1, column-mean profile) and the highest column-mean Ma at the
 paper's phases, the surface modulation σ, and the run's soundness (deepest overlap, ledger
 error, collapse episodes), as mean (range) over the seeds.
@@ -11,6 +12,8 @@ import statistics
 import sys
 from collections import defaultdict
 from pathlib import Path
+
+from table import layer_extent
 
 PHASES = [1.36, 1.84, 2.00, 2.40]
 SCENES = [("g4", "flat bottom, Γ = 4 (huang-fig1)", "46"), ("g3", "flat bottom, Γ = 3 (huang-fig2-flat)", "46"),
@@ -25,7 +28,8 @@ def shock_row(run, phase_pi):
 
 
 def modulation(run):
-    return statistics.mean(float(r["modulation_d"]) for r in csv.DictReader(open(run / "onset.csv")))
+    values = [float(r["modulation_d"]) for r in csv.DictReader(open(run / "onset.csv"))]
+    return statistics.mean(values) if values else None
 
 
 def spread(values, digits=1):
@@ -43,7 +47,7 @@ def spread(values, digits=1):
 def main(root):
     groups = defaultdict(list)
     for run in sorted(Path(root).glob("*-seed-*")):
-        if (run / "summary.json").exists():
+        if all((run / name).exists() for name in ("summary.json", "shocks.csv", "onset.csv")):
             groups[run.name.rsplit("-seed-", 1)[0]].append(run)
     for prefix, title, paper_lambda in SCENES:
         names = [n for n in groups if n.startswith(prefix + "-")]
@@ -51,25 +55,34 @@ def main(root):
             continue
         names.sort(key=lambda n: (not n.endswith("-default"), n))
         print(f"### {title}\n")
-        print("| variant | seeds | λ C_xx (d) | λ spectrum (d) | "
-              + " | ".join(f"shock {p:.2f}π (d)" for p in PHASES)
-              + " | max Ma 1.36π | max Ma 2.00π | σ surface (d) | overlap (d) | ledger | episodes |")
-        print("| --- " * (10 + len(PHASES)) + "|")
-        print(f"| paper | – | {paper_lambda} | {paper_lambda} | "
+        above = prefix == "s3"
+        print("| variant | seeds | λ C_xx (d) | " + ("λ C_xx above the bumps (d) | " if above else "")
+              + "λ spectrum (d) | " + " | ".join(f"shock {p:.2f}π (d)" for p in PHASES)
+              + " | max Ma 1.36π | max Ma 2.00π | layer 1.36π (d) | σ surface (d) | overlap (d) | ledger | episodes | completed |")
+        print("| --- " * (12 + above + len(PHASES)) + "|")
+        print(f"| paper | – | {paper_lambda} | " + (f"{paper_lambda} | " if above else "") + f"{paper_lambda} | "
               + (" | ".join(["10 → 17", "1–3", "6", "–"]) if prefix == "g4" else " | ".join("–" * 4))
-              + (" | 3 | > 1 |" if prefix == "g4" else " | – | – |") + " – | – | – | – |")
+              + (" | 3 | > 1 | top ≈ 17? |" if prefix == "g4" else " | – | – | – |") + " – | – | – | – | – |")
         for name in names:
             runs = groups[name]
             summaries = [json.load(open(r / "summary.json")) for r in runs]
             shocks = {p: [shock_row(r, p) for r in runs] for p in PHASES}
-            cells = [spread([s.get("wavelength_d") for s in summaries]),
-                     spread([s.get("wavelength_fft_d") for s in summaries])]
+            cells = [spread([s.get("wavelength_d") for s in summaries])]
+            if above:
+                cells.append(spread([s.get("wavelength_above_d") for s in summaries]))
+            cells.append(spread([s.get("wavelength_fft_d") for s in summaries]))
             cells += [spread([h for h, _ in shocks[p]]) for p in PHASES]
             cells += [spread([m for _, m in shocks[1.36]], 2), spread([m for _, m in shocks[2.00]], 2)]
+            extents = [layer_extent(r, 1.36) for r in runs]
+            low, high = (statistics.mean(e[k] for e in extents) for k in (0, 1))
+            cells.append(f"{low:.1f}–{high:.1f}")
             cells.append(spread([modulation(r) for r in runs], 2))
             cells.append(f"{max(s['max_overlap_d'] for s in summaries):.1e}")
             cells.append(f"{max(s['energy']['ledger_error_rel'] for s in summaries):.0e}")
             cells.append(str(sum(s["collapse"]["episodes"] for s in summaries)))
+            done = sum(s["stopped"] == "completed" for s in summaries)
+            stopped = sorted({s["stopped"].split(":")[0] for s in summaries if s["stopped"] != "completed"})
+            cells.append(f"{done}" + (f" ({', '.join(stopped)})" if stopped else ""))
             print(f"| {name[len(prefix) + 1:]} | {len(runs)} | " + " | ".join(cells) + " |")
         print()
 

@@ -27,11 +27,20 @@ g4-width-160      huang-fig1            1,2    container.width_d=160 disks.count
 g4-width-180      huang-fig1            1,2    container.width_d=180 disks.count=2250
 g4-width-220      huang-fig1            1,2    container.width_d=220 disks.count=2750
 g4-width-240      huang-fig1            1,2    container.width_d=240 disks.count=3000
+g4-perframe       huang-fig1            1,2,3  statistics.temperature=PerFrame
+g4-num-0.78       huang-fig1            1,2,3  statistics.close_packing_fraction=0.78
+g4-min-count-0.5  huang-fig1            1,2,3  statistics.mach_min_count=0.5
+g4-perframe-min   huang-fig1            1,2,3  statistics.temperature=PerFrame statistics.mach_min_count=0.5
+g4-np-100         huang-fig1            1,2,3  sampling.frames_per_period=100
+g4-cells-4x1      huang-fig1            1,2,3  statistics.cell_width_d=4
+g4-cells-2x0.5    huang-fig1            1,2,3  statistics.cell_height_d=0.5
 g3-default        huang-fig2-flat       1,2,3
 g3-walls-smooth   huang-fig2-flat       1,2,3  rotation.walls=Smooth
 g3-periodic       huang-fig2-flat       1,2,3  container.sides=Periodic
 g3-depth-10       huang-fig2-flat       1,2,3  disks.count=2000
 g3-depth-15       huang-fig2-flat       1,2,3  disks.count=3000
+s3-default        huang-fig2-structured 1,2,3
+s3-walls-smooth   huang-fig2-structured 1,2,3  rotation.walls=Smooth
 TABLE
 )
 

@@ -1,7 +1,9 @@
 """Collects the paper-reproduction runs of regenerate.sh into a Markdown table (stdout).
 
-Reads, for each scene and seed, summary.json (λ from C_xx and from the surface spectrum),
-the onset runs' summary.json (onset cycle, sampled from rest), shocks.csv (shock height and Mach numbers per phase) and onset.csv (the surface
+Reads, for each scene and seed, summary.json (λ from C_xx and from the surface spectrum; on
+the structured bottom also from the C_xx of the disks above the bumps),
+the onset runs' summary.json (onset cycle, sampled from rest), shocks.csv (shock height and Mach numbers per phase), mach_profile.csv (disks
+per layer: where the layer is) and onset.csv (the surface
 modulation per sampling period, whose mean over the sampled periods gives the amplitude).
 """
 import csv
@@ -23,6 +25,22 @@ def shocks_at(run, phase_pi):
     row = min(rows, key=lambda r: abs(float(r["phase_pi"]) - phase_pi))
     height = float(row["shock_layer_d"]) if row["shock_layer_d"] else None
     return height, float(row["max_mach"]) if row["max_mach"] else None
+
+
+def layer_extent(run, phase_pi):
+    """Heights (d) below which 5 % and 95 % of the disks lie at the phase nearest `phase_pi`."""
+    rows = list(csv.DictReader(open(run / "mach_profile.csv")))
+    nearest = min({float(r["phase_pi"]) for r in rows}, key=lambda p: abs(p - phase_pi))
+    layers = [(float(r["z_d"]), float(r["count"])) for r in rows if float(r["phase_pi"]) == nearest]
+    total = sum(c for _, c in layers)
+    def quantile(q):
+        running = 0.0
+        for z, c in layers:
+            running += c
+            if running >= q * total:
+                return z
+        return layers[-1][0]
+    return quantile(0.05), quantile(0.95)
 
 
 def amplitude(run):
@@ -51,6 +69,9 @@ def main(root):
         n = len(found)
         print(f"| λ from C_xx (d) | {label} | {paper_lambda} | {spread([s['wavelength_d'] for s in summaries])} | {n} |")
         print(f"| λ from the surface spectrum (d) | {label} | {paper_lambda} | {spread([s['wavelength_fft_d'] for s in summaries])} | {n} |")
+        if "structured" in scene:
+            above = [s.get("wavelength_above_d") for s in summaries]
+            print(f"| λ from C_xx of the disks above the bumps (d) | {label} | {paper_lambda} | {spread(above)} | {n} |")
         onset_runs = sorted(Path(root).glob(f"{scene}-onset-seed-*/summary.json"))
         onsets = [json.load(open(p)) for p in onset_runs]
         if onsets:
@@ -63,6 +84,9 @@ def main(root):
             heights, machs = zip(*(shocks_at(r, phase) for r in found))
             print(f"| shock height at {phase:.2f}π (d) | {label} | {paper_shock(scene, phase)} | {spread(heights)} | {n} |")
             print(f"| max Ma at {phase:.2f}π | {label} | {paper_mach(scene, phase)} | {spread(machs, 2)} | {n} |")
+            low, high = zip(*(layer_extent(r, phase) for r in found))
+            print(f"| layer at {phase:.2f}π: 5 % / 95 % of the disks below (d) | {label} | – | "
+                  f"{spread(low)} / {spread(high)} | {n} |")
     flat, structured = amplitudes.get("huang-fig2-flat"), amplitudes.get("huang-fig2-structured")
     if flat and structured:
         ratio = statistics.mean(structured) / statistics.mean(flat)
