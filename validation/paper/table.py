@@ -43,6 +43,25 @@ def layer_extent(run, phase_pi):
     return quantile(0.05), quantile(0.95)
 
 
+def onset_cycle(run, threshold):
+    """stats::onset's rule on onset.csv for another threshold: the first period (not period 0)
+    from which on every period's modulation exceeds `threshold`; None if the last does not."""
+    rows = [(float(r["cycle"]), float(r["modulation_d"])) for r in csv.DictReader(open(run / "onset.csv"))]
+    onset = None
+    for k, (cycle, modulation) in enumerate(rows):
+        if modulation <= threshold:
+            onset = None
+        elif onset is None and k > 0:
+            onset = cycle
+    return onset
+
+
+def plateau(run, periods=5):
+    """Mean modulation of the last `periods` sampling periods."""
+    rows = [float(r["modulation_d"]) for r in csv.DictReader(open(run / "onset.csv"))]
+    return statistics.mean(rows[-periods:])
+
+
 def amplitude(run):
     rows = list(csv.DictReader(open(run / "onset.csv")))
     return statistics.mean(float(r["modulation_d"]) for r in rows)
@@ -78,6 +97,14 @@ def main(root):
             threshold = onsets[0]["onset_threshold_d"]
             print(f"| onset cycle (σ of surface height stays > {threshold} d; run from rest, no transient) | {label} | "
                   f"≈ 20 | {spread([o['onset_cycle'] for o in onsets], 0)} | {len(onsets)} |")
+            onset_dirs = [p.parent for p in onset_runs]
+            for other in (2.0, 3.0, 3.5):
+                print(f"| onset cycle, threshold {other} d instead | {label} | ≈ 20 | "
+                      f"{spread([onset_cycle(r, other) for r in onset_dirs], 0)} | {len(onsets)} |")
+            for fraction in (0.5, 0.9):
+                cycles = [onset_cycle(r, fraction * plateau(r)) for r in onset_dirs]
+                print(f"| onset cycle, σ stays > {fraction:.0%} of its plateau (last 10 cycles) | {label} | ≈ 20 | "
+                      f"{spread(cycles, 0)} | {len(onsets)} |")
         amplitudes[scene] = [amplitude(r) for r in found]
         print(f"| surface modulation σ (d) | {label} | – | {spread(amplitudes[scene], 2)} | {n} |")
         for phase in PHASES:
