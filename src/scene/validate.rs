@@ -146,14 +146,9 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
         );
     }
     v.positive("statistics.onset_threshold_d", stats.onset_threshold_d);
-    for (path, size, extent, span) in [
-        ("statistics.cell_width_d", stats.cell_width_d, "container.width_d", c.width_d),
-        ("statistics.cell_height_d", stats.cell_height_d, "container.height_d", c.height_d),
-    ] {
-        if v.positive(path, size) && span.is_finite() && size > span {
-            v.related(path, &[extent], format!("must be at most the container's extent ({span} d), not {size}"));
-        }
-    }
+    // A cell wider or higher than the container is one partial column or layer: allowed.
+    v.positive("statistics.cell_width_d", stats.cell_width_d);
+    v.positive("statistics.cell_height_d", stats.cell_height_d);
     v.at_least("statistics.mach_min_count", stats.mach_min_count, 0.0);
     if diameter_ok && width_ok && height_ok && bottom_ok {
         v.placement(scene);
@@ -388,8 +383,7 @@ mod tests {
         s.statistics.cell_width_d = 0.0;
         assert_eq!(first(&s).unwrap().path, "statistics.cell_width_d");
         s.statistics.cell_width_d = 400.0;
-        assert!(first(&s).unwrap().message.contains("at most the container's extent"));
-        s.statistics.cell_width_d = 4.0;
+        assert_eq!(first(&s), None, "one partial column");
         s.statistics.cell_height_d = f64::NAN;
         assert_eq!(first(&s).unwrap().path, "statistics.cell_height_d");
         s.statistics.cell_height_d = 0.5;

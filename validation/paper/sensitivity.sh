@@ -17,6 +17,7 @@ g4-default        huang-fig1            1,2,3
 g4-walls-smooth   huang-fig1            1,2,3  rotation.walls=Smooth
 g4-rotation-off   huang-fig1            1,2,3  rotation=Off
 g4-delta-disk     huang-fig1            1,2,3  rotation.delta=0.3333333333333333
+g4-constant-e     huang-fig1            1,2,3  restitution=Constant(0.75)
 g4-tc-1e-7        huang-fig1            1,2,3  collapse.response=Tc(contact_s:1e-7)
 g4-resting-off    huang-fig1            1,2,3  resting.speed_m_s=0
 g4-resting-1e-3   huang-fig1            1,2,3  resting.speed_m_s=1e-3
