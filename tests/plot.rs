@@ -108,6 +108,20 @@ fn cells_of_another_size_are_plotted_in_d() {
 }
 
 #[test]
+fn a_structured_run_adds_the_correlation_above_the_bumps_to_fig3() {
+    let dir = scratch("structured");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
+    let mut args = vec!["run", scene, "--out", "run"];
+    args.extend_from_slice(&TINY);
+    ok(&vibrobed(&dir, &args));
+    ok(&vibrobed(&dir, &["plot", "run"]));
+    figures_exist(&dir.join("run/figures"), &["fig3-correlation", "fig2-snapshot"]);
+    let svg = std::fs::read_to_string(dir.join("run/figures/fig3-correlation.svg")).unwrap();
+    assert!(svg.contains("disks above the bumps"), "the second curve is in the legend");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn missing_or_bad_files_are_bad_input_naming_the_file() {
     let dir = scratch("bad");
     std::fs::create_dir(dir.join("empty")).unwrap();

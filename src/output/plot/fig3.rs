@@ -1,10 +1,12 @@
 //! Fig. 3's analogue: C_xx(L) (eq. 11) and its fluctuation part C_xx_fluct of one or more runs,
-//! overlaid, for 0 < L ≤ W/2, with each run's λ (summary.json `wavelength_d`) and 2λ dashed.
+//! overlaid, for 0 < L ≤ W/2, with each run's λ (summary.json `wavelength_d`), 2λ and 3λ dashed;
+//! a structured-bottom run adds the C_xx of its disks above the bumps, in a lighter shade.
 
 use super::draw::{FONT, Figure, SERIES_COLORS, plot_error};
 use super::input::RunData;
 use anyhow::Result;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 /// The correlation figure.
@@ -22,12 +24,38 @@ impl<'a> Fig3<'a> {
         self.runs.iter().map(|r| r.scene.container.width_d / 2.0).fold(1.0, f64::max)
     }
 
-    fn points(run: &RunData, which: usize, max_lag: f64) -> Vec<(f64, f64)> {
-        run.correlation
+    /// The curves of a run: C_xx of all disks, then (structured bottom) of those above the bumps,
+    /// each with its λ and whether it is the latter.
+    fn curves(run: &RunData) -> Vec<(&[(f64, f64, f64)], Option<f64>, bool)> {
+        let mut curves = vec![(run.correlation.as_slice(), run.wavelength_d, false)];
+        if let Some((above, lambda)) = &run.correlation_above {
+            curves.push((above.as_slice(), *lambda, true));
+        }
+        curves
+    }
+
+    fn points(correlation: &[(f64, f64, f64)], which: usize, max_lag: f64) -> Vec<(f64, f64)> {
+        correlation
             .iter()
             .filter(|c| c.0 > 0.0 && c.0 <= max_lag)
             .map(|&(l, c, f)| (l, if which == 0 { c } else { f }))
             .collect()
+    }
+
+    /// λ, 2λ and 3λ (those up to the largest lag) as dashed verticals from `lo` to `hi`.
+    fn multiples<DB: DrawingBackend>(
+        chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+        wavelength: Option<f64>,
+        (lo, hi, max_lag): (f64, f64, f64),
+        color: RGBAColor,
+    ) -> Result<()> {
+        let Some(lambda) = wavelength else { return Ok(()) };
+        for l in (1..=3).map(|n| n as f64 * lambda).filter(|&l| l <= max_lag) {
+            chart
+                .draw_series(DashedLineSeries::new(vec![(l, lo), (l, hi)], 6, 5, color.stroke_width(1)))
+                .map_err(plot_error)?;
+        }
+        Ok(())
     }
 
     fn panel<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>, which: usize) -> Result<()> {
@@ -35,7 +63,8 @@ impl<'a> Fig3<'a> {
         let values: Vec<f64> = self
             .runs
             .iter()
-            .flat_map(|r| Self::points(r, which, max_lag))
+            .flat_map(Self::curves)
+            .flat_map(|(c, _, _)| Self::points(c, which, max_lag))
             .map(|p| p.1)
             .filter(|v| v.is_finite())
             .collect();
@@ -69,25 +98,20 @@ impl<'a> Fig3<'a> {
             chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (max_lag, 0.0)], BLACK.mix(0.4))).map_err(plot_error)?;
         }
         for (k, run) in self.runs.iter().enumerate() {
-            let color = SERIES_COLORS[k % SERIES_COLORS.len()];
-            let label = match run.wavelength_d {
-                Some(l) => format!("{} (λ = {l:.1} d)", run.label),
-                None => format!("{} (no λ)", run.label),
-            };
-            chart
-                .draw_series(LineSeries::new(Self::points(run, which, max_lag), color.stroke_width(2)))
-                .map_err(plot_error)?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            if let Some(lambda) = run.wavelength_d {
-                for n in 1..=3 {
-                    let l = n as f64 * lambda;
-                    if l <= max_lag {
-                        chart
-                            .draw_series(DashedLineSeries::new(vec![(l, lo), (l, hi)], 6, 5, color.stroke_width(1)))
-                            .map_err(plot_error)?;
-                    }
-                }
+            for (correlation, wavelength, above) in Self::curves(run) {
+                let base = SERIES_COLORS[k % SERIES_COLORS.len()];
+                let color = if above { base.mix(0.45) } else { base.to_rgba() };
+                let name = if above { format!("{}, disks above the bumps", run.label) } else { run.label.clone() };
+                let label = match wavelength {
+                    Some(l) => format!("{name} (λ = {l:.1} d)"),
+                    None => format!("{name} (no λ)"),
+                };
+                chart
+                    .draw_series(LineSeries::new(Self::points(correlation, which, max_lag), color.stroke_width(2)))
+                    .map_err(plot_error)?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                Self::multiples(&mut chart, wavelength, (lo, hi, max_lag), color)?;
             }
         }
         chart

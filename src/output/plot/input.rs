@@ -24,6 +24,9 @@ pub struct RunData {
     pub fields: Fields,
     /// C_xx per bin: (L in d, C_xx, C_xx_fluct).
     pub correlation: Vec<(f64, f64, f64)>,
+    /// On a structured bottom, C_xx of the disks above the bumps (`correlation_above.csv`) and its
+    /// λ (summary.json `wavelength_above_d`).
+    pub correlation_above: Option<(Vec<(f64, f64, f64)>, Option<f64>)>,
     /// The snapshot (`snapshot.csv`).
     pub snapshot: SnapshotData,
 }
@@ -67,6 +70,13 @@ pub fn read_run(dir: &Path) -> Result<RunData, PlotError> {
     let cell = CellSize { width_d: scene.statistics.cell_width_d, height_d: scene.statistics.cell_height_d };
     let fields = read_fields(&dir.join("fields.csv"), cell)?;
     let correlation = read_correlation(&dir.join("correlation.csv"))?;
+    let above_path = dir.join("correlation_above.csv");
+    let correlation_above = if above_path.is_file() {
+        let lambda = summary.get("wavelength_above_d").and_then(serde_json::Value::as_f64);
+        Some((read_correlation(&above_path)?, lambda))
+    } else {
+        None
+    };
     let snapshot = read_snapshot(&dir.join("snapshot.csv"))?;
     Ok(RunData {
         dir: dir.to_path_buf(),
@@ -75,6 +85,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, PlotError> {
         wavelength_d,
         fields,
         correlation,
+        correlation_above,
         snapshot,
     })
 }
