@@ -9,6 +9,14 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+/// One C_xx curve: its bins (L, C_xx, C_xx_fluct), its λ, and whether it counts only the disks
+/// above the bumps.
+struct Curve<'a> {
+    bins: &'a [(f64, f64, f64)],
+    wavelength_d: Option<f64>,
+    above: bool,
+}
+
 /// The correlation figure.
 pub struct Fig3<'a> {
     runs: &'a [RunData],
@@ -24,12 +32,11 @@ impl<'a> Fig3<'a> {
         self.runs.iter().map(|r| r.scene.container.width_d / 2.0).fold(1.0, f64::max)
     }
 
-    /// The curves of a run: C_xx of all disks, then (structured bottom) of those above the bumps,
-    /// each with its λ and whether it is the latter.
-    fn curves(run: &RunData) -> Vec<(&[(f64, f64, f64)], Option<f64>, bool)> {
-        let mut curves = vec![(run.correlation.as_slice(), run.wavelength_d, false)];
-        if let Some((above, lambda)) = &run.correlation_above {
-            curves.push((above.as_slice(), *lambda, true));
+    /// The curves of a run: C_xx of all disks, then (structured bottom) of those above the bumps.
+    fn curves(run: &RunData) -> Vec<Curve<'_>> {
+        let mut curves = vec![Curve { bins: &run.correlation, wavelength_d: run.wavelength_d, above: false }];
+        if let Some(above) = &run.correlation_above {
+            curves.push(Curve { bins: &above.correlation, wavelength_d: above.wavelength_d, above: true });
         }
         curves
     }
@@ -64,7 +71,7 @@ impl<'a> Fig3<'a> {
             .runs
             .iter()
             .flat_map(Self::curves)
-            .flat_map(|(c, _, _)| Self::points(c, which, max_lag))
+            .flat_map(|c| Self::points(c.bins, which, max_lag))
             .map(|p| p.1)
             .filter(|v| v.is_finite())
             .collect();
@@ -98,20 +105,21 @@ impl<'a> Fig3<'a> {
             chart.draw_series(LineSeries::new(vec![(0.0, 0.0), (max_lag, 0.0)], BLACK.mix(0.4))).map_err(plot_error)?;
         }
         for (k, run) in self.runs.iter().enumerate() {
-            for (correlation, wavelength, above) in Self::curves(run) {
+            for curve in Self::curves(run) {
                 let base = SERIES_COLORS[k % SERIES_COLORS.len()];
-                let color = if above { base.mix(0.45) } else { base.to_rgba() };
-                let name = if above { format!("{}, disks above the bumps", run.label) } else { run.label.clone() };
-                let label = match wavelength {
+                let color = if curve.above { base.mix(0.45) } else { base.to_rgba() };
+                let name =
+                    if curve.above { format!("{}, disks above the bumps", run.label) } else { run.label.clone() };
+                let label = match curve.wavelength_d {
                     Some(l) => format!("{name} (λ = {l:.1} d)"),
                     None => format!("{name} (no λ)"),
                 };
                 chart
-                    .draw_series(LineSeries::new(Self::points(correlation, which, max_lag), color.stroke_width(2)))
+                    .draw_series(LineSeries::new(Self::points(curve.bins, which, max_lag), color.stroke_width(2)))
                     .map_err(plot_error)?
                     .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-                Self::multiples(&mut chart, wavelength, (lo, hi, max_lag), color)?;
+                Self::multiples(&mut chart, curve.wavelength_d, (lo, hi, max_lag), color)?;
             }
         }
         chart

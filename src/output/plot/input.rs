@@ -24,11 +24,19 @@ pub struct RunData {
     pub fields: Fields,
     /// C_xx per bin: (L in d, C_xx, C_xx_fluct).
     pub correlation: Vec<(f64, f64, f64)>,
-    /// On a structured bottom, C_xx of the disks above the bumps (`correlation_above.csv`) and its
-    /// λ (summary.json `wavelength_above_d`).
-    pub correlation_above: Option<(Vec<(f64, f64, f64)>, Option<f64>)>,
+    /// On a structured bottom, C_xx of the disks above the bumps (`correlation_above.csv`).
+    pub correlation_above: Option<AboveBumps>,
     /// The snapshot (`snapshot.csv`).
     pub snapshot: SnapshotData,
+}
+
+/// C_xx of the disks above a structured bottom's bumps.
+#[derive(Debug, Clone)]
+pub struct AboveBumps {
+    /// Per bin: (L in d, C_xx, C_xx_fluct).
+    pub correlation: Vec<(f64, f64, f64)>,
+    /// Its λ in d (summary.json `wavelength_above_d`), if it had one.
+    pub wavelength_d: Option<f64>,
 }
 
 /// The disks of `snapshot.csv`.
@@ -72,8 +80,8 @@ pub fn read_run(dir: &Path) -> Result<RunData, PlotError> {
     let correlation = read_correlation(&dir.join("correlation.csv"))?;
     let above_path = dir.join("correlation_above.csv");
     let correlation_above = if above_path.is_file() {
-        let lambda = summary.get("wavelength_above_d").and_then(serde_json::Value::as_f64);
-        Some((read_correlation(&above_path)?, lambda))
+        let wavelength_d = summary.get("wavelength_above_d").and_then(serde_json::Value::as_f64);
+        Some(AboveBumps { correlation: read_correlation(&above_path)?, wavelength_d })
     } else {
         None
     };
