@@ -2,7 +2,8 @@
 # Regenerates validation/paper: the paper's three scenes (flat Γ = 4, flat Γ = 3, structured
 # Γ = 3; 20 + 200 cycles, 2500 disks) for seeds 1–3 with the event scheme, onset runs from rest
 # (no transient, 40 cycles sampled) for seeds 1–3, the figures of seed 1, and table.md
-# (vibrobed against the paper). Two runs at a time; about 20 min on 2 cores.
+# (vibrobed against the paper), then the sensitivity scan (sensitivity.sh → sensitivity.md).
+# Two runs at a time; about 25 min on 2 cores, plus about 50 min for the scan (resumable).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet
@@ -28,3 +29,4 @@ target/release/vibrobed plot "$out/huang-fig2-flat-seed-1" "$out/huang-fig2-stru
     --out validation/paper/figures/fig2-flat-vs-structured-gamma3
 python3 validation/paper/table.py "$out" > validation/paper/table.md
 echo "wrote validation/paper/table.md and validation/paper/figures/"
+validation/paper/sensitivity.sh

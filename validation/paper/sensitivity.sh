@@ -4,7 +4,8 @@
 # against the defaults, seeds 1–3 (1–2 for the width scan), 20 transient + 100 sampled cycles
 # (half the paper's sampling, to fit the scan into about 40 min on 2 cores). Runs go to
 # out/sensitivity/<variant>-seed-<s>/; a run whose summary.json exists is not repeated, so an
-# interrupted scan resumes. Then sensitivity.py writes validation/paper/sensitivity.md.
+# interrupted scan resumes (delete out/sensitivity to run it afresh). Then sensitivity.py writes
+# validation/paper/sensitivity.md.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet
