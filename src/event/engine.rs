@@ -114,8 +114,8 @@ pub enum Stop {
     Completed,
     /// The scene's event budget was used up.
     EventBudget(u64),
-    /// Many events passed with (almost) no simulated time: inelastic collapse or a disk
-    /// chattering on a surface, which this engine does not yet regularise.
+    /// Many events passed with (almost) no simulated time: an inelastic collapse or a chatter
+    /// that neither the TC model nor resting contact (stacks included) resolved.
     Stalled {
         /// Simulated time at which the stall was detected, in s.
         time: Real,
@@ -162,8 +162,8 @@ impl Stop {
             Stop::EventBudget(n) => format!("event budget of {n} events used up"),
             Stop::Stalled { time, events, span, disk } => format!(
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
-                 (last event: disk {disk}); inelastic collapse, chatter, or a disk resting on another \
-                 (multi-disk resting contact is not handled)"
+                 (last event: disk {disk}); an inelastic collapse or a chatter that neither the TC model \
+                 nor resting contact resolved"
             ),
             Stop::Pinned { disk, time, events } => format!(
                 "disk {disk} pinned at t = {time:.9} s: {events} predicted contacts in a row at one instant had \
@@ -277,6 +277,14 @@ pub struct Engine<R, T, D, C> {
     last_disk: usize,
     /// The latest run of non-approaching contacts: disk, time, count.
     receding_streak: (usize, Real, u32),
+    /// Pairs (i, stamp of i, j, stamp of j; i < j) found touching at `null_time` with an
+    /// approach too slow for their impulse to change either stored motion (see `collide_pair`).
+    null_pairs: Vec<(u32, u32, u32, u32)>,
+    null_time: Real,
+    /// Feet of the stacks that met slower than the resting speed at `merged_time`, each with
+    /// its group (named after one of its feet): a group slides on as one (`collide_stacks`).
+    merged: Vec<(u32, u32)>,
+    merged_time: Real,
     /// Counts by event kind.
     pub counters: Counters,
     /// The energy ledger (closed by `finish`).
@@ -331,6 +339,10 @@ where
             frames_taken: 0,
             last_disk: 0,
             receding_streak: (usize::MAX, Real::NAN, 0),
+            null_pairs: Vec::new(),
+            null_time: Real::NAN,
+            merged: Vec::new(),
+            merged_time: Real::NAN,
             counters: Counters::default(),
             ledger: Ledger::default(),
             max_overlap: 0.0,
@@ -590,7 +602,7 @@ where
                 };
                 if let Some(tau) = contact {
                     let when = t + tau;
-                    if when < plan.contact_time {
+                    if when < plan.contact_time && !(when == t && self.is_null_pair(i, j)) {
                         plan.contact_time = when;
                         plan.contact = Contact::Disk { partner: j as u32, stamp: other.stamp };
                     }
@@ -1014,6 +1026,20 @@ where
             self.predict(j);
             return self.watch_collapse(&[i, j]);
         }
+        if self.disks[i].riding() && self.disks[j].riding() {
+            let approach = (a.velocity - b.velocity).dot(&n);
+            let (first, second) = (self.stack_of(i), self.stack_of(j));
+            if approach > 0.0 && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
+                self.collide_stacks(first, second, approach, (i, j), observer);
+                return self.watch_collapse(&[i, j]);
+            }
+        } else if self.disks[i].riding() || self.disks[j].riding() {
+            let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
+            let approach = (motion.velocity - support.velocity).dot(&towards);
+            if approach > 0.0 && approach < self.setup.resting_speed {
+                return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
+            }
+        }
         let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
         let outcome = if tc {
             self.collapse.tc_collisions += 1;
@@ -1021,10 +1047,16 @@ where
         } else {
             disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
         };
-        if outcome.normal_speed <= 0.0 {
+        let (after_a, after_b) = outcome.apply(a, b);
+        // Receding (round-off at grazing incidence), or approaching so slowly that the impulse
+        // rounds away and neither stored motion changes: either way the pair would be found
+        // touching and approaching again at once, forever. To working precision its normal
+        // speed is zero; it is not searched again at this instant unless one of them changes.
+        if outcome.normal_speed <= 0.0 || (after_a, after_b) == (a, b) {
+            self.note_null_pair(i, j);
             self.note_receding(i)?;
         } else {
-            let (a, b) = outcome.apply(a, b);
+            let (a, b) = (after_a, after_b);
             self.set_motion(i, a);
             self.set_motion(j, b);
             self.counters.disk_disk += 1;
@@ -1054,6 +1086,165 @@ where
         };
         let slow = (a.velocity - b.velocity).dot(&dr).abs() < self.setup.resting_speed * dr.norm();
         (slow && self.drive.acceleration(self.now) > -self.setup.gravity).then_some((upper, lower))
+    }
+
+    /// Two stacks of resting disks (`first` holding disk `pair.0`, `second` holding `pair.1`)
+    /// meet with normal speed `approach` > 0. Each slides on the bottom as one rigid body of
+    /// its disks' mass and the bottom carries both vertically, so they collide horizontally:
+    /// momentum is conserved and the relative velocity along x becomes −e times itself, e of
+    /// the law at `approach`; both stay resting and spins are kept. Below the resting speed
+    /// e = 0 and they slide on together (counted as `halt`), with every stack that met them so
+    /// at this instant: all take the group's mean velocity, so that a chain of stacks cannot
+    /// trade the last bits of their velocities forever. The energy lost is dissipated; the
+    /// bottom does no work horizontally. Freeing the two disks instead (a free collision) would
+    /// let each fall back at once onto its support and take on its velocity again, so a disk
+    /// resting on one stack and touching an approaching one would be hit again at the same
+    /// instant, forever.
+    fn collide_stacks(
+        &mut self,
+        first: Vec<usize>,
+        second: Vec<usize>,
+        approach: Real,
+        pair: (usize, usize),
+        observer: &mut dyn Observer,
+    ) {
+        let slow = approach < self.setup.resting_speed;
+        let groups: Vec<(Vec<usize>, Real)> = if slow {
+            let feet = self.slide_together(first[0], second[0]);
+            let disks: Vec<usize> = feet.into_iter().flat_map(|foot| self.stack_of(foot)).collect();
+            let mean = disks.iter().map(|&k| self.disks[k].velocity.x).sum::<Real>() / disks.len() as Real;
+            vec![(disks, mean)]
+        } else {
+            let e = self.law.coefficient(approach);
+            let (m1, m2) = (first.len() as Real, second.len() as Real);
+            let (v1, v2) = (self.disks[pair.0].velocity.x, self.disks[pair.1].velocity.x);
+            let common = (m1 * v1 + m2 * v2) / (m1 + m2);
+            let relative = v1 - v2;
+            let after = (common - e * m2 / (m1 + m2) * relative, common + e * m1 / (m1 + m2) * relative);
+            vec![(first, after.0), (second, after.1)]
+        };
+        let mut dissipated = 0.0;
+        for (stack, vx) in &groups {
+            for &k in stack {
+                self.bring_to_now(k);
+                let disk = &mut self.disks[k];
+                dissipated += 0.5 * self.setup.disk.mass * (disk.velocity.x * disk.velocity.x - vx * vx);
+                disk.velocity.x = *vx;
+                disk.stamp = disk.stamp.wrapping_add(1);
+            }
+        }
+        self.counters.disk_disk += 1;
+        self.counters.halt += u64::from(slow);
+        self.ledger.dissipated_j += dissipated;
+        observer.collision(&CollisionEvent {
+            time: self.now,
+            kind: CollisionKind::Pair(pair.0, pair.1),
+            normal_speed: approach,
+            dissipated,
+            work: 0.0,
+        });
+        for (stack, _) in &groups {
+            for &k in stack {
+                self.predict(k);
+            }
+        }
+    }
+
+    /// Joins the groups of the stacks with feet `a` and `b` (a stack not yet met at this
+    /// instant is a group of its own) and returns the feet of the joined group that still
+    /// rest on the bottom (see `merged`).
+    fn slide_together(&mut self, a: usize, b: usize) -> Vec<usize> {
+        if self.merged_time != self.now {
+            self.merged.clear();
+            self.merged_time = self.now;
+        }
+        let mut group = |foot: usize| match self.merged.iter().find(|m| m.0 as usize == foot) {
+            Some(m) => m.1,
+            None => {
+                // A group is named after one of its feet, so a new foot names no group yet.
+                self.merged.push((foot as u32, foot as u32));
+                foot as u32
+            }
+        };
+        let (ga, gb) = (group(a), group(b));
+        for m in &mut self.merged {
+            if m.1 == gb {
+                m.1 = ga;
+            }
+        }
+        let feet = self.merged.iter().filter(|m| m.1 == ga).map(|m| m.0 as usize);
+        feet.filter(|&foot| self.disks[foot].support == BOTTOM).collect()
+    }
+
+    /// Free disk `free` meets a resting disk (the pair `pair`) with normal speed `approach`
+    /// below the resting speed and does not come to rest on it (it is not above it, or the
+    /// bottom does not push up): it bounces
+    /// off it as off the bottom, a body of infinite mass moving with the resting disk's velocity
+    /// `support` (`towards`: unit vector from the free disk's centre to the resting one's);
+    /// e_n of the law (1 under the TC rule) and no tangential impulse. The resting disk stays
+    /// where it is: knocked off, it would fall back at once onto its support, take on its
+    /// velocity again and meet the free disk again at the same instant, its approach only
+    /// reduced, until the impulse rounds away. The bottom's work through the support is
+    /// booked; an impulse that rounds away is a null contact (see `null_pairs`).
+    fn bounce_off_resting(
+        &mut self,
+        free: usize,
+        pair: (usize, usize),
+        motion: Motion,
+        support: Vec2,
+        towards: Vec2,
+        observer: &mut dyn Observer,
+    ) -> Result<(), Stop> {
+        let (i, j) = pair;
+        let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
+        let outcome = if tc {
+            self.collapse.tc_collisions += 1;
+            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, towards, support, motion)
+        } else {
+            disk_surface(&self.law, &Frictionless, &self.setup.disk, towards, support, motion)
+        };
+        let after = outcome.apply(motion);
+        if after == motion {
+            self.note_null_pair(i, j);
+            self.note_receding(free)?;
+            self.predict(i);
+            self.predict(j);
+            return Ok(());
+        }
+        self.set_motion(free, after);
+        self.counters.disk_disk += 1;
+        self.ledger.dissipated_j += outcome.dissipated;
+        self.ledger.wall_work_j += outcome.work;
+        observer.collision(&CollisionEvent {
+            time: self.now,
+            kind: CollisionKind::Pair(i, j),
+            normal_speed: outcome.normal_speed,
+            dissipated: outcome.dissipated,
+            work: outcome.work,
+        });
+        self.predict(i);
+        self.predict(j);
+        self.watch_collapse(&[i, j])
+    }
+
+    /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
+    fn note_null_pair(&mut self, i: usize, j: usize) {
+        if self.null_time != self.now {
+            self.null_pairs.clear();
+            self.null_time = self.now;
+        }
+        let (i, j) = (i.min(j), i.max(j));
+        self.null_pairs.push((i as u32, self.disks[i].stamp, j as u32, self.disks[j].stamp));
+    }
+
+    /// Whether disks `i` and `j`, unchanged since, were filed as a null pair now.
+    #[inline(never)]
+    fn is_null_pair(&self, i: usize, j: usize) -> bool {
+        let (i, j) = (i.min(j), i.max(j));
+        self.null_time == self.now
+            && self.null_pairs.iter().any(|&(a, sa, b, sb)| {
+                (a as usize, b as usize) == (i, j) && sa == self.disks[i].stamp && sb == self.disks[j].stamp
+            })
     }
 
     /// Disk `upper` comes to rest on the resting disk `lower`: it takes on `lower`'s velocity
