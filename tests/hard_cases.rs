@@ -636,3 +636,33 @@ fn corner_trap_is_resolved_by_tc() {
 }
 
 // 12. The structured-bottom corner cases: see the module doc (tests/structured_bottom.rs).
+
+// ---------------------------------------------------------------------------------------------
+// 13. Resting contact at one instant.
+
+/// The paper's model in a box 10 d wide with 125 disks (seed 2, from rest) and a resting speed
+/// of 1e-3 m/s: within two cycles stacks form at the bottom. Regression: this run stalled at
+/// t = 0.093605 s (2²⁰ events at one instant). A disk resting on one stack and touched by
+/// another was freed by the contact, fell back at once onto its support and took on its
+/// velocity again, to be hit again at the same instant (stacks now collide as rigid bodies);
+/// a free disk that knocked a resting disk off its support met it again at once, its approach
+/// only reduced, until the impulse rounded away and the same null collision repeated forever
+/// (a slow free disk now bounces off a resting one, and a contact whose impulse rounds away
+/// is not searched again at that instant).
+#[test]
+fn stacks_meeting_at_one_instant_do_not_stall() {
+    let mut scene = paper(&[
+        "disks.count=125",
+        "container.width_d=10",
+        "seed=2",
+        "resting.speed_m_s=1e-3",
+        "run.transient_cycles=0",
+        "run.cycles=2",
+    ]);
+    scene.name = "paper, 10 d wide, resting 1e-3 m/s".into();
+    // Measured: 169 379 events, with stacks (stacking, halt) and slow contacts with them.
+    let budget = 1_000_000;
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert!(report.counters.stacking > 0 && report.counters.halt > 0, "{:?}", report.counters);
+}
