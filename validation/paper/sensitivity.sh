@@ -12,7 +12,9 @@ cargo build --release --quiet
 out=out/sensitivity
 mkdir -p "$out"
 
-# variant | scene | seeds | overrides (each a --set argument; none for the defaults)
+# variant | scene | seeds | overrides (each a --set argument; none for the defaults). Left out:
+# the structured bottom with rotation.walls=Smooth, whose runs crawl in a TC chatter in the gaps
+# (validation/paper/README.md, "Robustness").
 variants=$(cat <<'TABLE'
 g4-default        huang-fig1            1,2,3
 g4-walls-smooth   huang-fig1            1,2,3  rotation.walls=Smooth
@@ -42,7 +44,6 @@ g3-periodic       huang-fig2-flat       1,2,3  container.sides=Periodic
 g3-depth-10       huang-fig2-flat       1,2,3  disks.count=2000
 g3-depth-15       huang-fig2-flat       1,2,3  disks.count=3000
 s3-default        huang-fig2-structured 1,2,3
-s3-walls-smooth   huang-fig2-structured 1,2,3  rotation.walls=Smooth
 TABLE
 )
 
