@@ -80,6 +80,14 @@ impl CollapseLog {
         now - self.bursts[i].last < self.rules.contact_time
     }
 
+    /// Whether the TC rule applies to a collision of `disks` at `now` (any of them in contact);
+    /// counts it in `tc_collisions` if so.
+    pub fn tc_applies(&mut self, disks: &[usize], now: Real) -> bool {
+        let tc = disks.iter().any(|&i| self.in_contact(i, now));
+        self.tc_collisions += u64::from(tc);
+        tc
+    }
+
     /// Records a collision of disk `i` at `now`; true when it completes an episode (the
     /// disk's burst then starts again from zero).
     #[inline]

@@ -9,6 +9,7 @@ use super::calendar::Calendar;
 use super::cells::Grid;
 use super::collapse::{CollapseLog, CollapseRules, Episode};
 use super::counters::{Counters, Ledger};
+use super::instant::InstantList;
 use super::surfaces::SurfacePredictor;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
@@ -277,14 +278,12 @@ pub struct Engine<R, T, D, C> {
     last_disk: usize,
     /// The latest run of non-approaching contacts: disk, time, count.
     receding_streak: (usize, Real, u32),
-    /// Pairs (i, stamp of i, j, stamp of j; i < j) found touching at `null_time` with an
-    /// approach too slow for their impulse to change either stored motion (see `collide_pair`).
-    null_pairs: Vec<(u32, u32, u32, u32)>,
-    null_time: Real,
-    /// Feet of the stacks that met slower than the resting speed at `merged_time`, each with
-    /// its group (named after one of its feet): a group slides on as one (`collide_stacks`).
-    merged: Vec<(u32, u32)>,
-    merged_time: Real,
+    /// Pairs (i, stamp of i, j, stamp of j; i < j) found touching now with an approach too
+    /// slow for their impulse to change either stored motion (see `collide_pair`).
+    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    /// Feet of the stacks that met slower than the resting speed now, each with its group
+    /// (named after one of its feet): a group slides on as one (`collide_stacks`).
+    merged: InstantList<(u32, u32)>,
     /// Counts by event kind.
     pub counters: Counters,
     /// The energy ledger (closed by `finish`).
@@ -339,10 +338,8 @@ where
             frames_taken: 0,
             last_disk: 0,
             receding_streak: (usize::MAX, Real::NAN, 0),
-            null_pairs: Vec::new(),
-            null_time: Real::NAN,
-            merged: Vec::new(),
-            merged_time: Real::NAN,
+            null_pairs: InstantList::default(),
+            merged: InstantList::default(),
             counters: Counters::default(),
             ledger: Ledger::default(),
             max_overlap: 0.0,
@@ -1040,9 +1037,7 @@ where
                 return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
             }
         }
-        let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
-        let outcome = if tc {
-            self.collapse.tc_collisions += 1;
+        let outcome = if self.collapse.tc_applies(&[i, j], self.now) {
             disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, a, b)
         } else {
             disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
@@ -1154,25 +1149,22 @@ where
     /// instant is a group of its own) and returns the feet of the joined group that still
     /// rest on the bottom (see `merged`).
     fn slide_together(&mut self, a: usize, b: usize) -> Vec<usize> {
-        if self.merged_time != self.now {
-            self.merged.clear();
-            self.merged_time = self.now;
-        }
-        let mut group = |foot: usize| match self.merged.iter().find(|m| m.0 as usize == foot) {
+        let merged = self.merged.at(self.now);
+        let mut group = |foot: usize| match merged.iter().find(|m| m.0 as usize == foot) {
             Some(m) => m.1,
             None => {
                 // A group is named after one of its feet, so a new foot names no group yet.
-                self.merged.push((foot as u32, foot as u32));
+                merged.push((foot as u32, foot as u32));
                 foot as u32
             }
         };
         let (ga, gb) = (group(a), group(b));
-        for m in &mut self.merged {
+        for m in merged.iter_mut() {
             if m.1 == gb {
                 m.1 = ga;
             }
         }
-        let feet = self.merged.iter().filter(|m| m.1 == ga).map(|m| m.0 as usize);
+        let feet = merged.iter().filter(|m| m.1 == ga).map(|m| m.0 as usize);
         feet.filter(|&foot| self.disks[foot].support == BOTTOM).collect()
     }
 
@@ -1196,9 +1188,7 @@ where
         observer: &mut dyn Observer,
     ) -> Result<(), Stop> {
         let (i, j) = pair;
-        let tc = self.collapse.in_contact(i, self.now) || self.collapse.in_contact(j, self.now);
-        let outcome = if tc {
-            self.collapse.tc_collisions += 1;
+        let outcome = if self.collapse.tc_applies(&[i, j], self.now) {
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, towards, support, motion)
         } else {
             disk_surface(&self.law, &Frictionless, &self.setup.disk, towards, support, motion)
@@ -1229,22 +1219,18 @@ where
 
     /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
     fn note_null_pair(&mut self, i: usize, j: usize) {
-        if self.null_time != self.now {
-            self.null_pairs.clear();
-            self.null_time = self.now;
-        }
         let (i, j) = (i.min(j), i.max(j));
-        self.null_pairs.push((i as u32, self.disks[i].stamp, j as u32, self.disks[j].stamp));
+        let entry = (i as u32, self.disks[i].stamp, j as u32, self.disks[j].stamp);
+        self.null_pairs.at(self.now).push(entry);
     }
 
     /// Whether disks `i` and `j`, unchanged since, were filed as a null pair now.
     #[inline(never)]
     fn is_null_pair(&self, i: usize, j: usize) -> bool {
         let (i, j) = (i.min(j), i.max(j));
-        self.null_time == self.now
-            && self.null_pairs.iter().any(|&(a, sa, b, sb)| {
-                (a as usize, b as usize) == (i, j) && sa == self.disks[i].stamp && sb == self.disks[j].stamp
-            })
+        self.null_pairs.get(self.now).iter().any(|&(a, sa, b, sb)| {
+            (a as usize, b as usize) == (i, j) && sa == self.disks[i].stamp && sb == self.disks[j].stamp
+        })
     }
 
     /// Disk `upper` comes to rest on the resting disk `lower`: it takes on `lower`'s velocity
@@ -1336,8 +1322,7 @@ where
                 self.counters.halt += 1;
             }
             outcome
-        } else if self.collapse.in_contact(i, t) {
-            self.collapse.tc_collisions += 1;
+        } else if self.collapse.tc_applies(&[i], t) {
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
         } else {
             disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)

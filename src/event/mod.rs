@@ -7,6 +7,7 @@ pub mod cells;
 pub mod collapse;
 pub mod counters;
 pub mod engine;
+pub mod instant;
 pub mod surfaces;
 
 use crate::initial::initial_disks;
