@@ -123,7 +123,9 @@ pub struct Statistics {
     sound: SoundModel,
     moments: Moments,
     correlation: PairCorrelation,
-    correlation_above: Option<PairCorrelation>,
+    /// The second C_xx and its least centre height in d (from `correlation_above_d`), and the
+    /// frame's disks above it.
+    correlation_above: Option<(f64, PairCorrelation)>,
     above: Vec<Vec2>,
     surface: SurfaceSpectrum,
     snapshot: Snapshot,
@@ -144,7 +146,7 @@ impl Statistics {
             correlation: PairCorrelation::new(config.width_d, config.correlation_bin_d),
             correlation_above: config
                 .correlation_above_d
-                .map(|_| PairCorrelation::new(config.width_d, config.correlation_bin_d)),
+                .map(|above_d| (above_d, PairCorrelation::new(config.width_d, config.correlation_bin_d))),
             above: Vec::new(),
             surface: SurfaceSpectrum::new(&grid),
             snapshot: Snapshot::new(&phases),
@@ -196,7 +198,7 @@ impl Statistics {
 
     /// C_xx of the disks above a structured bottom's bumps (None on other bottoms).
     pub fn correlation_above(&self) -> Option<Correlation> {
-        self.correlation_above.as_ref().map(PairCorrelation::result)
+        self.correlation_above.as_ref().map(|(_, correlation)| correlation.result())
     }
 
     /// λ in d from the first peak of the C_xx above the bumps (None without it or a peak).
@@ -253,8 +255,8 @@ impl Observer for Statistics {
             self.cells.iter().copied().zip(frame.velocities.iter().copied()),
         );
         self.correlation.add_frame(frame.positions, self.config.diameter_m);
-        if let (Some(correlation), Some(above_d)) = (&mut self.correlation_above, self.config.correlation_above_d) {
-            let floor = frame.plate_height + above_d * self.config.diameter_m;
+        if let Some((above_d, correlation)) = &mut self.correlation_above {
+            let floor = frame.plate_height + *above_d * self.config.diameter_m;
             self.above.clear();
             self.above.extend(frame.positions.iter().filter(|p| p.y >= floor));
             correlation.add_frame(&self.above, self.config.diameter_m);
