@@ -2,10 +2,11 @@
 //! `tests/scenes/bad/` starts with `// expect: <substring of the message>`, and `vibrobed check`
 //! must reject it with that message and write nothing. Also `--set` overrides, good and bad.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_vibrobed");
+use common::cli::vibrobed;
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn scenes(kind: &str) -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes").join(kind);
@@ -18,23 +19,13 @@ fn scenes(kind: &str) -> Vec<PathBuf> {
     files
 }
 
-/// A fresh empty working directory, so that anything written by the command shows up.
 fn work_dir(name: &str) -> PathBuf {
-    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("vibrobed-bad-input-{}-{name}-{k}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn run_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN).args(args).current_dir(dir).output().expect("the vibrobed binary runs")
+    common::cli::scratch("bad-input", name)
 }
 
 fn check(args: &[&str]) -> Output {
     let dir = work_dir("check");
-    let out = run_in(&dir, args);
+    let out = vibrobed(&dir, args);
     let _ = std::fs::remove_dir_all(&dir);
     out
 }
@@ -59,7 +50,7 @@ fn every_bad_scene_is_rejected_with_its_message() {
             .to_string();
         let name = file.file_name().unwrap().to_string_lossy().into_owned();
         let dir = work_dir(&name);
-        let out = run_in(&dir, &["check", file.to_str().unwrap()]);
+        let out = vibrobed(&dir, &["check", file.to_str().unwrap()]);
         let stderr = text(&out.stderr);
         let written: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
         let _ = std::fs::remove_dir_all(&dir);

@@ -2,20 +2,19 @@
 //! summary with the documented keys; the same seed gives the same final state bit for bit; bad
 //! input exits with code 2 and writes nothing.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_vibrobed");
+use common::cli::vibrobed;
+use std::path::{Path, PathBuf};
+use std::process::Output;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vibrobed-cli-run-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::cli::scratch("cli-run", name)
 }
 
+/// `vibrobed run ARGS` in `dir`.
 fn run(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN).arg("run").args(args).current_dir(dir).output().expect("vibrobed runs")
+    vibrobed(dir, &[&["run"][..], args].concat())
 }
 
 fn summary(path: &Path) -> serde_json::Value {
@@ -149,12 +148,8 @@ fn step_scheme_writes_the_same_files_and_needs_a_time_step() {
 #[test]
 fn validate_tabulates_both_schemes() {
     let dir = scratch("validate");
-    let out = Command::new(BIN)
-        .args(["validate", "--dt", "2e-5,1e-5", "--seeds", "7", "--out", "v", "--set", "disks.count=300"])
-        .args(["--set", "run.transient_cycles=0", "--set", "run.cycles=2"])
-        .current_dir(&dir)
-        .output()
-        .expect("vibrobed runs");
+    let args = ["validate", "--dt", "2e-5,1e-5", "--seeds", "7", "--out", "v", "--set", "disks.count=300"];
+    let out = vibrobed(&dir, &[&args[..], &["--set", "run.transient_cycles=0", "--set", "run.cycles=2"]].concat());
     assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("v/validate.csv")).expect("validate.csv written");
     let rows: Vec<Vec<&str>> = csv.lines().map(|line| line.split(',').collect()).collect();

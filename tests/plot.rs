@@ -3,23 +3,17 @@
 //! from it as non-trivial PNG and SVG files, also for two runs together; a directory without the
 //! files is bad input (exit 2) naming the missing file.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use vibrobed::scene::load::{load_scene, load_scene_str};
+mod common;
 
-const BIN: &str = env!("CARGO_BIN_EXE_vibrobed");
+use common::cli::vibrobed;
+use std::path::{Path, PathBuf};
+use std::process::Output;
+use vibrobed::scene::load::{load_scene, load_scene_str};
 
 const TINY: [&str; 6] = ["--set", "disks.count=300", "--set", "run.transient_cycles=0", "--set", "run.cycles=2"];
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("vibrobed-plot-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn vibrobed(dir: &Path, args: &[&str]) -> Output {
-    Command::new(BIN).args(args).current_dir(dir).output().expect("vibrobed runs")
+    common::cli::scratch("plot", name)
 }
 
 fn ok(out: &Output) {
