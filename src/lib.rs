@@ -2,6 +2,7 @@
 //! vibrated container (Huang et al.), exact collision by collision.
 #![warn(missing_docs)]
 
+pub mod checkpoint;
 pub mod cli;
 pub mod event;
 pub mod initial;
@@ -10,6 +11,7 @@ pub mod observer;
 pub mod output;
 pub mod physics;
 pub mod predict;
+pub mod resumable;
 pub mod scene;
 pub mod stats;
 pub mod step;

@@ -1,9 +1,12 @@
-//! `vibrobed check [SCENE] [--set path=value]...`: load and validate a scene, then print what it
-//! says and what follows from it (amplitude, takeoff phase, run time, frames). Writes nothing.
+//! `vibrobed check [SCENE] [--set path=value]... [--max-memory SIZE] [--max-output SIZE]`: load
+//! and validate a scene exactly as `run` does (ranges, resource budget, placement: see
+//! [`SceneArgs::load`]), then print what it says, what follows from it (amplitude, takeoff phase,
+//! run time, frames) and the estimated memory and output of a run. Writes nothing, and
+//! allocates nothing the scene sizes beyond what validation does (the Random placement).
 
 use super::{CliError, SceneArgs};
 use crate::scene::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
-use crate::scene::{Derived, load_scene};
+use crate::scene::{Derived, Estimate};
 
 /// Arguments of `vibrobed check`.
 #[derive(Debug, clap::Args)]
@@ -15,9 +18,22 @@ pub struct CheckArgs {
 
 /// Loads and validates the scene and prints a summary; bad input is exit code 2.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
-    let scene = load_scene(args.scene.scene.as_deref(), &args.scene.overrides)?;
+    let (scene, estimate) = args.scene.load()?;
     print!("{}", summary(&scene));
+    print!("{}", resources(&estimate, &args.scene.limits()));
     Ok(())
+}
+
+/// The estimate of a run's memory and output, with the limits, as `check` prints it.
+pub fn resources(estimate: &Estimate, limits: &crate::scene::Limits) -> String {
+    use crate::scene::budget::format_bytes;
+    format!(
+        "resources (limits: memory {} from {}, output {} from {})\n{estimate}",
+        format_bytes(limits.memory as f64),
+        limits.memory_source,
+        format_bytes(limits.output as f64),
+        limits.output_source,
+    )
 }
 
 /// The human-readable summary printed by `check`.

@@ -1,9 +1,12 @@
 //! Subcommands of the `vibrobed` program, one file each, and the exit-code contract:
-//! 0 success, 2 bad input (file:line:col and the field), 1 anything else.
+//! 0 success, 3 a simulation that stopped early (the reason on stderr), 2 bad input
+//! (file:line:col and the field), 1 anything else. A closed stdout is not a failure.
 
 pub mod check;
 pub mod plot;
+pub mod resume;
 pub mod run;
+pub mod session;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -33,9 +36,12 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// Draw the paper's Figs. 1–3 (PNG and SVG) from one or more run directories.
     Plot(plot::PlotArgs),
+    /// Continue an interrupted run into its output directory from its last checkpoint.
+    Resume(resume::ResumeArgs),
 }
 
-/// Where a scene comes from and what to override in it; shared by every subcommand.
+/// Where a scene comes from, what to override in it and the resources a run of it may use;
+/// shared by every subcommand that loads a scene.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SceneArgs {
     /// The scene file (RON); without it, the paper's flat-bottom scene built into the binary.
@@ -43,6 +49,47 @@ pub struct SceneArgs {
     /// Override a field by its path, e.g. `--set disks.count=500` or `--set drive.gamma=3`.
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub overrides: Vec<String>,
+    /// The resource limits.
+    #[command(flatten)]
+    pub resources: ResourceArgs,
+}
+
+/// The resource limits a scene is checked against before anything is allocated.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ResourceArgs {
+    /// Memory a run may use, e.g. `512M`, `8G` or bytes (default: half the physical memory);
+    /// a scene whose estimate is larger is bad input.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size_arg)]
+    pub max_memory: Option<u64>,
+    /// Bytes a run may write, e.g. `4G` (default 1G); a scene whose files would be larger is
+    /// bad input.
+    #[arg(long, value_name = "SIZE", value_parser = parse_size_arg)]
+    pub max_output: Option<u64>,
+}
+
+impl ResourceArgs {
+    /// The limits given, the defaults for the rest.
+    pub fn limits(&self) -> crate::scene::Limits {
+        crate::scene::Limits::with(self.max_memory, self.max_output)
+    }
+}
+
+fn parse_size_arg(text: &str) -> Result<u64, String> {
+    crate::scene::budget::parse_size(text)
+}
+
+impl SceneArgs {
+    /// The limits the scene's estimate is checked against.
+    pub fn limits(&self) -> crate::scene::Limits {
+        self.resources.limits()
+    }
+
+    /// Loads the scene, applies the overrides and validates it (ranges, then the resource
+    /// budget, then the placement), as every subcommand must before it allocates anything the
+    /// scene sizes: the scene and its estimate, or bad input (exit code 2).
+    pub fn load(&self) -> Result<(crate::scene::Scene, crate::scene::Estimate), CliError> {
+        Ok(crate::scene::load_scene_with(self.scene.as_deref(), &self.overrides, &self.limits())?)
+    }
 }
 
 /// Failure of a subcommand, sorted by exit code.
@@ -51,9 +98,28 @@ pub enum CliError {
     /// Bad input: exit code 2.
     #[error("{0}")]
     Input(String),
+    /// A simulation that stopped before its end (its files are written): exit code 3.
+    #[error("{0}")]
+    Stopped(String),
     /// Anything else: exit code 1.
     #[error(transparent)]
     Other(#[from] anyhow::Error),
+}
+
+impl From<crate::output::directory::OutputError> for CliError {
+    fn from(error: crate::output::directory::OutputError) -> Self {
+        match error {
+            crate::output::directory::OutputError::Refused(message) => CliError::Input(message),
+            crate::output::directory::OutputError::Io(message) => CliError::Other(anyhow::anyhow!(message)),
+        }
+    }
+}
+
+/// Prints `text` and a newline on stdout; a reader that went away (a closed pipe) is not an
+/// error of the run, so it is ignored.
+pub fn say(text: impl std::fmt::Display) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stdout().lock(), "{text}");
 }
 
 impl From<crate::scene::SceneError> for CliError {
@@ -69,12 +135,17 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Check(args) => check::check(&args),
         Command::Validate(args) => validate::validate(&args),
         Command::Plot(args) => plot::plot_command(&args),
+        Command::Resume(args) => resume::resume(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::Input(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(2)
+        }
+        Err(CliError::Stopped(message)) => {
+            eprintln!("stopped early: {message}");
+            ExitCode::from(3)
         }
         Err(CliError::Other(error)) => {
             eprintln!("error: {error:#}");

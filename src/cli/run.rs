@@ -2,16 +2,15 @@
 //! statistics files (fields.csv, correlation.csv, shocks.csv, mach_profile.csv, onset.csv,
 //! snapshot.csv) and scene.ron.
 
-use super::{CliError, SceneArgs};
-use crate::event::{Options, simulate};
-use crate::output::directory::PendingDirectory;
+use super::session::{self, Checkpoints};
+use super::{CliError, SceneArgs, say};
+use crate::checkpoint::{Cadence, Checkpoint};
+use crate::output::directory::{CHECKPOINT, PendingDirectory};
 use crate::output::summary::Summary;
-use crate::scene::load::load_scene;
+use crate::physics::effects::Schedule;
 use crate::scene::model::Scene;
 use crate::stats::Statistics;
-use crate::step::{StepOptions, simulate_step};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 
 /// How simulated time advances.
@@ -44,6 +43,10 @@ pub struct RunArgs {
     /// Check every pair for overlap after every event (O(N²) per event; event scheme, for debugging).
     #[arg(long)]
     pub full_checks: bool,
+    /// Save a checkpoint every K drive cycles of simulated time (also every 5 minutes of wall
+    /// time, and on SIGINT or SIGTERM, whatever K).
+    #[arg(long, value_name = "K")]
+    pub checkpoint_every: Option<u32>,
 }
 
 /// A scheme with its parameters, checked.
@@ -61,6 +64,10 @@ pub enum Scheme {
     },
 }
 
+/// Smallest time step of the step scheme, as a fraction of the drive period (below it a run of
+/// one cycle takes more than 10⁷ steps, hours for the paper's scene).
+pub const MIN_DT_PERIODS: f64 = 1e-7;
+
 /// Checks a time step given on the command line.
 pub fn checked_dt(dt: f64) -> Result<f64, CliError> {
     if dt.is_finite() && dt > 0.0 {
@@ -68,6 +75,22 @@ pub fn checked_dt(dt: f64) -> Result<f64, CliError> {
     } else {
         Err(CliError::Input(format!("--dt: the time step must be a positive number of seconds, not {dt}")))
     }
+}
+
+/// Checks that the step scheme can run `scene` with step `dt`: at least [`MIN_DT_PERIODS`] of
+/// the drive period and no longer than the run.
+pub fn check_dt_for(dt: f64, scene: &Scene) -> Result<(), CliError> {
+    let period = scene.drive.period_s();
+    let end = Schedule::of(scene).end_time;
+    if dt < MIN_DT_PERIODS * period {
+        return Err(CliError::Input(format!(
+            "--dt {dt:e}: below {MIN_DT_PERIODS:e} of the drive period ({period:e} s): more than 10^7 steps per cycle"
+        )));
+    }
+    if dt > end {
+        return Err(CliError::Input(format!("--dt {dt:e}: longer than the whole run ({end:e} s)")));
+    }
+    Ok(())
 }
 
 impl RunArgs {
@@ -84,33 +107,6 @@ impl RunArgs {
             (SchemeName::Step, Some(dt)) => Ok(Scheme::Step { dt: checked_dt(dt)? }),
         }
     }
-}
-
-/// Runs `scene` with `scheme`, statistics attached, showing progress on a terminal (labelled
-/// `label`); returns the summary and the statistics.
-pub fn simulate_scene(scene: &Scene, scheme: Scheme, label: &str) -> (Summary, Statistics) {
-    let bar = ProgressBar::new(1000);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {percent}% ({elapsed} elapsed, ~{eta} left)")
-            .expect("valid template"),
-    );
-    bar.set_message(label.to_string());
-    let progress = |fraction: f64| bar.set_position((fraction * 1000.0) as u64);
-    let mut stats = Statistics::for_scene(scene);
-    let summary = match scheme {
-        Scheme::Event { full_checks } => {
-            let options = Options { full_checks, progress: Some(&progress) };
-            let report = simulate(scene, &options, &mut stats);
-            Summary::of_event_run(&scene.name, &report, &stats)
-        }
-        Scheme::Step { dt } => {
-            let options = StepOptions { progress: Some(&progress), ..StepOptions::default() };
-            let report = simulate_step(scene, dt, &options, &mut stats);
-            Summary::of_step_run(&scene.name, &report, &stats)
-        }
-    };
-    bar.finish_and_clear();
-    (summary, stats)
 }
 
 /// Writes summary.json, fields.csv and correlation.csv into `dir`.
@@ -151,13 +147,67 @@ pub fn describe(summary: &Summary) -> String {
 /// Runs the scene and writes its summary and statistics.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scheme = args.scheme()?;
-    let scene = load_scene(args.scene.scene.as_deref(), &args.scene.overrides)?;
+    let (scene, _) = args.scene.load()?;
+    if let Scheme::Step { dt } = scheme {
+        check_dt_for(dt, &scene)?;
+    }
+    if args.checkpoint_every == Some(0) {
+        return Err(CliError::Input("--checkpoint-every: at least 1 drive cycle".into()));
+    }
     let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
-    let directory = PendingDirectory::create(&target, args.force).map_err(|e| CliError::Input(format!("{e:#}")))?;
-    let (summary, stats) = simulate_scene(&scene, scheme, &scene.name);
-    write_run(directory.path(), &summary, &stats)?;
+    session::listen_for_interrupts();
+    let directory = PendingDirectory::create(&target, args.force)?;
+    let scene_ron = crate::stats::files::scene_text(&scene)?;
+    std::fs::write(directory.path().join("scene.ron"), &scene_ron)
+        .with_context(|| format!("writing into {}", directory.path().display()))?;
+    let cadence =
+        Cadence { every_cycles: args.checkpoint_every, next: 1, wall_interval_s: session::DEFAULT_WALL_INTERVAL_S };
+    let checkpoints = Checkpoints { path: directory.path().join(CHECKPOINT), scene_ron, force: args.force, cadence };
+    finish(directory, &scene, scheme, checkpoints, None, &target)
+}
+
+/// Simulates (from the start or from `resume`), then writes the results: into the target
+/// when the run ended, into the kept staging directory (with the checkpoint) when it was
+/// interrupted. An early stop is exit code 3.
+pub fn finish(
+    directory: PendingDirectory,
+    scene: &Scene,
+    scheme: Scheme,
+    checkpoints: Checkpoints,
+    resume: Option<Checkpoint>,
+    shown: &Path,
+) -> Result<(), CliError> {
+    let outcome = match session::simulate(scene, scheme, &scene.name, Some(checkpoints), resume) {
+        Ok(outcome) => outcome,
+        Err(error) if directory.path().join(CHECKPOINT).is_file() => {
+            let kept = directory.keep();
+            return Err(CliError::Other(error.context(format!(
+                "the run failed; its last checkpoint is kept in {} (`vibrobed resume {}` continues from it)",
+                kept.display(),
+                shown.display()
+            ))));
+        }
+        Err(error) => return Err(error.into()),
+    };
+    let summary = &outcome.summary;
+    for warning in &summary.warnings {
+        eprintln!("warning: {warning}");
+    }
+    write_run(directory.path(), summary, &outcome.statistics)?;
+    say(describe(summary));
+    if outcome.interrupted {
+        let kept = directory.keep();
+        return Err(CliError::Stopped(format!(
+            "{}; the checkpoint and a partial summary are in {} (`vibrobed resume {}` continues the run)",
+            summary.stopped,
+            kept.display(),
+            shown.display()
+        )));
+    }
     let written = directory.commit()?;
-    println!("{}", describe(&summary));
-    println!("wrote {}", written.display());
+    say(format!("wrote {}", written.display()));
+    if summary.stopped != "completed" {
+        return Err(CliError::Stopped(summary.stopped.clone()));
+    }
     Ok(())
 }

@@ -3,11 +3,13 @@
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
 //! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
-use super::run::{Scheme, checked_dt, describe, simulate_scene, write_run};
-use super::{CliError, SceneArgs};
+use super::run::{Scheme, check_dt_for, checked_dt, describe, write_run};
+use super::session::{self, Outcome};
+use super::{CliError, SceneArgs, say};
 use crate::output::directory::PendingDirectory;
 use crate::output::summary::Summary;
-use crate::scene::load::load_scene;
+use crate::output::target::write_marker;
+use crate::scene::model::Scene;
 use crate::stats::Statistics;
 use crate::stats::profiles::Profiles;
 use anyhow::Context;
@@ -81,19 +83,52 @@ impl Row {
     }
 }
 
+/// Refuses a list that names one value twice (as a number: `1e-4` and `0.0001` are one).
+fn refuse_duplicates<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -> Result<(), CliError> {
+    for (k, value) in values.iter().enumerate() {
+        if values[..k].contains(value) {
+            return Err(CliError::Input(format!("{flag}: {value} is given twice")));
+        }
+    }
+    Ok(())
+}
+
+/// One run of the comparison (no checkpoints); an interruption ends the whole command, which
+/// then writes nothing.
+fn simulate_scene(scene: &Scene, scheme: Scheme, label: &str) -> Result<(Summary, Statistics), CliError> {
+    let Outcome { summary, statistics, interrupted } = session::simulate(scene, scheme, label, None, None)?;
+    if interrupted {
+        return Err(CliError::Stopped(format!(
+            "{} in the run \"{label}\"; validate keeps no checkpoints, so nothing was written",
+            summary.stopped
+        )));
+    }
+    Ok((summary, statistics))
+}
+
 /// Runs the comparison and writes its table.
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
-    let scene = load_scene(args.scene.scene.as_deref(), &args.scene.overrides)?;
+    refuse_duplicates("--dt", &steps)?;
+    refuse_duplicates("--seeds", &args.seeds)?;
+    let (scene, _) = args.scene.load()?;
+    if args.seeds.contains(&scene.seed) {
+        return Err(CliError::Input(format!("--seeds: {} is the scene's own seed", scene.seed)));
+    }
+    for &dt in &steps {
+        check_dt_for(dt, &scene)?;
+    }
     let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("validate-{}", scene.name)));
-    let directory = PendingDirectory::create(&target, args.force).map_err(|e| CliError::Input(format!("{e:#}")))?;
+    session::listen_for_interrupts();
+    let directory = PendingDirectory::create(&target, args.force)?;
 
     let write = |name: &str, summary: &Summary, stats: &Statistics| -> anyhow::Result<()> {
         let dir = directory.path().join(name);
         std::fs::create_dir(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_run(&dir, summary, stats)
+        write_run(&dir, summary, stats)?;
+        write_marker(&dir).with_context(|| format!("marking {}", dir.display()))
     };
-    let (event, event_stats) = simulate_scene(&scene, Scheme::Event { full_checks: false }, "event");
+    let (event, event_stats) = simulate_scene(&scene, Scheme::Event { full_checks: false }, "event")?;
     eprintln!("{}", describe(&event));
     write("event", &event, &event_stats)?;
     let reference = Profiles::of(&event_stats.fields());
@@ -101,7 +136,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     for &seed in &args.seeds {
         let reseeded = crate::scene::model::Scene { seed, ..scene.clone() };
         let label = format!("event, seed {seed}");
-        let (summary, stats) = simulate_scene(&reseeded, Scheme::Event { full_checks: false }, &label);
+        let (summary, stats) = simulate_scene(&reseeded, Scheme::Event { full_checks: false }, &label)?;
         eprintln!("{} (seed {seed})", describe(&summary));
         write(&format!("event-seed-{seed}"), &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
@@ -113,7 +148,10 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         });
     }
     for dt in steps {
-        let (summary, stats) = simulate_scene(&scene, Scheme::Step { dt }, &format!("step dt = {dt:e} s"));
+        let (summary, stats) = simulate_scene(&scene, Scheme::Step { dt }, &format!("step dt = {dt:e} s"))?;
+        for warning in &summary.warnings {
+            eprintln!("warning (dt = {dt:e} s): {warning}");
+        }
         eprintln!("{}", describe(&summary));
         write(&format!("step-{dt:e}"), &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
@@ -131,8 +169,16 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     }
     std::fs::write(directory.path().join("validate.csv"), &csv).context("writing validate.csv")?;
     let written = directory.commit()?;
-    print!("{}", table(&rows));
-    println!("wrote {}", written.join("validate.csv").display());
+    say(table(&rows).trim_end());
+    say(format!("wrote {}", written.join("validate.csv").display()));
+    let early: Vec<String> = rows
+        .iter()
+        .filter(|row| row.summary.stopped != "completed")
+        .map(|row| format!("{} (seed {}): {}", row.summary.scheme, row.seed, row.summary.stopped))
+        .collect();
+    if !early.is_empty() {
+        return Err(CliError::Stopped(early.join("; ")));
+    }
     Ok(())
 }
 

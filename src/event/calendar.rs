@@ -15,6 +15,9 @@ pub trait Calendar {
     fn set(&mut self, key: usize, time: Real);
     /// The earliest (key, time); ties go to the lower key, so runs are deterministic.
     fn first(&self) -> (usize, Real);
+    /// The time set for `key`. The order of `first` depends on these times only, so a
+    /// calendar rebuilt from them (a checkpoint) continues exactly.
+    fn time_of(&self, key: usize) -> Real;
 }
 
 /// An event time with a total order (times are never NaN; the order is `f64::total_cmp`).
@@ -57,6 +60,10 @@ impl Calendar for HeapCalendar {
     fn first(&self) -> (usize, Real) {
         let (&key, Reverse((time, _))) = self.queue.peek().expect("calendar has keys");
         (key, time.0)
+    }
+
+    fn time_of(&self, key: usize) -> Real {
+        self.queue.get_priority(&key).map_or(Real::INFINITY, |Reverse((time, _))| time.0)
     }
 }
 
@@ -118,6 +125,10 @@ impl Calendar for TreeCalendar {
         let root = self.nodes[1];
         ((root & 0xFFFF_FFFF) as usize, Real::from_bits((root >> 32) as u64))
     }
+
+    fn time_of(&self, key: usize) -> Real {
+        Real::from_bits((self.nodes[self.leaves + key] >> 32) as u64)
+    }
 }
 
 /// The reference calendar: a plain array scanned in full, obviously right and slow.
@@ -142,6 +153,10 @@ impl Calendar for ScanCalendar {
             }
         }
         best
+    }
+
+    fn time_of(&self, key: usize) -> Real {
+        self.times[key]
     }
 }
 
@@ -171,6 +186,7 @@ mod tests {
             if scan.first().1.is_finite() {
                 assert_eq!(fast.first(), scan.first());
             }
+            assert_eq!(fast.time_of(key).to_bits(), scan.time_of(key).to_bits());
         }
     }
 }

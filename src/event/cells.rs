@@ -3,6 +3,13 @@
 
 use crate::math::Real;
 
+/// The members of every cell of a [`Grid`], as a checkpoint holds them.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct GridMembers {
+    slots: Vec<u32>,
+    counts: Vec<u32>,
+}
+
 /// A rectangular grid of cells over [0, width] × [bottom, top], each holding its disks.
 ///
 /// Members are stored inline, `capacity` slots per cell, so that scanning a row of cells reads
@@ -55,6 +62,26 @@ impl Grid {
         let column = ((x / self.cell_width).floor().max(0.0) as usize).min(self.columns - 1);
         let row = (((z - self.bottom) / self.cell_height).floor().max(0.0) as usize).min(self.rows - 1);
         (column, row)
+    }
+
+    /// Who is in which cell and slot, exactly (for a checkpoint).
+    pub fn save(&self) -> GridMembers {
+        GridMembers { slots: self.slots.clone(), counts: self.counts.clone() }
+    }
+
+    /// Puts back the members saved by [`Grid::save`] from a grid of the same shape.
+    pub fn restore(&mut self, members: GridMembers) -> Result<(), String> {
+        if members.slots.len() != self.slots.len() || members.counts.len() != self.counts.len() {
+            return Err(format!(
+                "the cell grid has {} cells and {} slots, the checkpoint {} and {}",
+                self.counts.len(),
+                self.slots.len(),
+                members.counts.len(),
+                members.slots.len()
+            ));
+        }
+        (self.slots, self.counts) = (members.slots, members.counts);
+        Ok(())
     }
 
     /// Index of the cell (column, row).

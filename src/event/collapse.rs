@@ -2,10 +2,10 @@
 //! the TC rule (Luding & McNamara 1998) that decides which collisions are made elastic.
 
 use crate::math::Real;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The scene's collapse rules, in SI.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CollapseRules {
     /// TC contact duration t_c: a collision of a disk that collided less than this long ago is
     /// elastic and smooth. 0 turns the TC model off.
@@ -19,7 +19,7 @@ pub struct CollapseRules {
 }
 
 /// One collapse episode as summary.json reports it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
     /// Simulated time of detection, in s.
     pub time_s: Real,
@@ -35,14 +35,14 @@ pub struct Episode {
 }
 
 /// A disk's recent collisions.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 struct Burst {
     last: Real,
     rapid: u32,
 }
 
 /// Everything the engine tracks about collapse.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CollapseLog {
     rules: CollapseRules,
     bursts: Vec<Burst>,

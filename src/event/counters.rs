@@ -1,9 +1,9 @@
 //! Counts of what the engine did, by event kind, and the energy ledger.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Events processed, by kind. `total` counts every calendar entry handled.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Counters {
     /// Disk–disk collisions.
     pub disk_disk: u64,
@@ -59,7 +59,7 @@ impl Counters {
 }
 
 /// The energy ledger: initial + work by the walls − dissipated should equal final.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Ledger {
     /// Kinetic (translational + rotational) plus potential energy at the start, in J.
     pub initial_j: f64,

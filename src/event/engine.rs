@@ -6,7 +6,7 @@
 //! crossings and frames read it without disturbing it.
 
 use super::calendar::Calendar;
-use super::cells::Grid;
+use super::cells::{Grid, GridMembers};
 use super::collapse::{CollapseLog, CollapseRules, Episode};
 use super::counters::{Counters, Ledger};
 use super::instant::InstantList;
@@ -26,12 +26,13 @@ use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
 use crate::predict::disk_rider::{Rider, time_to_contact_with_rider};
 use crate::predict::profile::{Feature, Profile, SquareWave};
+use serde::{Deserialize, Serialize};
 
 /// Non-approaching contacts of one disk in a row at one instant that count as pinned.
 const PINNED_STREAK: u32 = 1000;
 
 /// One disk as the engine stores it: its state at its own last update time (one cache line).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[repr(C, align(64))]
 struct Disk {
     position: Vec2,
@@ -75,7 +76,7 @@ impl Disk {
 }
 
 /// What a disk's earliest predicted contact is with.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum Contact {
     Nothing,
     Disk {
@@ -100,7 +101,7 @@ enum Contact {
 }
 
 /// A disk's next contact and next cell crossing; the calendar holds the earlier of the two.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 struct Plan {
     contact_time: Real,
     contact: Contact,
@@ -153,6 +154,11 @@ pub enum Stop {
         /// When, in s.
         time: Real,
     },
+    /// SIGINT or SIGTERM: the run was checkpointed and can be resumed.
+    Interrupted {
+        /// When, in s.
+        time: Real,
+    },
 }
 
 impl Stop {
@@ -180,6 +186,7 @@ impl Stop {
                 format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
             }
             Stop::Escaped { disk, time } => format!("disk {disk} left the container at t = {time:.9} s"),
+            Stop::Interrupted { time } => format!("interrupted at t = {time:.9} s"),
         }
     }
 }
@@ -294,6 +301,37 @@ pub struct Engine<R, T, D, C> {
     pub collapse: CollapseLog,
     /// The structured bottom (None: flat).
     structure: Option<Structure>,
+    /// Start of the current stall-detection window: events then, and the time.
+    window_start: (u64, Real),
+}
+
+/// Everything of an engine that changes as it runs, exactly: with the scene (which gives the
+/// rest) it continues the run bit for bit (a checkpoint).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EngineState {
+    disks: Vec<Disk>,
+    plans: Vec<Plan>,
+    grid: GridMembers,
+    /// The calendar's time of every key.
+    calendar: Vec<Real>,
+    now: Real,
+    frames_taken: u64,
+    last_disk: usize,
+    receding_streak: (usize, Real, u32),
+    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    merged: InstantList<(u32, u32)>,
+    counters: Counters,
+    ledger: Ledger,
+    max_overlap: Real,
+    collapse: CollapseLog,
+    window_start: (u64, Real),
+}
+
+impl EngineState {
+    /// Simulated time of the state, in s.
+    pub fn time(&self) -> Real {
+        self.now
+    }
 }
 
 impl<R, T, D, C> Engine<R, T, D, C>
@@ -345,6 +383,7 @@ where
             max_overlap: 0.0,
             collapse: CollapseLog::new(setup.collapse, n),
             structure,
+            window_start: (0, 0.0),
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
@@ -394,17 +433,79 @@ where
         self.now
     }
 
+    /// The engine's changing state, exactly (for a checkpoint).
+    pub fn save(&self) -> EngineState {
+        EngineState {
+            disks: self.disks.clone(),
+            plans: self.plans.clone(),
+            grid: self.grid.save(),
+            calendar: (0..self.disks.len() + 2).map(|key| self.calendar.time_of(key)).collect(),
+            now: self.now,
+            frames_taken: self.frames_taken,
+            last_disk: self.last_disk,
+            receding_streak: self.receding_streak,
+            null_pairs: self.null_pairs.clone(),
+            merged: self.merged.clone(),
+            counters: self.counters,
+            ledger: self.ledger,
+            max_overlap: self.max_overlap,
+            collapse: self.collapse.clone(),
+            window_start: self.window_start,
+        }
+    }
+
+    /// Puts back a state saved by [`Engine::save`] from an engine of the same scene.
+    pub fn restore(&mut self, state: EngineState) -> Result<(), String> {
+        let n = self.disks.len();
+        if state.disks.len() != n || state.plans.len() != n || state.calendar.len() != n + 2 {
+            return Err(format!("the scene has {n} disks, the checkpoint {}", state.disks.len()));
+        }
+        self.grid.restore(state.grid)?;
+        for (key, &time) in state.calendar.iter().enumerate() {
+            self.calendar.set(key, time);
+        }
+        self.disks = state.disks;
+        self.plans = state.plans;
+        self.now = state.now;
+        self.frames_taken = state.frames_taken;
+        self.last_disk = state.last_disk;
+        self.receding_streak = state.receding_streak;
+        self.null_pairs = state.null_pairs;
+        self.merged = state.merged;
+        self.counters = state.counters;
+        self.ledger = state.ledger;
+        self.max_overlap = state.max_overlap;
+        self.collapse = state.collapse;
+        self.window_start = state.window_start;
+        Ok(())
+    }
+
     /// Runs until the end time, the event budget or a stall; `tick` is called every 65 536
     /// events with the current time (for progress display).
     pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> Stop {
+        self.run_until(observer, tick, Real::INFINITY, &|| false).expect("a run without a pause ends")
+    }
+
+    /// Runs as [`Engine::run`] but pauses (returns None) before the first event at or after
+    /// `pause_at` other than the end, or when `interrupted()` says so (asked every 4096
+    /// events): a paused engine continues exactly where it stopped, saved or not.
+    pub fn run_until(
+        &mut self,
+        observer: &mut dyn Observer,
+        tick: &mut dyn FnMut(Real),
+        pause_at: Real,
+        interrupted: &dyn Fn() -> bool,
+    ) -> Option<Stop> {
         let n = self.disks.len();
-        let mut window_start = (0u64, 0.0);
         loop {
             let (key, time) = self.calendar.first();
             debug_assert!(time >= self.now, "time went backwards: {time} < {}", self.now);
+            if time >= pause_at && key != n + 1 {
+                return None;
+            }
             self.now = time;
             if key == n + 1 {
-                return Stop::Completed;
+                return Some(Stop::Completed);
             }
             self.counters.total += 1;
             if key == n {
@@ -414,10 +515,10 @@ where
                 let plan = self.plans[key];
                 if plan.crossing_time < plan.contact_time {
                     if let Err(stop) = self.cross(key) {
-                        return stop;
+                        return Some(stop);
                     }
                 } else if let Err(stop) = self.contact(key, plan.contact, observer) {
-                    return stop;
+                    return Some(stop);
                 }
             }
             if self.setup.full_checks {
@@ -425,22 +526,27 @@ where
             }
             let total = self.counters.total;
             if Some(total) == self.setup.max_events {
-                return Stop::EventBudget(total);
+                return Some(Stop::EventBudget(total));
             }
-            if total - window_start.0 >= self.setup.stall_window {
-                let span = self.now - window_start.1;
+            if total - self.window_start.0 >= self.setup.stall_window {
+                let span = self.now - self.window_start.1;
                 if span < self.setup.stall_span {
-                    return Stop::Stalled {
+                    return Some(Stop::Stalled {
                         time: self.now,
-                        events: total - window_start.0,
+                        events: total - self.window_start.0,
                         span,
                         disk: self.last_disk,
-                    };
+                    });
                 }
-                window_start = (total, self.now);
+                self.window_start = (total, self.now);
             }
-            if total & 0xFFFF == 0 {
-                tick(self.now);
+            if total & 0xFFF == 0 {
+                if total & 0xFFFF == 0 {
+                    tick(self.now);
+                }
+                if interrupted() {
+                    return None;
+                }
             }
         }
     }

@@ -3,7 +3,7 @@
 use crate::math::Real;
 
 /// A list whose entries belong to one instant: asked for at another instant it is empty.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct InstantList<T> {
     time: Real,
     items: Vec<T>,

@@ -16,11 +16,12 @@ use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::tangential::Tangential;
+use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules};
 use counters::{Counters, Ledger};
-use engine::{Engine, Setup, Stop};
+use engine::{Engine, EngineState, Setup, Stop};
 use std::marker::PhantomData;
 use std::time::Instant;
 use surfaces::SurfacePredictor;
@@ -63,8 +64,84 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 }
 
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
-pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
-    dispatch(scene, Run::<C> { scene, options, observer, calendar: PhantomData })
+pub fn simulate_with<C: Calendar + 'static>(
+    scene: &Scene,
+    options: &Options<'_>,
+    observer: &mut dyn Observer,
+) -> Report {
+    let mut run = dispatch(scene, Start::<C> { scene, options, calendar: PhantomData });
+    let started = Instant::now();
+    let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
+    run.finish(stop, started.elapsed().as_secs_f64())
+}
+
+/// An event-driven run in progress (pauses before the first event at or after `pause_at`).
+pub type EventRun = dyn Resumable<State = EngineState, Stop = Stop, Report = Report>;
+
+/// Builds the engine of `scene` with the production calendar, at t = 0.
+pub fn start(scene: &Scene, options: &Options<'_>) -> Box<EventRun> {
+    dispatch(scene, Start::<TreeCalendar> { scene, options, calendar: PhantomData })
+}
+
+/// An engine and the diameter its report is scaled by.
+struct Running<E> {
+    engine: E,
+    diameter: Real,
+    end_time: Real,
+}
+
+impl<R, T, D, C> Resumable for Running<Engine<R, T, D, C>>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    type State = EngineState;
+    type Stop = Stop;
+    type Report = Report;
+
+    fn advance(
+        &mut self,
+        observer: &mut dyn Observer,
+        pause_at: Real,
+        interrupted: &dyn Fn() -> bool,
+        progress: Option<&dyn Fn(f64)>,
+    ) -> Option<Stop> {
+        self.engine.run_until(observer, &mut fraction_of(progress, self.end_time), pause_at, interrupted)
+    }
+
+    fn interrupted(&self) -> Stop {
+        Stop::Interrupted { time: self.engine.now() }
+    }
+
+    fn now(&self) -> Real {
+        self.engine.now()
+    }
+
+    fn save(&self) -> EngineState {
+        self.engine.save()
+    }
+
+    fn restore(&mut self, state: EngineState) -> Result<(), String> {
+        self.engine.restore(state)
+    }
+
+    fn finish(mut self: Box<Self>, stop: Stop, wall_time_s: f64) -> Report {
+        let engine = &mut self.engine;
+        engine.finish();
+        Report {
+            disks: engine.len(),
+            simulated_time: engine.now(),
+            wall_time_s,
+            counters: engine.counters,
+            ledger: engine.ledger,
+            max_overlap_d: engine.max_overlap / self.diameter,
+            stop,
+            collapse: engine.collapse.clone(),
+            final_state: engine.state_at(engine.now()),
+        }
+    }
 }
 
 /// The scene's structured bottom in metres (None for a flat or periodic bottom).
@@ -83,18 +160,17 @@ pub fn structure_m(scene: &Scene) -> Option<crate::predict::profile::SquareWave>
     }
 }
 
-/// The pieces of a run, handed to the effect dispatch.
-struct Run<'a, C> {
+/// What building an engine needs, handed to the effect dispatch.
+struct Start<'a, C> {
     scene: &'a Scene,
     options: &'a Options<'a>,
-    observer: &'a mut dyn Observer,
     calendar: PhantomData<C>,
 }
 
-impl<C: Calendar> EffectVisitor for Run<'_, C> {
-    type Output = Report;
+impl<C: Calendar + 'static> EffectVisitor for Start<'_, C> {
+    type Output = Box<EventRun>;
 
-    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Report {
+    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<EventRun> {
         let Effects { law, tangential, drive, amplitude } = effects;
         let scene = self.scene;
         let d = scene.disks.diameter_m;
@@ -127,26 +203,7 @@ impl<C: Calendar> EffectVisitor for Run<'_, C> {
             structure: structure_m(scene),
         };
         let initial = initial_disks(scene);
-        let mut engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
-        let started = Instant::now();
-        let progress = self.options.progress;
-        let stop = engine.run(self.observer, &mut |t| {
-            if let Some(report) = progress {
-                report(t / setup.end_time);
-            }
-        });
-        let wall_time_s = started.elapsed().as_secs_f64();
-        engine.finish();
-        Report {
-            disks: engine.len(),
-            simulated_time: engine.now(),
-            wall_time_s,
-            counters: engine.counters,
-            ledger: engine.ledger,
-            max_overlap_d: engine.max_overlap / d,
-            stop,
-            collapse: engine.collapse.clone(),
-            final_state: engine.state_at(engine.now()),
-        }
+        let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
+        Box::new(Running { engine, diameter: d, end_time: setup.end_time })
     }
 }

@@ -1,29 +1,128 @@
-//! Output directories written atomically: files go to a temporary sibling, which is renamed
-//! into place only when everything is written, so a failed run leaves nothing half-written.
+//! Output directories written without ever destroying what vibrobed did not write.
+//!
+//! Files go to a staging sibling `.NAME.partial` (locked while its run lives, so a second run
+//! into the same place is refused and a dead run's staging is recognised). When everything is
+//! written the staging directory gets its marker and replaces the target: an old target (one
+//! that vibrobed wrote, checked again) is renamed aside, the new one renamed in, the old one
+//! removed. A run that is interrupted keeps its staging directory, which holds its checkpoint,
+//! for `vibrobed resume`.
 
-use anyhow::{Context, Result, bail};
-use std::fs;
+use super::target::{Occupant, Target, occupant, resolve, vibrobed_output, write_marker};
+use std::fs::{self, File};
 use std::path::{Path, PathBuf};
+
+/// The lock file of a staging directory, held by the run that writes it.
+const LOCK: &str = ".lock";
+/// The checkpoint file of a staging directory (see `crate::checkpoint`).
+pub const CHECKPOINT: &str = "checkpoint.bin";
+
+/// Why an output directory cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// The target or its staging directory is refused (bad input: exit code 2).
+    #[error("{0}")]
+    Refused(String),
+    /// The file system failed (exit code 1).
+    #[error("{0}")]
+    Io(String),
+}
+
+fn io(what: &str, path: &Path, e: std::io::Error) -> OutputError {
+    OutputError::Io(format!("{what} {}: {e}", path.display()))
+}
 
 /// An output directory being written.
 pub struct PendingDirectory {
-    target: PathBuf,
+    target: Target,
     staging: PathBuf,
+    force: bool,
+    /// Held for the life of the run; the OS releases it if the process dies.
+    _lock: File,
+    /// Whether the staging directory survives this value (committed, or kept for resume).
+    keep: bool,
+}
+
+/// The staging directory of `target`.
+pub fn staging_of(target: &Target) -> PathBuf {
+    target.parent.join(format!(".{}.partial", target.name.to_string_lossy()))
+}
+
+/// Locks the staging directory `staging` (which must exist), or says who holds it.
+fn lock(staging: &Path) -> Result<File, OutputError> {
+    let path = staging.join(LOCK);
+    let file =
+        File::options().create(true).truncate(false).write(true).open(&path).map_err(|e| io("opening", &path, e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(fs::TryLockError::WouldBlock) => Err(OutputError::Refused(format!(
+            "another vibrobed run is writing there: its staging directory {} is locked",
+            staging.display()
+        ))),
+        Err(fs::TryLockError::Error(e)) => Err(io("locking", &path, e)),
+    }
 }
 
 impl PendingDirectory {
-    /// Starts writing `target`; refuses an existing target unless `force`.
-    pub fn create(target: &Path, force: bool) -> Result<Self> {
-        if target.exists() && !force {
-            bail!("{} already exists (use --force to replace it)", target.display());
+    /// Starts writing `given`: resolves and checks it (an existing target only with `force`,
+    /// and only one that vibrobed wrote), removes the staging directory of a dead run there
+    /// (one holding a checkpoint only with `force`), and creates and locks a fresh one.
+    pub fn create(given: &Path, force: bool) -> Result<Self, OutputError> {
+        let target = resolve(given).map_err(OutputError::Refused)?;
+        occupant(&target, force).map_err(OutputError::Refused)?;
+        let staging = staging_of(&target);
+        if fs::symlink_metadata(&staging).is_ok() {
+            Self::remove_dead_staging(&staging, force, given)?;
         }
-        let name = target.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-        let staging = target.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-        if staging.exists() {
-            fs::remove_dir_all(&staging).with_context(|| format!("removing {}", staging.display()))?;
+        fs::create_dir_all(&target.parent).map_err(|e| io("creating", &target.parent, e))?;
+        fs::create_dir(&staging).map_err(|e| io("creating", &staging, e))?;
+        let lock = lock(&staging)?;
+        Ok(PendingDirectory { target, staging, force, _lock: lock, keep: false })
+    }
+
+    /// Reopens the staging directory of an interrupted run into `given` for `vibrobed resume`;
+    /// the target is checked by [`PendingDirectory::set_force`] once the checkpoint is read.
+    pub fn reopen(given: &Path) -> Result<Self, OutputError> {
+        let target = resolve(given).map_err(OutputError::Refused)?;
+        let staging = staging_of(&target);
+        if !staging.join(CHECKPOINT).is_file() {
+            return Err(OutputError::Refused(format!(
+                "{}: no interrupted run to resume ({} holds no checkpoint)",
+                given.display(),
+                staging.display()
+            )));
         }
-        fs::create_dir_all(&staging).with_context(|| format!("creating {}", staging.display()))?;
-        Ok(PendingDirectory { target: target.to_path_buf(), staging })
+        let lock = lock(&staging)?;
+        Ok(PendingDirectory { target, staging, force: false, _lock: lock, keep: true })
+    }
+
+    /// Sets whether an existing target may be replaced (the interrupted run's `--force`) and
+    /// checks the target under that rule.
+    pub fn set_force(&mut self, force: bool) -> Result<(), OutputError> {
+        self.force = force;
+        occupant(&self.target, force).map_err(OutputError::Refused)?;
+        Ok(())
+    }
+
+    /// Removes the staging directory of a run that died (its lock is free), if it is one.
+    fn remove_dead_staging(staging: &Path, force: bool, given: &Path) -> Result<(), OutputError> {
+        if !staging.join(LOCK).is_file() {
+            return Err(OutputError::Refused(format!(
+                "{} exists but is not a vibrobed staging directory: refused",
+                staging.display()
+            )));
+        }
+        drop(lock(staging)?);
+        if staging.join(CHECKPOINT).is_file() && !force {
+            return Err(OutputError::Refused(format!(
+                "{} holds the checkpoint of an interrupted run into {}: `vibrobed resume {}` continues it, \
+                 --force discards it",
+                staging.display(),
+                given.display(),
+                given.display()
+            )));
+        }
+        eprintln!("note: removing {}, left by a run that died", staging.display());
+        fs::remove_dir_all(staging).map_err(|e| io("removing", staging, e))
     }
 
     /// The (staging) directory to write files into.
@@ -31,20 +130,55 @@ impl PendingDirectory {
         &self.staging
     }
 
-    /// Moves the finished directory into place, replacing an old one.
-    pub fn commit(self) -> Result<PathBuf> {
-        if self.target.exists() {
-            fs::remove_dir_all(&self.target).with_context(|| format!("removing {}", self.target.display()))?;
+    /// The resolved target.
+    pub fn target(&self) -> &Path {
+        &self.target.path
+    }
+
+    /// Leaves the staging directory (with its checkpoint) in place for `vibrobed resume`.
+    pub fn keep(mut self) -> PathBuf {
+        self.keep = true;
+        self.staging.clone()
+    }
+
+    /// Marks the finished directory as vibrobed's and moves it into place, replacing an old one
+    /// (checked again) without a moment where neither exists.
+    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
+        let _ = fs::remove_file(self.staging.join(CHECKPOINT));
+        let lock = self.staging.join(LOCK);
+        fs::remove_file(&lock).map_err(|e| io("removing", &lock, e))?;
+        write_marker(&self.staging).map_err(|e| io("writing the marker of", &self.staging, e))?;
+        let old = match occupant(&self.target, self.force).map_err(OutputError::Refused)? {
+            Occupant::Nothing => None,
+            Occupant::VibrobedOutput => {
+                let aside = self.target.parent.join(format!(
+                    ".{}.old-{}",
+                    self.target.name.to_string_lossy(),
+                    std::process::id()
+                ));
+                fs::rename(&self.target.path, &aside).map_err(|e| io("moving aside", &self.target.path, e))?;
+                Some(aside)
+            }
+        };
+        if let Err(e) = fs::rename(&self.staging, &self.target.path) {
+            if let Some(aside) = &old {
+                let _ = fs::rename(aside, &self.target.path);
+            }
+            return Err(io("moving the results into", &self.target.path, e));
         }
-        fs::rename(&self.staging, &self.target)
-            .with_context(|| format!("moving {} to {}", self.staging.display(), self.target.display()))?;
-        Ok(self.target.clone())
+        self.keep = true;
+        if let Some(aside) = old {
+            vibrobed_output(&aside).map_err(OutputError::Refused)?;
+            fs::remove_dir_all(&aside).map_err(|e| io("removing", &aside, e))?;
+        }
+        Ok(self.target.path.clone())
     }
 }
 
 impl Drop for PendingDirectory {
     fn drop(&mut self) {
-        // Only reached with the staging directory still present when commit did not happen.
-        let _ = fs::remove_dir_all(&self.staging);
+        if !self.keep {
+            let _ = fs::remove_dir_all(&self.staging);
+        }
     }
 }

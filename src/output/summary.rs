@@ -5,7 +5,7 @@ use crate::event::collapse::{CollapseLog, Episode};
 use crate::event::counters::{Counters, Ledger};
 use crate::math::{Real, Vec2};
 use crate::stats::Statistics;
-use crate::step::{StepCollisions, StepReport};
+use crate::step::{OVERLAP_WARNING_D, StepCollisions, StepReport};
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 
@@ -116,6 +116,9 @@ pub struct Summary {
     pub stopped: String,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
     pub state_sha256: String,
+    /// What a user should know about the results' quality (absent when nothing).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Count per wall-clock second (0 for an instant run).
@@ -160,6 +163,7 @@ impl Summary {
             onset_threshold_d: stats.onset().threshold_d(),
             stopped: facts.stopped,
             state_sha256: state_hash(facts.final_state),
+            warnings: Vec::new(),
         }
     }
 
@@ -195,7 +199,16 @@ impl Summary {
             stopped: report.stop.describe(),
             final_state: &report.final_state,
         };
+        let mut warnings = Vec::new();
+        if report.max_overlap_d > OVERLAP_WARNING_D {
+            warnings.push(format!(
+                "the deepest overlap, {:.3e} d, exceeds {OVERLAP_WARNING_D} d: dt = {:e} s is too long for \
+                 these collisions (try a shorter one)",
+                report.max_overlap_d, report.dt_s
+            ));
+        }
         Summary {
+            warnings,
             step: Some(StepSummary {
                 dt_s: report.dt_s,
                 steps: report.steps,

@@ -4,7 +4,7 @@ use super::quadratic::{time_down_through, time_up_through};
 use crate::math::Real;
 
 /// Which face of its cell a disk's centre crosses next.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Face {
     /// x decreases through the left face.
     Left,

@@ -6,6 +6,7 @@
 //! `Paper(..)`). [`SourceMap`] is a small, lenient scanner of the RON text that finds the position
 //! of a path and the path at a position; it knows nothing of the schema.
 
+use super::budget::{Estimate, Limits};
 use super::error::SceneError;
 use super::model::Scene;
 use super::overrides::{self, Applied};
@@ -24,28 +25,85 @@ pub const BUILTIN_ORIGIN: &str = "<built-in huang-fig1>";
 pub const ROOT_FIELD: &str = "(scene)";
 
 /// Loads a scene file (or, with `None`, the built-in [`PAPER_SCENE`]), applies the `--set
-/// path=value` overrides in order and validates the result.
+/// path=value` overrides in order and validates the result with the default [`Limits`].
 pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<Scene, SceneError> {
+    load_scene_with(path, overrides, &Limits::default()).map(|(scene, _)| scene)
+}
+
+/// [`load_scene`] with the resource `limits`: the scene and its [`Estimate`]. The checks run in
+/// the order of [`validate::validate_with`]: ranges, budget, placement; nothing the scene's
+/// numbers size is allocated before the budget has passed.
+pub fn load_scene_with(
+    path: Option<&Path>,
+    overrides: &[String],
+    limits: &Limits,
+) -> Result<(Scene, Estimate), SceneError> {
+    let (origin, text) = read_scene(path)?;
+    load_scene_str_with(&origin, &text, overrides, limits)
+}
+
+/// The origin (as errors name it) and text of a scene file, or of the built-in scene for None.
+fn read_scene(path: Option<&Path>) -> Result<(String, String), SceneError> {
     match path {
-        None => load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, overrides),
+        None => Ok((BUILTIN_ORIGIN.to_string(), PAPER_SCENE.to_string())),
         Some(path) => {
             let origin = path.display().to_string();
             let text = std::fs::read_to_string(path)
                 .map_err(|e| SceneError::Read { origin: origin.clone(), message: e.to_string() })?;
-            load_scene_str(&origin, &text, overrides)
+            Ok((origin, text))
         }
     }
 }
 
 /// [`load_scene`] on text already in memory; `origin` names it in errors (a file name).
 pub fn load_scene_str(origin: &str, text: &str, overrides: &[String]) -> Result<Scene, SceneError> {
-    let map = SourceMap::new(text);
-    let scene = parse_scene(origin, text, &map)?;
-    let (scene, applied) = overrides::apply_overrides(scene, overrides)?;
-    match validate::validate(&scene).into_iter().next() {
+    load_scene_str_with(origin, text, overrides, &Limits::default()).map(|(scene, _)| scene)
+}
+
+/// [`load_scene_with`] on text already in memory.
+pub fn load_scene_str_with(
+    origin: &str,
+    text: &str,
+    overrides: &[String],
+    limits: &Limits,
+) -> Result<(Scene, Estimate), SceneError> {
+    let (scene, map, applied) = parse_and_override(origin, text, overrides)?;
+    validate::validate_with(&scene, limits)
+        .map(|estimate| (scene, estimate))
+        .map_err(|issues| issue_error(origin, &map, &applied, first(issues)))
+}
+
+/// Reads a scene written by a run (e.g. `DIR/scene.ron`) for its numbers: parsed and range
+/// checked, but neither budgeted nor placed (the run that wrote it passed both with its own
+/// limits, which may be larger than this machine's defaults).
+pub fn read_scene_str(origin: &str, text: &str) -> Result<Scene, SceneError> {
+    let (scene, map, applied) = parse_and_override(origin, text, &[])?;
+    match validate::ranges(&scene).into_iter().next() {
         None => Ok(scene),
         Some(issue) => Err(issue_error(origin, &map, &applied, issue)),
     }
+}
+
+/// Parses `text` and applies the overrides. A NaN or infinity in the text is reported at its
+/// place before any override (overrides go through JSON, where such numbers would be null).
+fn parse_and_override(
+    origin: &str,
+    text: &str,
+    overrides: &[String],
+) -> Result<(Scene, SourceMap, Vec<Applied>), SceneError> {
+    let map = SourceMap::new(text);
+    let scene = parse_scene(origin, text, &map)?;
+    if !overrides.is_empty()
+        && let Some(issue) = validate::non_finite(&scene)
+    {
+        return Err(issue_error(origin, &map, &[], issue));
+    }
+    let (scene, applied) = overrides::apply_overrides(scene, overrides)?;
+    Ok((scene, map, applied))
+}
+
+fn first(issues: Vec<Issue>) -> Issue {
+    issues.into_iter().next().expect("validation fails with at least one issue")
 }
 
 /// The RON options used for scene files: `max_events: 1000` may be written without `Some(..)`.
@@ -65,13 +123,48 @@ pub(crate) fn ron_error(origin: &str, map: &SourceMap, e: &ron::error::SpannedEr
     if let ron::Error::MissingStructField { field: missing, .. } = &e.code {
         field = join(&field, missing);
     }
+    let mut message = e.code.to_string();
+    let mut pos = pos;
+    // `count: 50.5`: ron reads the integer 50 and then stumbles on `.5` ("Expected comma").
+    if let Some((value, start)) = map.value_text(&field).filter(|_| integer_stumble(&e.code))
+        && looks_like_a_fraction(value)
+    {
+        message = format!("expected an integer (a whole number), not `{value}`");
+        pos = start;
+    }
     SceneError::At {
         origin: origin.to_string(),
         line: pos.line,
         col: pos.col,
         field: display_path(&field),
-        message: e.code.to_string(),
+        message,
     }
+}
+
+/// The errors ron gives when an integer field holds a number with a fraction or an exponent.
+fn integer_stumble(code: &ron::Error) -> bool {
+    matches!(
+        code,
+        ron::Error::ExpectedComma
+            | ron::Error::ExpectedInteger
+            | ron::Error::TrailingCharacters
+            | ron::Error::ExpectedStructLikeEnd
+            | ron::Error::ExpectedArrayEnd
+            | ron::Error::ExpectedOptionEnd
+            | ron::Error::InvalidIntegerDigit { .. }
+            | ron::Error::UnderscoreAtBeginning
+    )
+}
+
+/// Whether a literal is a decimal number that is not an integer literal (`50.5`, `1e3`, `2.`).
+fn looks_like_a_fraction(value: &str) -> bool {
+    let v = value.trim_start_matches(['+', '-']);
+    v.starts_with(|c: char| c.is_ascii_digit() || c == '.')
+        && !v.starts_with("0x")
+        && !v.starts_with("0b")
+        && !v.starts_with("0o")
+        && v.contains(['.', 'e', 'E'])
+        && value.parse::<f64>().is_ok()
 }
 
 /// Places a validation issue: at the last `--set` that touched one of its fields, else in the text.
@@ -172,6 +265,7 @@ struct Node {
 #[derive(Debug, Clone)]
 pub struct SourceMap {
     nodes: Vec<Node>,
+    text: String,
 }
 
 impl SourceMap {
@@ -180,7 +274,7 @@ impl SourceMap {
         let tokens = tokenize(text);
         let mut parser = Parser { text, tokens: &tokens, i: 0, nodes: Vec::new(), closers: Vec::new() };
         parser.value("", None);
-        SourceMap { nodes: parser.nodes }
+        SourceMap { nodes: parser.nodes, text: text.to_string() }
     }
 
     fn node(&self, path: &str) -> Option<&Node> {
@@ -214,6 +308,11 @@ impl SourceMap {
             .max_by_key(|n| (n.start, n.path.len()))
             .map(|n| n.path.clone())
             .unwrap_or_default()
+    }
+
+    /// The text of the value at `path` and where it starts, if the text gives that field.
+    pub(crate) fn value_text(&self, path: &str) -> Option<(&str, TextPos)> {
+        self.node(path).and_then(|n| Some((self.text.get(n.bytes.clone())?, n.value_start)))
     }
 
     /// Byte range of the value at `path` (for splicing a new value into the text).

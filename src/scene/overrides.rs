@@ -30,6 +30,11 @@ pub fn apply_overrides(mut scene: Scene, overrides: &[String]) -> Result<(Scene,
     let mut applied = Vec::with_capacity(overrides.len());
     for arg in overrides {
         let (next, path) = apply_one(&scene, arg)?;
+        // A NaN or infinity is refused at the `--set` that brought it (the scene had none
+        // before): the next override's JSON form would make it null.
+        if let Some(issue) = super::validate::non_finite(&next) {
+            return Err(SceneError::Override { arg: arg.clone(), field: issue.path, message: issue.message });
+        }
         scene = next;
         applied.push(Applied { arg: arg.clone(), path });
     }

@@ -71,7 +71,34 @@ pub struct PairCorrelation {
     frames: u64,
 }
 
+/// The accumulated part of a [`PairCorrelation`], as a checkpoint holds it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SavedCorrelation {
+    power: Vec<f64>,
+    power_fluct: Vec<f64>,
+    self_pairs: f64,
+    frames: u64,
+}
+
 impl PairCorrelation {
+    /// The accumulated spectra, exactly.
+    pub fn save(&self) -> SavedCorrelation {
+        SavedCorrelation {
+            power: self.power.clone(),
+            power_fluct: self.power_fluct.clone(),
+            self_pairs: self.self_pairs,
+            frames: self.frames,
+        }
+    }
+
+    /// Puts back spectra saved from a correlation of the same size.
+    pub fn restore(&mut self, saved: SavedCorrelation) -> Result<(), String> {
+        super::replace(&mut self.power, saved.power, "correlation.power")?;
+        super::replace(&mut self.power_fluct, saved.power_fluct, "correlation.power_fluct")?;
+        (self.self_pairs, self.frames) = (saved.self_pairs, saved.frames);
+        Ok(())
+    }
+
     /// For a container `width_d` wide and C_xx bins of `bin_d` (both in d).
     pub fn new(width_d: f64, bin_d: f64) -> PairCorrelation {
         let fine_d = bin_d / SUB_BINS as f64;

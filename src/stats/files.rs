@@ -147,11 +147,16 @@ pub fn write_snapshot(path: &Path, snapshot: Option<&SnapshotFrame>, d: f64) -> 
 
 /// Writes the scene as RON (`scene.ron`): what was run, after `--set` overrides.
 pub fn write_scene(path: &Path, scene: &Scene) -> anyhow::Result<()> {
+    std::fs::write(path, scene_text(scene)?).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// The text of scene.ron: `scene` in RON (numbers written so that they read back exactly).
+pub fn scene_text(scene: &Scene) -> anyhow::Result<String> {
     let config = ron::ser::PrettyConfig::new().struct_names(true);
     let text = ron::ser::to_string_pretty(scene, config).context("encoding scene.ron")?;
     let header =
         format!("// The scene of this run, after overrides (written by vibrobed {}).\n", env!("CARGO_PKG_VERSION"));
-    std::fs::write(path, header + &text + "\n").with_context(|| format!("cannot write {}", path.display()))
+    Ok(header + &text + "\n")
 }
 
 fn write_csv(

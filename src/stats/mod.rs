@@ -115,6 +115,27 @@ impl StatsConfig {
     }
 }
 
+/// What the statistics have accumulated, exactly (a checkpoint holds it): with the scene it
+/// continues the statistics bit for bit.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SavedStatistics {
+    moments: moments::SavedMoments,
+    correlation: correlation::SavedCorrelation,
+    correlation_above: Option<correlation::SavedCorrelation>,
+    surface: (Vec<f64>, u64),
+    snapshot: Snapshot,
+    onset: Onset,
+}
+
+/// Replaces `target` by `saved`, which must have the same length (`what` names it otherwise).
+fn replace<T>(target: &mut Vec<T>, saved: Vec<T>, what: &str) -> Result<(), String> {
+    if saved.len() != target.len() {
+        return Err(format!("{what}: {} entries for the scene, {} in the checkpoint", target.len(), saved.len()));
+    }
+    *target = saved;
+    Ok(())
+}
+
 /// The statistics observer: feed it frames, then read the fields, C_xx and the wavelengths.
 pub struct Statistics {
     config: StatsConfig,
@@ -168,6 +189,33 @@ impl Statistics {
     /// Empty statistics for a (validated) scene; the scene is kept and written as `scene.ron`.
     pub fn for_scene(scene: &Scene) -> Statistics {
         Statistics { scene: Some(Box::new(scene.clone())), ..Statistics::new(StatsConfig::for_scene(scene)) }
+    }
+
+    /// Everything accumulated so far, exactly.
+    pub fn save(&self) -> SavedStatistics {
+        SavedStatistics {
+            moments: self.moments.save(),
+            correlation: self.correlation.save(),
+            correlation_above: self.correlation_above.as_ref().map(|(_, c)| c.save()),
+            surface: self.surface.save(),
+            snapshot: self.snapshot.clone(),
+            onset: self.onset.clone(),
+        }
+    }
+
+    /// Puts back what statistics of the same scene had accumulated.
+    pub fn restore(&mut self, saved: SavedStatistics) -> Result<(), String> {
+        self.moments.restore(saved.moments)?;
+        self.correlation.restore(saved.correlation)?;
+        match (&mut self.correlation_above, saved.correlation_above) {
+            (Some((_, mine)), Some(theirs)) => mine.restore(theirs)?,
+            (None, None) => {}
+            _ => return Err("the correlation above the bumps: the scene and the checkpoint disagree".into()),
+        }
+        self.surface.restore(saved.surface)?;
+        self.snapshot = saved.snapshot;
+        self.onset = saved.onset;
+        Ok(())
     }
 
     /// The configuration.

@@ -7,7 +7,7 @@
 use crate::math::Vec2;
 
 /// Σ1, Σu and Σ|u|² of velocities u = v − reference.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Sums {
     n: f64,
     u: Vec2,
@@ -54,7 +54,37 @@ pub struct Moments {
     touched: Vec<usize>,
 }
 
+/// The accumulated part of [`Moments`], as a checkpoint holds it.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct SavedMoments {
+    frames: Vec<u64>,
+    plate_velocity: Vec<f64>,
+    reference: Vec<Vec2>,
+    pooled: Vec<Sums>,
+    per_frame: Vec<(f64, u64)>,
+}
+
 impl Moments {
+    /// The accumulated sums, exactly.
+    pub fn save(&self) -> SavedMoments {
+        SavedMoments {
+            frames: self.frames.clone(),
+            plate_velocity: self.plate_velocity.clone(),
+            reference: self.reference.clone(),
+            pooled: self.pooled.clone(),
+            per_frame: self.per_frame.clone(),
+        }
+    }
+
+    /// Puts back sums saved from moments of the same shape.
+    pub fn restore(&mut self, saved: SavedMoments) -> Result<(), String> {
+        super::replace(&mut self.frames, saved.frames, "moments.frames")?;
+        super::replace(&mut self.plate_velocity, saved.plate_velocity, "moments.plate_velocity")?;
+        super::replace(&mut self.reference, saved.reference, "moments.reference")?;
+        super::replace(&mut self.pooled, saved.pooled, "moments.pooled")?;
+        super::replace(&mut self.per_frame, saved.per_frame, "moments.per_frame")
+    }
+
     /// Empty moments for `phases` × `cells`.
     pub fn new(phases: usize, cells: usize) -> Moments {
         Moments {

@@ -22,7 +22,7 @@
 //! `transient_cycles: 0`.
 
 /// Modulation of one sampling period.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PeriodModulation {
     /// Index of the sampling period, counted from t = 0.
     pub period: i64,
@@ -47,15 +47,16 @@ pub fn standard_deviation(profile: &[f64]) -> f64 {
 }
 
 /// The cycle at the start of the first period from which on every period's modulation exceeds
-/// `threshold_d` (None if the last one does not).
+/// `threshold_d` (None if the last one does not); the first period of the run (period 0, the
+/// initial fall) never counts, so a run of that period alone has no onset.
 pub fn onset_cycle(periods: &[PeriodModulation], threshold_d: f64) -> Option<f64> {
     let below = periods.iter().rposition(|p| p.modulation_d <= threshold_d);
     let first = below.map_or(0, |k| k + 1);
-    periods.get(first).map(|p| p.cycle)
+    periods[first.min(periods.len())..].iter().find(|p| p.period > 0).map(|p| p.cycle)
 }
 
 /// Collects the per-period modulation.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Onset {
     spacing_s: f64,
     frames_per_period: usize,
@@ -138,11 +139,18 @@ mod tests {
         assert_eq!(onset_cycle(periods, 0.3), Some(4.0));
         assert_eq!(onset_cycle(periods, 0.1), Some(2.0));
         // A first period above the threshold (the initial fall) and a dip do not count.
-        let p = |cycle: f64, m: f64| PeriodModulation { period: 0, cycle, frames: 1, modulation_d: m, max_d: m };
+        let p = |cycle: f64, m: f64| PeriodModulation {
+            period: (cycle / 2.0) as i64,
+            cycle,
+            frames: 1,
+            modulation_d: m,
+            max_d: m,
+        };
         let run = [p(0.0, 4.0), p(2.0, 1.0), p(4.0, 3.5), p(6.0, 2.9), p(8.0, 3.2), p(10.0, 6.0)];
         assert_eq!(onset_cycle(&run, 3.0), Some(8.0));
         assert_eq!(onset_cycle(&run[..4], 3.0), None);
-        assert_eq!(onset_cycle(&run, 0.5), Some(0.0));
+        assert_eq!(onset_cycle(&run, 0.5), Some(2.0));
+        assert_eq!(onset_cycle(&run[..1], 0.5), None, "a run of the first period alone has no onset");
         assert_eq!(onset_cycle(&[], 0.5), None);
     }
 }

@@ -12,7 +12,7 @@ use crate::observer::Frame;
 pub const SNAPSHOT_PHASE_PI: f64 = 1.84;
 
 /// One frame, copied.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SnapshotFrame {
     /// Simulated time in s.
     pub time_s: f64,
@@ -33,7 +33,7 @@ pub struct SnapshotFrame {
 }
 
 /// Keeps the latest frame at the snapshot phase.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Snapshot {
     target: usize,
     target_pi: f64,

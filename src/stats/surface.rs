@@ -41,6 +41,18 @@ pub struct SurfaceSpectrum {
 }
 
 impl SurfaceSpectrum {
+    /// The accumulated power spectrum and its frame count, exactly.
+    pub fn save(&self) -> (Vec<f64>, u64) {
+        (self.power.clone(), self.frames)
+    }
+
+    /// Puts back a spectrum saved from one of the same size.
+    pub fn restore(&mut self, (power, frames): (Vec<f64>, u64)) -> Result<(), String> {
+        super::replace(&mut self.power, power, "surface.power")?;
+        self.frames = frames;
+        Ok(())
+    }
+
     /// For the full columns of `grid`.
     pub fn new(grid: &Grid) -> SurfaceSpectrum {
         let columns = grid.full_columns();

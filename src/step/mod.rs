@@ -90,7 +90,7 @@
 mod cells;
 mod scheme;
 
-pub use scheme::OVERLAP_TOLERANCE_D;
+pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
 use crate::event::counters::Ledger;
 use crate::event::surfaces::SurfacePredictor;
@@ -100,10 +100,15 @@ use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::tangential::Tangential;
+use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};
 use scheme::{Setup, Stepper};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
+
+/// Deepest overlap of a run, in d, above which it warns (stderr and summary.json `warnings`):
+/// its disks then collide at places hard disks never reach, a sign that dt is too long.
+pub const OVERLAP_WARNING_D: Real = 0.01;
 
 /// Run options that are not part of the physics.
 #[derive(Clone, Copy, Default)]
@@ -115,7 +120,7 @@ pub struct StepOptions<'a> {
 }
 
 /// Collisions processed, by kind.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct StepCollisions {
     /// Disk–disk collisions.
     pub disk_disk: u64,
@@ -137,13 +142,15 @@ impl StepCollisions {
 }
 
 /// Why a time-driven run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StepStop {
     /// The run reached its end time.
     Completed,
     /// [`StepOptions::max_steps`] steps were taken.
     StepBudget(u64),
+    /// SIGINT or SIGTERM at this simulated time (s): checkpointed, can be resumed.
+    Interrupted(Real),
 }
 
 impl StepStop {
@@ -152,6 +159,7 @@ impl StepStop {
         match self {
             StepStop::Completed => "completed".into(),
             StepStop::StepBudget(n) => format!("step budget of {n} steps used up"),
+            StepStop::Interrupted(time) => format!("interrupted at t = {time:.9} s"),
         }
     }
 }
@@ -198,22 +206,97 @@ pub struct StepReport {
 ///
 /// Panics if `dt` is not a positive finite number.
 pub fn simulate_step(scene: &Scene, dt: Real, options: &StepOptions<'_>, observer: &mut dyn Observer) -> StepReport {
-    assert!(dt.is_finite() && dt > 0.0, "the time step must be positive and finite, not {dt}");
-    dispatch(scene, Run { scene, dt, options, observer })
+    let mut run = start_step(scene, dt, options);
+    let started = Instant::now();
+    let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
+    run.finish(stop, started.elapsed().as_secs_f64())
 }
 
-/// The pieces of a run, handed to the effect dispatch.
-struct Run<'a> {
+/// A time-driven run in progress (pauses between steps, at the first step end at or after
+/// `pause_at`).
+pub type StepRun = dyn Resumable<State = StepperState, Stop = StepStop, Report = StepReport>;
+
+/// Builds the time-driven scheme of `scene` with step `dt` (s), at t = 0.
+///
+/// Panics if `dt` is not a positive finite number.
+pub fn start_step(scene: &Scene, dt: Real, options: &StepOptions<'_>) -> Box<StepRun> {
+    assert!(dt.is_finite() && dt > 0.0, "the time step must be positive and finite, not {dt}");
+    dispatch(scene, Start { scene, dt, options })
+}
+
+/// A stepper and what its report needs.
+struct Running<S> {
+    stepper: S,
+    diameter: Real,
+    dt: Real,
+    end_time: Real,
+}
+
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Resumable for Running<Stepper<R, T, D>> {
+    type State = StepperState;
+    type Stop = StepStop;
+    type Report = StepReport;
+
+    fn advance(
+        &mut self,
+        observer: &mut dyn Observer,
+        pause_at: Real,
+        interrupted: &dyn Fn() -> bool,
+        progress: Option<&dyn Fn(f64)>,
+    ) -> Option<StepStop> {
+        self.stepper.run_until(observer, &mut fraction_of(progress, self.end_time), pause_at, interrupted)
+    }
+
+    fn now(&self) -> Real {
+        self.stepper.now
+    }
+
+    fn save(&self) -> StepperState {
+        self.stepper.save()
+    }
+
+    fn restore(&mut self, state: StepperState) -> Result<(), String> {
+        self.stepper.restore(state)
+    }
+
+    fn interrupted(&self) -> StepStop {
+        StepStop::Interrupted(self.stepper.now)
+    }
+
+    fn finish(mut self: Box<Self>, stop: StepStop, wall_time_s: f64) -> StepReport {
+        let stepper = &mut self.stepper;
+        stepper.finish();
+        StepReport {
+            disks: stepper.len(),
+            dt_s: self.dt,
+            steps: stepper.steps,
+            simulated_time: stepper.now,
+            wall_time_s,
+            collisions: stepper.collisions,
+            ledger: stepper.ledger,
+            max_overlap_d: stepper.max_overlap / self.diameter,
+            overlapping_pairs: stepper.overlapping_pairs,
+            container_overlaps: stepper.container_overlaps,
+            unprocessed_contacts: stepper.unprocessed_contacts,
+            receding_contacts: stepper.receding_contacts,
+            frames: stepper.frames_taken(),
+            stop,
+            final_state: stepper.state(),
+        }
+    }
+}
+
+/// What building a stepper needs, handed to the effect dispatch.
+struct Start<'a> {
     scene: &'a Scene,
     dt: Real,
     options: &'a StepOptions<'a>,
-    observer: &'a mut dyn Observer,
 }
 
-impl EffectVisitor for Run<'_> {
-    type Output = StepReport;
+impl EffectVisitor for Start<'_> {
+    type Output = Box<StepRun>;
 
-    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> StepReport {
+    fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<StepRun> {
         let Effects { law, tangential, drive, amplitude } = effects;
         let scene = self.scene;
         let d = scene.disks.diameter_m;
@@ -229,33 +312,7 @@ impl EffectVisitor for Run<'_> {
             max_steps: self.options.max_steps,
             structure: crate::event::structure_m(scene),
         };
-        let mut stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
-        let started = Instant::now();
-        let progress = self.options.progress;
-        let end = setup.schedule.end_time;
-        let stop = stepper.run(self.observer, &mut |t| {
-            if let Some(report) = progress {
-                report(t / end);
-            }
-        });
-        let wall_time_s = started.elapsed().as_secs_f64();
-        stepper.finish();
-        StepReport {
-            disks: stepper.len(),
-            dt_s: self.dt,
-            steps: stepper.steps,
-            simulated_time: stepper.now,
-            wall_time_s,
-            collisions: stepper.collisions,
-            ledger: stepper.ledger,
-            max_overlap_d: stepper.max_overlap / d,
-            overlapping_pairs: stepper.overlapping_pairs,
-            container_overlaps: stepper.container_overlaps,
-            unprocessed_contacts: stepper.unprocessed_contacts,
-            receding_contacts: stepper.receding_contacts,
-            frames: stepper.frames_taken(),
-            stop,
-            final_state: stepper.state(),
-        }
+        let stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
+        Box::new(Running { stepper, diameter: d, dt: self.dt, end_time: setup.schedule.end_time })
     }
 }

@@ -71,6 +71,32 @@ struct Contact {
     with: With,
 }
 
+/// Everything of a stepper that changes as it runs, between two steps, exactly: with the scene
+/// it continues the run bit for bit (a checkpoint). The cells and contacts are rebuilt each step.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct StepperState {
+    position: Vec<Vec2>,
+    velocity: Vec<Vec2>,
+    spin: Vec<Real>,
+    frames_taken: u64,
+    steps: u64,
+    now: Real,
+    collisions: StepCollisions,
+    ledger: Ledger,
+    max_overlap: Real,
+    overlapping_pairs: u64,
+    container_overlaps: u64,
+    unprocessed_contacts: u64,
+    receding_contacts: u64,
+}
+
+impl StepperState {
+    /// Simulated time of the state, in s.
+    pub fn time(&self) -> Real {
+        self.now
+    }
+}
+
 /// The time-driven scheme, specialised to a restitution law, a tangential rule and a drive.
 pub(crate) struct Stepper<R, T, D> {
     law: R,
@@ -140,8 +166,56 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         stepper
     }
 
-    /// Runs to the schedule's end time or the step budget; `tick` gets the time every 1024 steps.
-    pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> StepStop {
+    /// The state between steps, exactly (for a checkpoint).
+    pub fn save(&self) -> StepperState {
+        StepperState {
+            position: self.position.clone(),
+            velocity: self.velocity.clone(),
+            spin: self.spin.clone(),
+            frames_taken: self.frames_taken,
+            steps: self.steps,
+            now: self.now,
+            collisions: self.collisions,
+            ledger: self.ledger,
+            max_overlap: self.max_overlap,
+            overlapping_pairs: self.overlapping_pairs,
+            container_overlaps: self.container_overlaps,
+            unprocessed_contacts: self.unprocessed_contacts,
+            receding_contacts: self.receding_contacts,
+        }
+    }
+
+    /// Puts back a state saved by [`Stepper::save`] from a stepper of the same scene and dt.
+    pub fn restore(&mut self, state: StepperState) -> Result<(), String> {
+        let n = self.position.len();
+        if state.position.len() != n || state.velocity.len() != n || state.spin.len() != n {
+            return Err(format!("the scene has {n} disks, the checkpoint {}", state.position.len()));
+        }
+        self.clock.iter_mut().for_each(|c| *c = 0.0);
+        (self.position, self.velocity, self.spin) = (state.position, state.velocity, state.spin);
+        self.frames_taken = state.frames_taken;
+        self.steps = state.steps;
+        self.now = state.now;
+        self.collisions = state.collisions;
+        self.ledger = state.ledger;
+        self.max_overlap = state.max_overlap;
+        self.overlapping_pairs = state.overlapping_pairs;
+        self.container_overlaps = state.container_overlaps;
+        self.unprocessed_contacts = state.unprocessed_contacts;
+        self.receding_contacts = state.receding_contacts;
+        Ok(())
+    }
+
+    /// Runs to the schedule's end time or the step budget; `tick` gets the time every 1024
+    /// steps. Pauses (None) between steps once `pause_at` is reached or when `interrupted()`
+    /// says so (asked every 16 steps); a paused stepper continues exactly, saved or not.
+    pub fn run_until(
+        &mut self,
+        observer: &mut dyn Observer,
+        tick: &mut dyn FnMut(Real),
+        pause_at: Real,
+        interrupted: &dyn Fn() -> bool,
+    ) -> Option<StepStop> {
         let end = self.setup.schedule.end_time;
         let dt = self.setup.dt;
         let stop = loop {
@@ -150,6 +224,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             }
             if Some(self.steps) == self.setup.max_steps {
                 break StepStop::StepBudget(self.steps);
+            }
+            if self.now >= pause_at || (self.steps & 0xF == 0 && interrupted()) {
+                return None;
             }
             // Steps start at k·dt (no accumulated round-off); the last one ends at the end time.
             let mut next = (self.steps + 1) as Real * dt;
@@ -168,7 +245,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         while self.setup.schedule.frame_time(self.frames_taken) <= self.now {
             self.emit_frame(0.0, observer);
         }
-        stop
+        Some(stop)
     }
 
     /// Kinetic plus potential energy of the stored states (all at one time between steps).

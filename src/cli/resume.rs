@@ -1,0 +1,47 @@
+//! `vibrobed resume DIR`: continue a run into DIR from the checkpoint in its staging directory
+//! (left by a run that was interrupted, killed or failed), and finish it into DIR exactly as
+//! the uninterrupted run would have: the same files, bit for bit, but the wall-clock times.
+
+use super::run::{Scheme, finish};
+use super::session::{self, Checkpoints};
+use super::{CliError, ResourceArgs};
+use crate::checkpoint::{Checkpoint, SavedScheme, program};
+use crate::output::directory::{CHECKPOINT, PendingDirectory};
+use crate::scene::load::load_scene_str_with;
+use std::path::PathBuf;
+
+/// Arguments of `vibrobed resume`.
+#[derive(Debug, clap::Args)]
+pub struct ResumeArgs {
+    /// The output directory of the interrupted run (as given to `run --out`).
+    pub dir: PathBuf,
+    /// The resource limits, as for `run`.
+    #[command(flatten)]
+    pub limits: ResourceArgs,
+}
+
+/// Continues the run and writes its results.
+pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
+    session::listen_for_interrupts();
+    let mut directory = PendingDirectory::reopen(&args.dir)?;
+    let path = directory.path().join(CHECKPOINT);
+    let checkpoint = Checkpoint::read(&path).map_err(CliError::Input)?;
+    if checkpoint.program != program() {
+        eprintln!("note: {} was written by {}, resumed by {}", path.display(), checkpoint.program, program());
+    }
+    let origin = format!("{} (its scene)", path.display());
+    let (scene, _) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &args.limits.limits())?;
+    directory.set_force(checkpoint.force)?;
+    let scheme = match checkpoint.scheme {
+        SavedScheme::Event { full_checks } => Scheme::Event { full_checks },
+        SavedScheme::Step { dt } => Scheme::Step { dt },
+    };
+    eprintln!("resuming {} at t = {:.6} s from {}", scene.name, checkpoint.time(), path.display());
+    let checkpoints = Checkpoints {
+        path,
+        scene_ron: checkpoint.scene_ron.clone(),
+        force: checkpoint.force,
+        cadence: checkpoint.cadence,
+    };
+    finish(directory, &scene, scheme, checkpoints, Some(checkpoint), &args.dir)
+}

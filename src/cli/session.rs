@@ -1,0 +1,208 @@
+//! Running a scene with either scheme to its end, checkpointing on the way and stopping cleanly
+//! on SIGINT or SIGTERM: the run pauses between events (or steps), its exact state and the
+//! statistics are saved atomically, and it goes on, or, when interrupted, ends with a partial
+//! report. Pauses change nothing, so a run with checkpoints, a run without, and a run resumed
+//! from any of its checkpoints end bit for bit alike.
+
+use super::run::Scheme;
+use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
+use crate::event::{self, Options};
+use crate::output::summary::Summary;
+use crate::resumable::Resumable;
+use crate::scene::model::Scene;
+use crate::stats::Statistics;
+use crate::step::{self, StepOptions};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::cell::Cell;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
+use std::time::Instant;
+
+/// Wall time between checkpoints when `--checkpoint-every` is not given, in s.
+pub const DEFAULT_WALL_INTERVAL_S: f64 = 300.0;
+
+/// The flag SIGINT and SIGTERM set; a second signal ends the process at once (exit 130 or 143).
+fn interrupt_flag() -> &'static Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+            // Registration fails only for forbidden signals, which these are not.
+            let _ = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal as i32, Arc::clone(&flag));
+            let _ = signal_hook::flag::register(signal, Arc::clone(&flag));
+        }
+        flag
+    })
+}
+
+/// Listens for SIGINT and SIGTERM from now on (before a run starts, so that one arriving
+/// during set-up is seen by the run).
+pub fn listen_for_interrupts() {
+    interrupt_flag();
+}
+
+/// Where and how often a run saves checkpoints.
+pub struct Checkpoints {
+    /// The checkpoint file (in the run's staging directory).
+    pub path: PathBuf,
+    /// The scene as scene.ron.
+    pub scene_ron: String,
+    /// `--force` of the run.
+    pub force: bool,
+    /// When the next checkpoints are due.
+    pub cadence: Cadence,
+}
+
+/// How a run ended.
+pub struct Outcome {
+    /// Its summary (partial when interrupted).
+    pub summary: Summary,
+    /// Its statistics.
+    pub statistics: Statistics,
+    /// Whether SIGINT or SIGTERM stopped it (its checkpoint is then the latest state).
+    pub interrupted: bool,
+}
+
+/// Runs `scene` with `scheme` from t = 0, or from `resume`, saving `checkpoints` if given; shows
+/// progress on a terminal, labelled `label`.
+pub fn simulate(
+    scene: &Scene,
+    scheme: Scheme,
+    label: &str,
+    checkpoints: Option<Checkpoints>,
+    resume: Option<Checkpoint>,
+) -> anyhow::Result<Outcome> {
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {percent}% ({elapsed} elapsed, ~{eta} left)")
+            .expect("valid template"),
+    );
+    bar.set_message(label.to_string());
+    let progress = |fraction: f64| bar.set_position((fraction * 1000.0) as u64);
+    let mut statistics = Statistics::for_scene(scene);
+    let (wall_before, state) = match resume {
+        Some(checkpoint) => {
+            statistics.restore(checkpoint.statistics).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
+            (checkpoint.wall_time_s, Some(checkpoint.state))
+        }
+        None => (0.0, None),
+    };
+    let fresh = state.is_none();
+    let mut driver = Driver { scene, checkpoints, fresh, wall_before, started: Instant::now(), progress: &progress };
+    let (summary, interrupted) = match (scheme, state) {
+        (Scheme::Event { full_checks }, state) => {
+            let mut run = event::start(scene, &Options { full_checks, progress: None });
+            if let Some(state) = state {
+                let SchemeState::Event(state) = state else { anyhow::bail!("the checkpoint is of the step scheme") };
+                run.restore(state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
+            }
+            let saved = SavedScheme::Event { full_checks };
+            let (report, interrupted) = driver.drive(run, &mut statistics, saved, SchemeState::Event)?;
+            (Summary::of_event_run(&scene.name, &report, &statistics), interrupted)
+        }
+        (Scheme::Step { dt }, state) => {
+            let mut run = step::start_step(scene, dt, &StepOptions::default());
+            if let Some(state) = state {
+                let SchemeState::Step(state) = state else { anyhow::bail!("the checkpoint is of the event scheme") };
+                run.restore(state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
+            }
+            let (report, interrupted) =
+                driver.drive(run, &mut statistics, SavedScheme::Step { dt }, SchemeState::Step)?;
+            (Summary::of_step_run(&scene.name, &report, &statistics), interrupted)
+        }
+    };
+    bar.finish_and_clear();
+    Ok(Outcome { summary, statistics, interrupted })
+}
+
+/// One run's loop of stretches between checkpoints.
+struct Driver<'a> {
+    scene: &'a Scene,
+    checkpoints: Option<Checkpoints>,
+    /// A run from t = 0 saves a checkpoint before it starts: the output directory is then
+    /// known to take one before any work is done.
+    fresh: bool,
+    wall_before: f64,
+    started: Instant,
+    progress: &'a dyn Fn(f64),
+}
+
+impl Driver<'_> {
+    fn wall_time(&self) -> f64 {
+        self.wall_before + self.started.elapsed().as_secs_f64()
+    }
+
+    /// Saves a checkpoint of `run` and `statistics` now, if checkpoints are kept.
+    fn save<S: Resumable + ?Sized>(
+        &self,
+        run: &S,
+        statistics: &Statistics,
+        scheme: SavedScheme,
+        wrap: fn(S::State) -> SchemeState,
+    ) -> anyhow::Result<()> {
+        let Some(checkpoints) = &self.checkpoints else { return Ok(()) };
+        let checkpoint = Checkpoint {
+            program: program(),
+            scene_ron: checkpoints.scene_ron.clone(),
+            scheme,
+            force: checkpoints.force,
+            cadence: checkpoints.cadence,
+            wall_time_s: self.wall_time(),
+            state: wrap(run.save()),
+            statistics: statistics.save(),
+        };
+        checkpoint.write(&checkpoints.path).with_context(|| {
+            format!("writing the checkpoint {} (the previous one, if any, is kept)", checkpoints.path.display())
+        })
+    }
+
+    /// Advances `run` to its end, saving checkpoints when due; returns its report and whether
+    /// it was interrupted. `wrap` files the scheme's state for the checkpoint.
+    fn drive<S: Resumable + ?Sized>(
+        &mut self,
+        mut run: Box<S>,
+        statistics: &mut Statistics,
+        scheme: SavedScheme,
+        wrap: fn(S::State) -> SchemeState,
+    ) -> anyhow::Result<(S::Report, bool)> {
+        let flag = interrupt_flag();
+        let span = |every: u32| f64::from(every) * self.scene.drive.period_s();
+        if self.fresh {
+            self.save(&*run, statistics, scheme, wrap)?;
+        }
+        let mut last_save = Instant::now();
+        loop {
+            let cadence = self.checkpoints.as_ref().map(|c| c.cadence);
+            let pause_at =
+                cadence.and_then(|c| c.every_cycles.map(|every| c.next as f64 * span(every))).unwrap_or(f64::INFINITY);
+            let wall_interval = cadence.map_or(f64::INFINITY, |c| c.wall_interval_s);
+            let asked = Cell::new(false);
+            let due = || {
+                let yes = flag.load(Ordering::Relaxed) || last_save.elapsed().as_secs_f64() >= wall_interval;
+                asked.set(asked.get() || yes);
+                yes
+            };
+            if let Some(stop) = run.advance(statistics, pause_at, &due, Some(self.progress)) {
+                let wall = self.wall_time();
+                return Ok((run.finish(stop, wall), false));
+            }
+            let interrupted = flag.load(Ordering::Relaxed);
+            if let Some(checkpoints) = &mut self.checkpoints
+                && !asked.get()
+                && let Some(every) = checkpoints.cadence.every_cycles
+            {
+                let passed = (run.now() / span(every)).floor() as u64 + 1;
+                checkpoints.cadence.next = (checkpoints.cadence.next + 1).max(passed);
+            }
+            self.save(&*run, statistics, scheme, wrap)?;
+            last_save = Instant::now();
+            if interrupted {
+                let stop = run.interrupted();
+                let wall = self.wall_time();
+                return Ok((run.finish(stop, wall), true));
+            }
+        }
+    }
+}

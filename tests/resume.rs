@@ -1,0 +1,202 @@
+//! Checkpoints and `vibrobed resume`, end to end: a run killed (SIGKILL) or interrupted (SIGINT)
+//! mid-run and resumed, also interrupted and resumed again, ends with every output file
+//! identical byte for byte to those of the uninterrupted run, summary.json included but for its
+//! wall-clock keys. For the paper's scene (shortened), a structured bottom and the step scheme.
+
+mod common;
+
+use common::cli::{BIN, scratch, vibrobed};
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// Keys of summary.json that measure the wall clock, the only ones a resumed run may change.
+const WALL_CLOCK_KEYS: [&str; 4] = ["wall_time_s", "events_per_second", "collisions_per_second", "steps_per_second"];
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The paper's scene, shortened to a few seconds of computing with a checkpoint every cycle.
+fn paper(cycles: u32) -> Vec<String> {
+    let mut args: Vec<String> =
+        ["--set", "run.transient_cycles=1", "--set", "disks.count=1500", "--checkpoint-every", "1"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+    args.extend(["--set".into(), format!("run.cycles={cycles}")]);
+    args
+}
+
+fn start(dir: &Path, args: &[String]) -> Child {
+    Command::new(BIN)
+        .arg("run")
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("vibrobed starts")
+}
+
+/// Waits until the checkpoint of the run into `out` has changed `changes` times after the first
+/// one was seen (so the run is past `changes` checkpoints of its cadence).
+fn wait_for_checkpoints(dir: &Path, out: &str, changes: usize, child: &mut Child) {
+    let path = dir.join(format!(".{out}.partial/checkpoint.bin"));
+    let deadline = Instant::now() + Duration::from_secs(300);
+    let mut last: Option<Vec<u8>> = None;
+    let mut seen = 0;
+    while seen <= changes {
+        assert!(Instant::now() < deadline, "no checkpoint at {}", path.display());
+        assert!(child.try_wait().unwrap().is_none(), "the run ended before it could be interrupted");
+        if let Ok(bytes) = fs::read(&path)
+            && last.as_ref() != Some(&bytes)
+        {
+            last = Some(bytes);
+            seen += 1;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn signal(child: &Child, name: &str) {
+    let status = Command::new("kill").args([&format!("-{name}"), &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+}
+
+/// summary.json without its wall-clock keys.
+fn summary_without_wall_clock(dir: &Path) -> serde_json::Value {
+    let mut value: serde_json::Value = serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap())
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    fn strip(value: &mut serde_json::Value) {
+        if let Some(object) = value.as_object_mut() {
+            for key in WALL_CLOCK_KEYS {
+                object.remove(key);
+            }
+            object.values_mut().for_each(strip);
+        }
+    }
+    strip(&mut value);
+    value
+}
+
+/// Asserts that two run directories hold the same files, byte for byte but summary.json's
+/// wall-clock keys.
+fn same_results(expected: &Path, actual: &Path) {
+    let names = |dir: &Path| {
+        let mut names: Vec<String> =
+            fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(expected), names(actual));
+    for name in names(expected) {
+        if name == "summary.json" {
+            assert_eq!(summary_without_wall_clock(expected), summary_without_wall_clock(actual));
+        } else {
+            let (a, b) = (fs::read(expected.join(&name)).unwrap(), fs::read(actual.join(&name)).unwrap());
+            assert!(a == b, "{name} differs between {} and {}", expected.display(), actual.display());
+        }
+    }
+}
+
+fn resume(dir: &Path, out: &str) -> Output {
+    vibrobed(dir, &["resume", out])
+}
+
+/// Runs `args` uninterrupted into `reference`, and again into `killed` with a SIGKILL after
+/// the first periodic checkpoint, resumes it, and compares.
+fn killed_and_resumed_matches(name: &str, args: &[String]) -> PathBuf {
+    let dir = scratch("resume", name);
+    let mut reference = start(&dir, &[args, &["--out".into(), "reference".into()]].concat());
+    let done = reference.wait().unwrap();
+    assert_eq!(done.code(), Some(0));
+    let mut run = start(&dir, &[args, &["--out".into(), "killed".into()]].concat());
+    wait_for_checkpoints(&dir, "killed", 1, &mut run);
+    run.kill().unwrap();
+    run.wait().unwrap();
+    assert!(!dir.join("killed").exists(), "a killed run leaves no output directory, only its staging");
+    let out = resume(&dir, "killed");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    same_results(&dir.join("reference"), &dir.join("killed"));
+    assert!(!dir.join(".killed.partial").exists(), "the staging directory is gone");
+    dir
+}
+
+#[test]
+fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
+    let args = paper(3);
+    let dir = killed_and_resumed_matches("paper", &args);
+    // SIGINT: exit 3, a partial summary; resumed, interrupted again, resumed again.
+    let mut run = start(&dir, &[&args[..], &["--out".into(), "int".into()]].concat());
+    wait_for_checkpoints(&dir, "int", 1, &mut run);
+    signal(&run, "INT");
+    let out = run.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(stderr(&out).contains("interrupted at t ="), "{}", stderr(&out));
+    let partial = summary_without_wall_clock(&dir.join(".int.partial"));
+    assert!(partial["stopped"].as_str().unwrap().starts_with("interrupted"), "{partial}");
+    let mut again = Command::new(BIN)
+        .args(["resume", "int"])
+        .current_dir(&dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_checkpoints(&dir, "int", 1, &mut again);
+    signal(&again, "TERM");
+    let out = again.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let out = resume(&dir, "int");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    same_results(&dir.join("reference"), &dir.join("int"));
+    let _ = fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_structured_bottom_killed_and_resumed_ends_as_if_never_stopped() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
+    let mut args = vec![scene.to_string()];
+    args.extend(paper(3));
+    let dir = killed_and_resumed_matches("structured", &args);
+    let _ = fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_step_scheme_killed_and_resumed_ends_as_if_never_stopped() {
+    let mut args = paper(2);
+    args.extend(["--scheme", "step", "--dt", "2e-5", "--set", "disks.count=500"].map(String::from));
+    let dir = killed_and_resumed_matches("step", &args);
+    let _ = fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_checkpoint_of_another_format_version_or_damaged_is_refused() {
+    let dir = scratch("resume", "version");
+    let mut run = start(&dir, &[&paper(2)[..], &["--out".into(), "v".into()]].concat());
+    wait_for_checkpoints(&dir, "v", 0, &mut run);
+    run.kill().unwrap();
+    run.wait().unwrap();
+    let path = dir.join(".v.partial/checkpoint.bin");
+    let mut bytes = fs::read(&path).unwrap();
+    bytes[8..12].copy_from_slice(&99u32.to_le_bytes());
+    fs::write(&path, &bytes).unwrap();
+    let out = resume(&dir, "v");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("format version 99"), "{}", stderr(&out));
+    bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0xFF;
+    fs::write(&path, &bytes).unwrap();
+    let out = resume(&dir, "v");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("damaged"), "{}", stderr(&out));
+    // A new run into the same place refuses to discard the checkpoint without --force.
+    let out = vibrobed(&dir, &["run", "--out", "v", "--set", "run.cycles=1", "--set", "disks.count=50"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("vibrobed resume"), "{}", stderr(&out));
+    let out = resume(&dir, "nothing-here");
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let _ = fs::remove_dir_all(&dir);
+}
