@@ -227,7 +227,11 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     // step/scheme.rs: position, velocity (16 B each), spin, clock (8 B), used (1 B), contacts
     // (~40 B), frame copies (32 B); step/cells.rs: `cell_of`, `members` (4 B a disk) and
     // `start`, `fill` (4 B a cell each) over at most the span of the container and the plate.
-    part("step scheme per-disk state (step/scheme.rs)", Kind::Step, n * (16.0 * 2.0 + 8.0 * 2.0 + 1.0 + 40.0 + 32.0 + 8.0));
+    part(
+        "step scheme per-disk state (step/scheme.rs)",
+        Kind::Step,
+        n * (16.0 * 2.0 + 8.0 * 2.0 + 1.0 + 40.0 + 32.0 + 8.0),
+    );
     part("step scheme cell list (step/cells.rs)", Kind::Step, cells * 8.0);
     // initial.rs: the initial disks (40 B each), and for Random the placement's grid of 1 d
     // cells (`head`, 4 B a cell over ceil(W) × ceil(H)), `next` and `sites` (4 + 16 B a disk).
@@ -247,10 +251,18 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     // stats/moments.rs Moments::new: `reference` (Vec2, 16 B), `pooled` (Sums, 32 B) and
     // `per_frame` ((f64, u64), 16 B) per (phase, cell); `scratch` (32 B) and `touched` (8 B)
     // per cell; `frames`, `plate_velocity` per phase.
-    part("statistics moments (stats/moments.rs)", Kind::Memory, phases * stat_cells * 64.0 + stat_cells * 40.0 + phases * 16.0);
+    part(
+        "statistics moments (stats/moments.rs)",
+        Kind::Memory,
+        phases * stat_cells * 64.0 + stat_cells * 40.0 + phases * 16.0,
+    );
     // stats/fields.rs Fields::build: one CellField (~128 B) per (phase, column, layer), built
     // when the files are written; stats/shocks.rs, profiles.rs: per (phase, layer), small.
-    part("statistics fields table (stats/fields.rs)", Kind::Memory, phases * stat_cells * 128.0 + phases * layers * 48.0);
+    part(
+        "statistics fields table (stats/fields.rs)",
+        Kind::Memory,
+        phases * stat_cells * 128.0 + phases * layers * 48.0,
+    );
     // stats/correlation.rs PairCorrelation::new: M = ceil(5 W / Δ) fine bins, FFT size
     // S = next_pow2(2M); `buffer`, `scratch`, `uniform` (Complex, 16 B), `power`, `power_fluct`
     // (8 B), the forward and inverse plans' twiddles (~16 B each) and, at the end, `binned`'s
@@ -457,7 +469,10 @@ mod tests {
             change(&mut s);
             check(&s, &limits()).map(|_| ()).map_err(|i| i.path)
         };
-        assert_eq!(field(&|s| s.drive = Drive::Sine { frequency_hz: 0.01, gamma: 4.0 }), Err("drive.frequency_hz".into()));
+        assert_eq!(
+            field(&|s| s.drive = Drive::Sine { frequency_hz: 0.01, gamma: 4.0 }),
+            Err("drive.frequency_hz".into())
+        );
         assert_eq!(field(&|s| s.sampling.frames_per_period = 100_000), Err("sampling.frames_per_period".into()));
         assert_eq!(field(&|s| s.statistics.correlation_bin_d = 1e-5), Err("statistics.correlation_bin_d".into()));
         assert_eq!(field(&|s| s.statistics.cell_height_d = 0.05), Err("statistics.cell_height_d".into()));

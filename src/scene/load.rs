@@ -132,13 +132,7 @@ pub(crate) fn ron_error(origin: &str, map: &SourceMap, e: &ron::error::SpannedEr
         message = format!("expected an integer (a whole number), not `{value}`");
         pos = start;
     }
-    SceneError::At {
-        origin: origin.to_string(),
-        line: pos.line,
-        col: pos.col,
-        field: display_path(&field),
-        message,
-    }
+    SceneError::At { origin: origin.to_string(), line: pos.line, col: pos.col, field: display_path(&field), message }
 }
 
 /// The errors ron gives when an integer field holds a number with a fraction or an exponent.

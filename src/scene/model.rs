@@ -371,6 +371,10 @@ pub struct Run {
     /// Stop early after this many events (none by default).
     #[serde(default)]
     pub max_events: Option<u64>,
+    /// Save a checkpoint every this many drive cycles of simulated time (none by default: every
+    /// 5 minutes of wall time); `run --checkpoint-every` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every_cycles: Option<u32>,
 }
 
 /// Frame sampling: `frames_per_period` frames per sampling period of `period_cycles` drive cycles.

@@ -131,9 +131,13 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
         Placement::Hexagonal(phi) => put("disks.placement", *phi),
         Placement::List(list) => {
             for (i, s) in list.iter().enumerate() {
-                for (f, x) in
-                    [("x_d", s.x_d), ("z_d", s.z_d), ("vx_m_s", s.vx_m_s), ("vz_m_s", s.vz_m_s), ("spin_rad_s", s.spin_rad_s)]
-                {
+                for (f, x) in [
+                    ("x_d", s.x_d),
+                    ("z_d", s.z_d),
+                    ("vx_m_s", s.vx_m_s),
+                    ("vz_m_s", s.vz_m_s),
+                    ("spin_rad_s", s.spin_rad_s),
+                ] {
                     put(&format!("disks.placement[{i}].{f}"), x);
                 }
             }
@@ -154,9 +158,13 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
         Drive::Fixed { period_s } => put("drive.period_s", period_s),
     }
     if let Bottom::Structured { period_d, bump_d, gap_d, height_d, offset_d } = scene.bottom {
-        for (f, x) in
-            [("period_d", period_d), ("bump_d", bump_d), ("gap_d", gap_d), ("height_d", height_d), ("offset_d", offset_d)]
-        {
+        for (f, x) in [
+            ("period_d", period_d),
+            ("bump_d", bump_d),
+            ("gap_d", gap_d),
+            ("height_d", height_d),
+            ("offset_d", offset_d),
+        ] {
             put(&format!("bottom.{f}"), x);
         }
     }
@@ -194,13 +202,20 @@ pub fn name_problem(name: &str) -> Option<String> {
         return Some("must not be empty".into());
     }
     if name.len() > MAX_NAME_BYTES {
-        return Some(format!("must be at most {MAX_NAME_BYTES} bytes long (it names the output directory), not {}", name.len()));
+        return Some(format!(
+            "must be at most {MAX_NAME_BYTES} bytes long (it names the output directory), not {}",
+            name.len()
+        ));
     }
     if name == "." || name == ".." {
-        return Some(format!("`{name}` is not a name: the name labels the run and names its output directory out/<name>"));
+        return Some(format!(
+            "`{name}` is not a name: the name labels the run and names its output directory out/<name>"
+        ));
     }
     if name.starts_with('.') {
-        return Some("must not start with `.` (a hidden directory): the name labels the run and names out/<name>".into());
+        return Some(
+            "must not start with `.` (a hidden directory): the name labels the run and names out/<name>".into(),
+        );
     }
     if let Some(c) = name.chars().find(|&c| c == '/' || c == '\\' || c.is_control()) {
         return Some(format!(
@@ -228,10 +243,7 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
     match &disks.placement {
         Placement::List(list) => {
             if list.len() > MAX_DISKS {
-                v.issue(
-                    "disks.placement",
-                    &format!("a List may give at most {MAX_DISKS} disks, not {}", list.len()),
-                );
+                v.issue("disks.placement", &format!("a List may give at most {MAX_DISKS} disks, not {}", list.len()));
             }
         }
         _ => {
@@ -359,15 +371,14 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
     if scene.run.max_events == Some(0) {
         v.issue("run.max_events", "must be at least 1 (leave it out, or None, for no event budget)");
     }
+    if scene.run.checkpoint_every_cycles == Some(0) {
+        v.issue("run.checkpoint_every_cycles", "must be at least 1 (leave it out for a checkpoint every 5 minutes)");
+    }
     v.count("sampling.frames_per_period", scene.sampling.frames_per_period, FRAMES_PER_PERIOD);
     v.count("sampling.period_cycles", scene.sampling.period_cycles, PERIOD_CYCLES);
     let stats = &scene.statistics;
-    if v.within(
-        "statistics.correlation_bin_d",
-        stats.correlation_bin_d,
-        (MIN_CORRELATION_BIN_D, CONTAINER_D.1),
-        "d",
-    ) && width_ok
+    if v.within("statistics.correlation_bin_d", stats.correlation_bin_d, (MIN_CORRELATION_BIN_D, CONTAINER_D.1), "d")
+        && width_ok
         && stats.correlation_bin_d > c.width_d
     {
         v.related(
@@ -501,7 +512,7 @@ impl Checker {
         match &scene.disks.placement {
             Placement::Random => {
                 let fraction = n as f64 * PI / 4.0 / (w * h - solid);
-                if !(fraction <= RANDOM_MAX_AREA_FRACTION) {
+                if fraction.is_nan() || fraction > RANDOM_MAX_AREA_FRACTION {
                     self.related(
                         "disks.placement",
                         &GEOMETRY,
