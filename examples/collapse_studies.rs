@@ -97,11 +97,13 @@ fn outcome(stop: &Stop) -> &'static str {
         Stop::Stalled { .. } => "stalled",
         Stop::Crowded { .. } => "crowded",
         Stop::Escaped { .. } => "escaped",
+        Stop::Interrupted { .. } => "interrupted",
     }
 }
 
 /// Every word `outcome` can return, in the order the column tables and figure list them.
-const OUTCOMES: [&str; 7] = ["completed", "collapse", "pinned", "budget", "stalled", "crowded", "escaped"];
+const OUTCOMES: [&str; 8] =
+    ["completed", "collapse", "pinned", "budget", "stalled", "crowded", "escaped", "interrupted"];
 
 /// A CSV field: quoted (with inner quotes doubled) when it holds a comma, a quote or a newline.
 fn csv_field(s: &str) -> String {

@@ -20,7 +20,7 @@ fn base_scene(disks: Disks, width_d: f64, height_d: f64) -> Scene {
         bottom: Bottom::Flat,
         restitution: Restitution::Constant(0.9),
         rotation: Rotation::Off,
-        run: Run { transient_cycles: 0.0, cycles: 30.0, max_events: None },
+        run: Run { transient_cycles: 0.0, cycles: 30.0, max_events: None, checkpoint_every_cycles: None },
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         collapse: Collapse::default(),
         resting: Resting::default(),
@@ -101,7 +101,7 @@ fn elastic_gas_keeps_its_energy_over_a_million_events() {
     );
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(1.0);
-    scene.run = Run { transient_cycles: 0.0, cycles: 1e6, max_events: Some(1_000_000) };
+    scene.run = Run { transient_cycles: 0.0, cycles: 1e6, max_events: Some(1_000_000), checkpoint_every_cycles: None };
     let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
     assert_eq!(report.counters.total, 1_000_000);
     assert!(report.counters.disk_disk > 100_000, "{:?}", report.counters);

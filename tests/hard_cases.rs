@@ -45,7 +45,7 @@ fn list_scene(list: Vec<DiskStart>, width_d: f64, height_d: f64, cycles: f64) ->
         bottom: Bottom::Flat,
         restitution: Restitution::Constant(1.0),
         rotation: Rotation::Off,
-        run: Run { transient_cycles: 0.0, cycles, max_events: None },
+        run: Run { transient_cycles: 0.0, cycles, max_events: None, checkpoint_every_cycles: None },
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         // Everything else (collapse rules, bottom, options added later) as the paper's scene.
         ..paper(&[])
@@ -659,7 +659,7 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
         "run.transient_cycles=0",
         "run.cycles=2",
     ]);
-    scene.name = "paper, 10 d wide, resting 1e-3 m/s".into();
+    scene.name = "paper, 10 d wide, resting 1e-3 m per s".into();
     // Measured: 169 379 events, with stacks (stacking, halt) and slow contacts with them.
     let budget = 1_000_000;
     let (report, _) = run(scene, budget);

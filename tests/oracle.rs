@@ -95,7 +95,7 @@ fn oracle_scene(cycles: Real, frames_per_cycle: u32) -> Scene {
     assert_eq!(s.disks.velocities, InitialVelocities::Rest);
     s.seed = SEED;
     s.disks.count = N;
-    s.run = model::Run { transient_cycles: 0.0, cycles, max_events: None };
+    s.run = model::Run { transient_cycles: 0.0, cycles, max_events: None, checkpoint_every_cycles: None };
     s.sampling = model::Sampling { frames_per_period: frames_per_cycle, period_cycles: 1 };
     // The pure model, without the TC regularisation (the reference does not implement it).
     s.collapse.response = model::CollapseResponse::Stop;

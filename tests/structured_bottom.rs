@@ -248,7 +248,7 @@ fn list_scene(list: Vec<DiskStart>, gravity: Real, cycles: f64) -> Scene {
         bottom: Bottom::paper_structured(),
         restitution: Restitution::Constant(1.0),
         rotation: Rotation::Off,
-        run: Run { transient_cycles: 0.0, cycles, max_events: None },
+        run: Run { transient_cycles: 0.0, cycles, max_events: None, checkpoint_every_cycles: None },
         sampling: Sampling { frames_per_period: 10, period_cycles: 1 },
         ..paper(&[])
     }

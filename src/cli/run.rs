@@ -43,8 +43,9 @@ pub struct RunArgs {
     /// Check every pair for overlap after every event (O(N²) per event; event scheme, for debugging).
     #[arg(long)]
     pub full_checks: bool,
-    /// Save a checkpoint every K drive cycles of simulated time (also every 5 minutes of wall
-    /// time, and on SIGINT or SIGTERM, whatever K).
+    /// Save a checkpoint every K drive cycles of simulated time (default: the scene's
+    /// `run.checkpoint_every_cycles`; always also every 5 minutes of wall time, and on SIGINT or
+    /// SIGTERM).
     #[arg(long, value_name = "K")]
     pub checkpoint_every: Option<u32>,
 }
@@ -151,8 +152,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     if let Scheme::Step { dt } = scheme {
         check_dt_for(dt, &scene)?;
     }
-    if args.checkpoint_every == Some(0) {
-        return Err(CliError::Input("--checkpoint-every: at least 1 drive cycle".into()));
+    let every_cycles = args.checkpoint_every.or(scene.run.checkpoint_every_cycles);
+    if every_cycles == Some(0) {
+        return Err(CliError::Input("--checkpoint-every (run.checkpoint_every_cycles): at least 1 drive cycle".into()));
     }
     let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
     session::listen_for_interrupts();
