@@ -126,7 +126,9 @@ pub(crate) fn ron_error(origin: &str, map: &SourceMap, e: &ron::error::SpannedEr
     let mut message = e.code.to_string();
     let mut pos = pos;
     // `count: 50.5`: ron reads the integer 50 and then stumbles on `.5` ("Expected comma").
-    if let Some((value, start)) = map.value_text(&field).filter(|_| integer_stumble(&e.code))
+    if let Some((value, start, end)) = map.value_text(&field).filter(|_| integer_stumble(&e.code))
+        && start <= pos
+        && pos <= end
         && looks_like_a_fraction(value)
     {
         message = format!("expected an integer (a whole number), not `{value}`");
@@ -304,9 +306,10 @@ impl SourceMap {
             .unwrap_or_default()
     }
 
-    /// The text of the value at `path` and where it starts, if the text gives that field.
-    pub(crate) fn value_text(&self, path: &str) -> Option<(&str, TextPos)> {
-        self.node(path).and_then(|n| Some((self.text.get(n.bytes.clone())?, n.value_start)))
+    /// The text of the value at `path`, where it starts and where it ends (its last character),
+    /// if the text gives that field.
+    pub(crate) fn value_text(&self, path: &str) -> Option<(&str, TextPos, TextPos)> {
+        self.node(path).and_then(|n| Some((self.text.get(n.bytes.clone())?, n.value_start, n.end)))
     }
 
     /// Byte range of the value at `path` (for splicing a new value into the text).

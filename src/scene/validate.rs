@@ -429,9 +429,9 @@ struct Checker {
     issues: Vec<Issue>,
 }
 
-/// A number as messages show it: plain in [1e-4, 1e7), else in exponent form (`1e-300`).
+/// A number as messages show it: plain in [1e-4, 1e6), else in exponent form (`1e-300`, `1e6`).
 pub fn num(x: f64) -> String {
-    if x == 0.0 || (1e-4..1e7).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
+    if x == 0.0 || (1e-4..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
 const GEOMETRY: [&str; 3] = ["disks.count", "container.width_d", "container.height_d"];
