@@ -21,10 +21,17 @@ pub const DEFAULT_OUTPUT_LIMIT: u64 = 1 << 30;
 /// Memory limit when `/proc/meminfo` cannot be read: 4 GiB.
 pub const FALLBACK_MEMORY_LIMIT: u64 = 4 << 30;
 
+/// Typical bytes of a row of `fields.csv` for a cell that was always empty (its fields blank).
+pub const EMPTY_ROW_BYTES: f64 = 32.0;
+
+/// The process itself (binary, libraries, stacks, allocator slack), measured: ~16 MiB.
+pub const BASELINE_BYTES: f64 = 16.0 * 1024.0 * 1024.0;
+
 /// The fraction of the machine's physical memory (`MemTotal`) a run may use by default.
 pub const DEFAULT_MEMORY_FRACTION: f64 = 0.5;
 
-/// Typical bytes of one row of `fields.csv` (12 columns, most of them full-precision floats).
+/// Typical bytes of a row of `fields.csv` for an occupied cell (12 columns, most of them
+/// full-precision floats).
 pub const FIELDS_ROW_BYTES: f64 = 120.0;
 
 /// The limits a scene's estimate is checked against.
@@ -240,6 +247,7 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
         _ => 0.0,
     };
     part("initial state and placement grid (initial.rs)", Kind::Memory, n * 40.0 + placement_grid);
+    part("process baseline (binary, libraries, stacks)", Kind::Memory, BASELINE_BYTES);
 
     // stats/grid.rs Grid::new: columns × layers of the statistics cells.
     let stats = &scene.statistics;
@@ -289,7 +297,12 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     part("statistics onset periods (stats/onset.rs)", Kind::Memory, periods * 40.0);
 
     // The files (stats/files.rs, output/summary.rs).
-    part("fields.csv", Kind::Output, phases * stat_cells * FIELDS_ROW_BYTES);
+    // fields.csv: every (phase, column, layer) up to the highest layer reached; a row of an
+    // occupied cell ~FIELDS_ROW_BYTES, of an empty one ~EMPTY_ROW_BYTES. At most one cell per disk
+    // and frame is occupied.
+    let rows = phases * stat_cells;
+    let occupied = rows.min(n * frames.max(1.0));
+    part("fields.csv", Kind::Output, occupied * FIELDS_ROW_BYTES + (rows - occupied) * EMPTY_ROW_BYTES);
     let bins = (fine / 5.0).floor() + 1.0;
     part("correlation.csv (and correlation_above.csv)", Kind::Output, correlations * bins * 60.0);
     part("shocks.csv, mach_profile.csv", Kind::Output, phases * 120.0 + phases * layers * 60.0);
