@@ -175,6 +175,17 @@ fn damaged_csv_files_are_bad_input_at_their_line() {
     refused(&dir, "empty-count", |r| set_field(&r.join("fields.csv"), 5, 4, ""), &["fields.csv:5:", "column count"]);
     refused(&dir, "header", |r| edit(&r.join("fields.csv"), "count,nu", "nu,count"), &["fields.csv:1:", "header"]);
     refused(&dir, "extra", |r| edit_line(&r.join("correlation.csv"), 4, |l| format!("{l},1")), &["correlation.csv:4:"]);
+    refused(
+        &dir,
+        "long-line",
+        |r| {
+            let mut text = std::fs::read_to_string(r.join("fields.csv")).unwrap();
+            text.truncate(text.len() - 1);
+            text.push_str(&"9".repeat(100_000));
+            std::fs::write(r.join("fields.csv"), text).unwrap();
+        },
+        &[&format!("fields.csv:{rows}:"), "longer than"],
+    );
     refused(&dir, "snapshot-row", |r| truncate_lines(&r.join("snapshot.csv"), 30), &["snapshot.csv", "one per disk"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -362,6 +373,19 @@ fn planted_symbolic_links_are_replaced_not_written_through() {
         .filter(|n| !n.starts_with("fig"))
         .collect();
     assert!(left.is_empty(), "no staging folder is left: {left:?}");
+
+    // A directory where a figure goes: refused before any figure is moved.
+    std::fs::remove_file(figures.join("fig1-mach.png")).unwrap();
+    std::fs::write(figures.join("fig1-mach.png"), b"old figure").unwrap();
+    std::fs::remove_file(figures.join("fig3-correlation.png")).unwrap();
+    std::fs::create_dir(figures.join("fig3-correlation.png")).unwrap();
+    std::fs::write(figures.join("fig3-correlation.png/inside"), b"inside").unwrap();
+    let result = vibrobed(&dir, &["plot", "run"]);
+    assert_eq!(result.status.code(), Some(2), "{}", stderr(&result));
+    assert!(stderr(&result).contains("fig3-correlation.png: is a directory"), "{}", stderr(&result));
+    assert_eq!(std::fs::read(figures.join("fig1-mach.png")).unwrap(), b"old figure");
+    assert_eq!(std::fs::read(figures.join("fig3-correlation.png/inside")).unwrap(), b"inside");
+    std::fs::remove_dir_all(figures.join("fig3-correlation.png")).unwrap();
 
     // A figure folder that is itself a link is refused; its target is untouched.
     let target = dir.join("elsewhere");

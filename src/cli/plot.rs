@@ -12,7 +12,9 @@ pub struct PlotArgs {
     /// snapshot.csv); several are overlaid in Figs. 2 and 3.
     #[arg(required = true, value_name = "DIR")]
     pub dirs: Vec<PathBuf>,
-    /// Where the figures go (default: DIR/figures for one run; required for several).
+    /// Where the figures go (default: DIR/figures for one run; required for several). Created if
+    /// needed, never emptied; refused if it is a file or a symbolic link, `/`, the home directory,
+    /// or the current directory or one of its ancestors.
     #[arg(long, value_name = "FIGDIR")]
     pub out: Option<PathBuf>,
     /// First 2d column of Fig. 1's one-wavelength window (the paper shows L = 30…55).

@@ -42,6 +42,9 @@ pub const MAX_SCENE_BYTES: u64 = 256 << 20;
 /// Most phases per sampling period `plot` accepts (`sampling.frames_per_period`).
 pub const MAX_PHASES: u32 = 1_000_000;
 
+/// Longest CSV line read (bytes; `run` writes lines of at most about 300).
+pub const MAX_LINE_BYTES: u64 = 4096;
+
 /// The shortest possible row of `fields.csv` in bytes: `0,0,0,0,0,0,,,,,,0` and its newline.
 const MIN_FIELDS_ROW_BYTES: f64 = 19.0;
 
@@ -342,12 +345,22 @@ impl<'a> Lines<'a> {
     /// Reads the next line; false at the end of the file.
     fn advance(&mut self) -> Result<bool, PlotError> {
         self.buffer.clear();
-        let n = self.reader.read_line(&mut self.buffer).map_err(|e| at(self.path, self.line + 1, e))?;
+        let n = (&mut self.reader)
+            .take(MAX_LINE_BYTES + 1)
+            .read_line(&mut self.buffer)
+            .map_err(|e| at(self.path, self.line + 1, e))?;
         if n == 0 {
             return Ok(false);
         }
         self.line += 1;
         if !self.buffer.ends_with('\n') {
+            if self.buffer.len() as u64 > MAX_LINE_BYTES {
+                return Err(at(
+                    self.path,
+                    self.line,
+                    format!("longer than {MAX_LINE_BYTES} bytes: not a line `run` writes"),
+                ));
+            }
             return Err(at(self.path, self.line, "the last line is cut short (no end of line)"));
         }
         Ok(true)

@@ -240,7 +240,10 @@ pub fn plot(dirs: &[PathBuf], out: &Path, options: &PlotOptions) -> Result<Vec<P
         drawn.iter().map(|f| out.join(f.file_name().expect("a drawn figure has a file name"))).collect();
     for target in &targets {
         if std::fs::symlink_metadata(target).is_ok_and(|m| m.is_dir()) {
-            return Err(anyhow::anyhow!("{}: is a directory; nothing was replaced", target.display()).into());
+            return Err(PlotError::Input(format!(
+                "{}: is a directory, not a figure; nothing was replaced",
+                target.display()
+            )));
         }
     }
     for (from, to) in drawn.iter().zip(&targets) {
