@@ -62,9 +62,9 @@ pub const MAX_PLOT_HEIGHT_PX: u32 = 2400;
 /// Least height in pixels of a panel's plot area (a wide window of low layers is stretched to it).
 const MIN_PLOT_HEIGHT_PX: u32 = 60;
 
-/// Most cells of `fields.csv` kept for the four panels (about 130 bytes each); the layers kept
-/// are cut to fit.
-pub const MAX_KEPT_CELLS: usize = 2_000_000;
+/// Most cells of `fields.csv` kept and drawn for the four panels (about 130 bytes each in memory,
+/// 100 in the SVG); the layers kept are cut to fit.
+pub const MAX_KEPT_CELLS: usize = 400_000;
 
 /// Plate velocity at phase `phase_pi` (units of π).
 pub fn plate_velocity(run: &RunData, phase_pi: f64) -> f64 {
