@@ -32,7 +32,7 @@ fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
         bottom: Bottom::Flat,
         restitution,
         rotation,
-        run: Run { transient_cycles: 0.0, cycles: 1e9, max_events: Some(EVENTS) },
+        run: Run { transient_cycles: 0.0, cycles: 1e9, max_events: Some(EVENTS), checkpoint_every_cycles: None },
         sampling: Sampling { frames_per_period: 1, period_cycles: 1 },
         collapse: Collapse::default(),
         resting: Resting::default(),
@@ -65,7 +65,7 @@ fn benches(c: &mut Criterion) {
     measure::<TreeCalendar>(c, "gas + rotation", &gas(Restitution::Constant(1.0), rough));
     measure::<TreeCalendar>(c, "gas + rotation + paper restitution", &gas(paper, rough));
     let mut scene = load_scene(None, &[]).expect("built-in scene");
-    scene.run = Run { transient_cycles: 0.0, cycles: 4.0, max_events: Some(EVENTS) };
+    scene.run = Run { transient_cycles: 0.0, cycles: 4.0, max_events: Some(EVENTS), checkpoint_every_cycles: None };
     measure::<TreeCalendar>(c, "paper scene (first 1e6 events)", &scene);
 }
 

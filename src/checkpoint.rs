@@ -41,9 +41,9 @@ pub enum SavedScheme {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub enum SchemeState {
     /// The event-driven engine.
-    Event(EngineState),
+    Event(Box<EngineState>),
     /// The time-driven scheme.
-    Step(StepperState),
+    Step(Box<StepperState>),
 }
 
 /// When the next checkpoints are due.

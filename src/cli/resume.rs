@@ -30,7 +30,7 @@ pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
         eprintln!("note: {} was written by {}, resumed by {}", path.display(), checkpoint.program, program());
     }
     let origin = format!("{} (its scene)", path.display());
-    let (scene, _) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &args.limits.limits())?;
+    let (scene, estimate) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &args.limits.limits())?;
     directory.set_force(checkpoint.force)?;
     let scheme = match checkpoint.scheme {
         SavedScheme::Event { full_checks } => Scheme::Event { full_checks },
@@ -42,6 +42,7 @@ pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
         scene_ron: checkpoint.scene_ron.clone(),
         force: checkpoint.force,
         cadence: checkpoint.cadence,
+        results_bytes: estimate.output_bytes(),
     };
     finish(directory, &scene, scheme, checkpoints, Some(checkpoint), &args.dir)
 }

@@ -148,7 +148,7 @@ pub fn describe(summary: &Summary) -> String {
 /// Runs the scene and writes its summary and statistics.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scheme = args.scheme()?;
-    let (scene, _) = args.scene.load()?;
+    let (scene, estimate) = args.scene.load()?;
     if let Scheme::Step { dt } = scheme {
         check_dt_for(dt, &scene)?;
     }
@@ -164,7 +164,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .with_context(|| format!("writing into {}", directory.path().display()))?;
     let cadence =
         Cadence { every_cycles: args.checkpoint_every, next: 1, wall_interval_s: session::DEFAULT_WALL_INTERVAL_S };
-    let checkpoints = Checkpoints { path: directory.path().join(CHECKPOINT), scene_ron, force: args.force, cadence };
+    let checkpoints = Checkpoints {
+        path: directory.path().join(CHECKPOINT),
+        scene_ron,
+        force: args.force,
+        cadence,
+        results_bytes: estimate.output_bytes(),
+    };
     finish(directory, &scene, scheme, checkpoints, None, &target)
 }
 

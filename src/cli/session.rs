@@ -30,7 +30,7 @@ fn interrupt_flag() -> &'static Arc<AtomicBool> {
         let flag = Arc::new(AtomicBool::new(false));
         for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
             // Registration fails only for forbidden signals, which these are not.
-            let _ = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal as i32, Arc::clone(&flag));
+            let _ = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, Arc::clone(&flag));
             let _ = signal_hook::flag::register(signal, Arc::clone(&flag));
         }
         flag
@@ -53,6 +53,9 @@ pub struct Checkpoints {
     pub force: bool,
     /// When the next checkpoints are due.
     pub cadence: Cadence,
+    /// Bytes the results will take (the scene's estimate): a run from t = 0 checks, after its
+    /// first checkpoint, that the file system has room for them and two more checkpoints.
+    pub results_bytes: f64,
 }
 
 /// How a run ended.
@@ -96,20 +99,21 @@ pub fn simulate(
             let mut run = event::start(scene, &Options { full_checks, progress: None });
             if let Some(state) = state {
                 let SchemeState::Event(state) = state else { anyhow::bail!("the checkpoint is of the step scheme") };
-                run.restore(state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
+                run.restore(*state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
             }
             let saved = SavedScheme::Event { full_checks };
-            let (report, interrupted) = driver.drive(run, &mut statistics, saved, SchemeState::Event)?;
+            let (report, interrupted) =
+                driver.drive(run, &mut statistics, saved, |state| SchemeState::Event(Box::new(state)))?;
             (Summary::of_event_run(&scene.name, &report, &statistics), interrupted)
         }
         (Scheme::Step { dt }, state) => {
             let mut run = step::start_step(scene, dt, &StepOptions::default());
             if let Some(state) = state {
                 let SchemeState::Step(state) = state else { anyhow::bail!("the checkpoint is of the event scheme") };
-                run.restore(state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
+                run.restore(*state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
             }
-            let (report, interrupted) =
-                driver.drive(run, &mut statistics, SavedScheme::Step { dt }, SchemeState::Step)?;
+            let (report, interrupted) = driver
+                .drive(run, &mut statistics, SavedScheme::Step { dt }, |state| SchemeState::Step(Box::new(state)))?;
             (Summary::of_step_run(&scene.name, &report, &statistics), interrupted)
         }
     };
@@ -158,6 +162,25 @@ impl Driver<'_> {
         })
     }
 
+    /// Refuses to start when the checkpoint's file system lacks room for the results and two
+    /// checkpoints (the new one is written beside the old).
+    fn check_space(&self) -> anyhow::Result<()> {
+        let Some(checkpoints) = &self.checkpoints else { return Ok(()) };
+        let size = std::fs::metadata(&checkpoints.path)?.len() as f64;
+        let Ok(fs) = rustix::fs::statvfs(&checkpoints.path) else { return Ok(()) };
+        let free = fs.f_bavail as f64 * fs.f_frsize as f64;
+        let need = checkpoints.results_bytes + 2.0 * size;
+        if free < need {
+            anyhow::bail!(
+                "{} has {} free, the results and checkpoints of this run need about {}: nothing was simulated",
+                checkpoints.path.parent().unwrap_or(&checkpoints.path).display(),
+                crate::scene::budget::format_bytes(free),
+                crate::scene::budget::format_bytes(need)
+            );
+        }
+        Ok(())
+    }
+
     /// Advances `run` to its end, saving checkpoints when due; returns its report and whether
     /// it was interrupted. `wrap` files the scheme's state for the checkpoint.
     fn drive<S: Resumable + ?Sized>(
@@ -171,6 +194,7 @@ impl Driver<'_> {
         let span = |every: u32| f64::from(every) * self.scene.drive.period_s();
         if self.fresh {
             self.save(&*run, statistics, scheme, wrap)?;
+            self.check_space()?;
         }
         let mut last_save = Instant::now();
         loop {

@@ -8,7 +8,7 @@ use priority_queue::PriorityQueue;
 use std::cmp::{Ordering, Reverse};
 
 /// A calendar holding exactly one time per key in `0..keys`; +∞ means "nothing scheduled".
-pub trait Calendar {
+pub trait Calendar: 'static {
     /// A calendar with `keys` keys, all at +∞.
     fn with_keys(keys: usize) -> Self;
     /// Sets the time of `key`'s next event.

@@ -64,11 +64,7 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 }
 
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
-pub fn simulate_with<C: Calendar + 'static>(
-    scene: &Scene,
-    options: &Options<'_>,
-    observer: &mut dyn Observer,
-) -> Report {
+pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
     let mut run = dispatch(scene, Start::<C> { scene, options, calendar: PhantomData });
     let started = Instant::now();
     let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
@@ -167,7 +163,7 @@ struct Start<'a, C> {
     calendar: PhantomData<C>,
 }
 
-impl<C: Calendar + 'static> EffectVisitor for Start<'_, C> {
+impl<C: Calendar> EffectVisitor for Start<'_, C> {
     type Output = Box<EventRun>;
 
     fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<EventRun> {
