@@ -116,10 +116,14 @@ impl Checkpoint {
         written
     }
 
-    /// Reads a checkpoint; a file of another format version, a damaged or foreign file is
-    /// refused with the reason.
-    pub fn read(path: &Path) -> Result<Checkpoint, String> {
+    /// Reads a checkpoint of at most `max_bytes`; a larger file, a file of another format
+    /// version, a damaged or foreign file is refused with the reason.
+    pub fn read(path: &Path, max_bytes: u64) -> Result<Checkpoint, String> {
         let shown = path.display();
+        let size = fs::metadata(path).map_err(|e| format!("{shown}: {e}"))?.len();
+        if size > max_bytes {
+            return Err(format!("{shown}: {size} bytes, more than the memory limit of {max_bytes} bytes"));
+        }
         let bytes = fs::read(path).map_err(|e| format!("{shown}: {e}"))?;
         let header = MAGIC.len() + 4 + 32;
         if bytes.len() < header || &bytes[..MAGIC.len()] != MAGIC {

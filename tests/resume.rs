@@ -134,9 +134,10 @@ fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
     signal(&run, "INT");
     let out = run.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
-    assert!(stderr(&out).contains("interrupted at t ="), "{}", stderr(&out));
-    let partial = summary_without_wall_clock(&dir.join(".int.partial"));
-    assert!(partial["stopped"].as_str().unwrap().starts_with("interrupted"), "{partial}");
+    assert!(stderr(&out).contains("stopped early: interrupted at t ="), "{}", stderr(&out));
+    let partial = summary_without_wall_clock(&dir.join("int"));
+    assert_eq!(partial["stopped"], "interrupted", "{partial}");
+    assert!(dir.join("int/checkpoint.bin").is_file() && dir.join("int/fields.csv").is_file());
     let mut again = Command::new(BIN)
         .args(["resume", "int"])
         .current_dir(&dir)
@@ -144,10 +145,17 @@ fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    wait_for_checkpoints(&dir, "int", 1, &mut again);
+    // The resumed run checkpoints into a fresh staging directory: its first checkpoint.
+    wait_for_checkpoints(&dir, "int", 0, &mut again);
     signal(&again, "TERM");
     let out = again.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let out = vibrobed(
+        &dir,
+        &[&["run"][..], &args.iter().map(String::as_str).collect::<Vec<_>>()[..], &["--out", "int"]].concat(),
+    );
+    assert_eq!(out.status.code(), Some(2), "a new run refuses to discard it: {}", stderr(&out));
+    assert!(stderr(&out).contains("vibrobed resume"), "{}", stderr(&out));
     let out = resume(&dir, "int");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     same_results(&dir.join("reference"), &dir.join("int"));

@@ -4,7 +4,7 @@
 //! run time, frames) and the estimated memory and output of a run. Writes nothing, and
 //! allocates nothing the scene sizes beyond what validation does (the Random placement).
 
-use super::{CliError, SceneArgs};
+use super::{CliError, SceneArgs, say};
 use crate::scene::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
 use crate::scene::{Derived, Estimate};
 
@@ -19,8 +19,8 @@ pub struct CheckArgs {
 /// Loads and validates the scene and prints a summary; bad input is exit code 2.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
     let (scene, estimate) = args.scene.load()?;
-    print!("{}", summary(&scene));
-    print!("{}", resources(&estimate, &args.scene.limits()));
+    say(summary(&scene).trim_end());
+    say(resources(&estimate, &args.scene.limits()).trim_end());
     Ok(())
 }
 

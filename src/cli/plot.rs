@@ -42,6 +42,6 @@ pub fn plot_command(args: &PlotArgs) -> Result<(), CliError> {
         PlotError::Input(message) => CliError::Input(message),
         PlotError::Other(error) => CliError::Other(error),
     })?;
-    println!("wrote {} files to {}", written.len(), out.display());
+    super::say(format!("wrote {} files to {}", written.len(), out.display()));
     Ok(())
 }

@@ -1,6 +1,7 @@
-//! `vibrobed resume DIR`: continue a run into DIR from the checkpoint in its staging directory
-//! (left by a run that was interrupted, killed or failed), and finish it into DIR exactly as
-//! the uninterrupted run would have: the same files, bit for bit, but the wall-clock times.
+//! `vibrobed resume DIR`: continue an unfinished run into DIR from its latest checkpoint (in
+//! its staging directory when it was killed or failed, in DIR when it was interrupted), and
+//! finish it into DIR exactly as the uninterrupted run would have: the same files, bit for
+//! bit, but the wall-clock times.
 
 use super::run::{Scheme, finish};
 use super::session::{self, Checkpoints};
@@ -23,20 +24,21 @@ pub struct ResumeArgs {
 /// Continues the run and writes its results.
 pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
     session::listen_for_interrupts();
-    let mut directory = PendingDirectory::reopen(&args.dir)?;
+    let (mut directory, from) = PendingDirectory::reopen(&args.dir)?;
+    let limits = args.limits.limits();
+    let checkpoint = Checkpoint::read(&from, limits.memory).map_err(CliError::Input)?;
     let path = directory.path().join(CHECKPOINT);
-    let checkpoint = Checkpoint::read(&path).map_err(CliError::Input)?;
     if checkpoint.program != program() {
-        eprintln!("note: {} was written by {}, resumed by {}", path.display(), checkpoint.program, program());
+        eprintln!("note: {} was written by {}, resumed by {}", from.display(), checkpoint.program, program());
     }
-    let origin = format!("{} (its scene)", path.display());
-    let (scene, estimate) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &args.limits.limits())?;
+    let origin = format!("{} (its scene)", from.display());
+    let (scene, estimate) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &limits)?;
     directory.set_force(checkpoint.force)?;
     let scheme = match checkpoint.scheme {
         SavedScheme::Event { full_checks } => Scheme::Event { full_checks },
         SavedScheme::Step { dt } => Scheme::Step { dt },
     };
-    eprintln!("resuming {} at t = {:.6} s from {}", scene.name, checkpoint.time(), path.display());
+    eprintln!("resuming {} at t = {:.6} s from {}", scene.name, checkpoint.time(), from.display());
     let checkpoints = Checkpoints {
         path,
         scene_ron: checkpoint.scene_ron.clone(),

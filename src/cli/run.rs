@@ -204,11 +204,13 @@ pub fn finish(
     write_run(directory.path(), summary, &outcome.statistics)?;
     say(describe(summary));
     if outcome.interrupted {
-        let kept = directory.keep();
+        let written = directory.commit_interrupted()?;
         return Err(CliError::Stopped(format!(
-            "{}; the checkpoint and a partial summary are in {} (`vibrobed resume {}` continues the run)",
+            "{} at t = {:.6} s; the partial results and the checkpoint are in {} (`vibrobed resume {}` \
+             continues the run)",
             summary.stopped,
-            kept.display(),
+            summary.simulated_time_s,
+            written.display(),
             shown.display()
         )));
     }

@@ -186,7 +186,7 @@ impl Stop {
                 format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
             }
             Stop::Escaped { disk, time } => format!("disk {disk} left the container at t = {time:.9} s"),
-            Stop::Interrupted { time } => format!("interrupted at t = {time:.9} s"),
+            Stop::Interrupted { .. } => "interrupted".into(),
         }
     }
 }

@@ -4,8 +4,9 @@
 //! into the same place is refused and a dead run's staging is recognised). When everything is
 //! written the staging directory gets its marker and replaces the target: an old target (one
 //! that vibrobed wrote, checked again) is renamed aside, the new one renamed in, the old one
-//! removed. A run that is interrupted keeps its staging directory, which holds its checkpoint,
-//! for `vibrobed resume`.
+//! removed. A run that is interrupted is installed so too, with its partial results and its
+//! checkpoint; a run that is killed leaves its staging directory, with its latest checkpoint.
+//! `vibrobed resume` continues either.
 
 use super::target::{Occupant, Target, occupant, resolve, vibrobed_output, write_marker};
 use std::fs::{self, File};
@@ -67,7 +68,7 @@ impl PendingDirectory {
     /// and only one that vibrobed wrote), removes the staging directory of a dead run there
     /// (one holding a checkpoint only with `force`), and creates and locks a fresh one.
     pub fn create(given: &Path, force: bool) -> Result<Self, OutputError> {
-        let target = resolve(given).map_err(OutputError::Refused)?;
+        let target = resolve(given).map_err(|why| OutputError::Refused(format!("output directory {why}")))?;
         occupant(&target, force).map_err(OutputError::Refused)?;
         let staging = staging_of(&target);
         if fs::symlink_metadata(&staging).is_ok() {
@@ -79,27 +80,51 @@ impl PendingDirectory {
         Ok(PendingDirectory { target, staging, force, _lock: lock, keep: false })
     }
 
-    /// Reopens the staging directory of an interrupted run into `given` for `vibrobed resume`;
-    /// the target is checked by [`PendingDirectory::set_force`] once the checkpoint is read.
-    pub fn reopen(given: &Path) -> Result<Self, OutputError> {
-        let target = resolve(given).map_err(OutputError::Refused)?;
+    /// Reopens an unfinished run into `given` for `vibrobed resume`: the staging directory of a
+    /// run that was killed (its checkpoint is the latest), else the target of a run that was
+    /// interrupted (it holds its checkpoint and partial results; a fresh staging directory is
+    /// made). Returns the directory and the checkpoint to resume from; the target is checked by
+    /// [`PendingDirectory::set_force`] once the checkpoint is read.
+    pub fn reopen(given: &Path) -> Result<(Self, PathBuf), OutputError> {
+        let target = resolve(given).map_err(|why| OutputError::Refused(format!("output directory {why}")))?;
         let staging = staging_of(&target);
-        if !staging.join(CHECKPOINT).is_file() {
+        if fs::symlink_metadata(&staging).is_ok() {
+            if !staging.join(LOCK).is_file() {
+                return Err(OutputError::Refused(format!(
+                    "{} exists but is not a vibrobed staging directory: refused",
+                    staging.display()
+                )));
+            }
+            let lock = lock(&staging)?;
+            let checkpoint = staging.join(CHECKPOINT);
+            if checkpoint.is_file() {
+                let directory = PendingDirectory { target, staging, force: false, _lock: lock, keep: true };
+                return Ok((directory, checkpoint));
+            }
+            drop(lock);
+            eprintln!("note: removing {}, left by a run that died before its first checkpoint", staging.display());
+            fs::remove_dir_all(&staging).map_err(|e| io("removing", &staging, e))?;
+        }
+        let checkpoint = target.path.join(CHECKPOINT);
+        if !checkpoint.is_file() {
             return Err(OutputError::Refused(format!(
-                "{}: no interrupted run to resume ({} holds no checkpoint)",
+                "{}: no unfinished run to resume (neither it nor {} holds a checkpoint)",
                 given.display(),
                 staging.display()
             )));
         }
+        vibrobed_output(&target.path).map_err(|why| OutputError::Refused(format!("cannot resume: {why}")))?;
+        fs::create_dir(&staging).map_err(|e| io("creating", &staging, e))?;
         let lock = lock(&staging)?;
-        Ok(PendingDirectory { target, staging, force: false, _lock: lock, keep: true })
+        // The interrupted target is this run's own: the finished run replaces it.
+        Ok((PendingDirectory { target, staging, force: true, _lock: lock, keep: false }, checkpoint))
     }
 
-    /// Sets whether an existing target may be replaced (the interrupted run's `--force`) and
-    /// checks the target under that rule.
+    /// Allows replacing an existing target that vibrobed wrote if `force` (the unfinished run's
+    /// `--force`) and checks the target under that rule.
     pub fn set_force(&mut self, force: bool) -> Result<(), OutputError> {
-        self.force = force;
-        occupant(&self.target, force).map_err(OutputError::Refused)?;
+        self.force |= force;
+        occupant(&self.target, self.force).map_err(OutputError::Refused)?;
         Ok(())
     }
 
@@ -142,9 +167,21 @@ impl PendingDirectory {
     }
 
     /// Marks the finished directory as vibrobed's and moves it into place, replacing an old one
-    /// (checked again) without a moment where neither exists.
-    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
-        let _ = fs::remove_file(self.staging.join(CHECKPOINT));
+    /// (checked again) without a moment where neither exists. The checkpoint is removed.
+    pub fn commit(self) -> Result<PathBuf, OutputError> {
+        self.install(false)
+    }
+
+    /// As [`PendingDirectory::commit`], for an interrupted run: its partial results and its
+    /// checkpoint, from which `vibrobed resume` continues, go into the target.
+    pub fn commit_interrupted(self) -> Result<PathBuf, OutputError> {
+        self.install(true)
+    }
+
+    fn install(mut self, with_checkpoint: bool) -> Result<PathBuf, OutputError> {
+        if !with_checkpoint {
+            let _ = fs::remove_file(self.staging.join(CHECKPOINT));
+        }
         let lock = self.staging.join(LOCK);
         fs::remove_file(&lock).map_err(|e| io("removing", &lock, e))?;
         write_marker(&self.staging).map_err(|e| io("writing the marker of", &self.staging, e))?;

@@ -2,6 +2,6 @@
 //! figures drawn from a run directory (`plot`).
 
 pub mod directory;
-pub mod target;
 pub mod plot;
 pub mod summary;
+pub mod target;

@@ -27,28 +27,29 @@ pub struct Target {
     pub name: OsString,
 }
 
-/// Resolves `given` (relative to the current directory) and applies the refusal rules.
+/// Resolves `given` (relative to the current directory) and applies the refusal rules; the
+/// reason for a refusal names `given`.
 pub fn resolve(given: &Path) -> Result<Target, String> {
     let shown = given.display();
     let cwd = std::env::current_dir().map_err(|e| format!("cannot read the current directory: {e}"))?;
     let absolute = if given.is_absolute() { given.to_path_buf() } else { cwd.join(given) };
     let path = normalise(&absolute);
-    let cwd = fs::canonicalize(&cwd).unwrap_or(cwd);
-    if cwd.starts_with(&path) {
-        return Err(format!(
-            "--out {shown} resolves to {}, the current directory or one of its ancestors: refused (a run \
-             replaces its output directory)",
-            path.display()
-        ));
-    }
+    let (Some(parent), Some(name)) = (path.parent(), path.file_name()) else {
+        return Err(format!("{shown} resolves to the root directory: refused"));
+    };
     if let Some(home) = std::env::var_os("HOME").map(PathBuf::from).filter(|h| h.is_absolute())
         && fs::canonicalize(&home).unwrap_or(home) == path
     {
-        return Err(format!("--out {shown} resolves to the home directory: refused"));
+        return Err(format!("{shown} resolves to the home directory: refused"));
     }
-    let (Some(parent), Some(name)) = (path.parent(), path.file_name()) else {
-        return Err(format!("--out {shown} resolves to {}: refused", path.display()));
-    };
+    let cwd = fs::canonicalize(&cwd).unwrap_or(cwd);
+    if cwd.starts_with(&path) {
+        return Err(format!(
+            "{shown} resolves to {}, the current directory or one of its ancestors: refused (vibrobed writes \
+             only into directories of its own)",
+            path.display()
+        ));
+    }
     Ok(Target { parent: parent.to_path_buf(), name: name.to_os_string(), path })
 }
 
@@ -103,6 +104,11 @@ pub fn occupant(target: &Target, force: bool) -> Result<Occupant, String> {
         ));
     }
     if !force {
+        if target.path.join(super::directory::CHECKPOINT).is_file() {
+            return Err(format!(
+                "{shown} holds an interrupted run: `vibrobed resume` continues it, --force discards it"
+            ));
+        }
         return Err(format!("{shown} already exists (use --force to replace it)"));
     }
     vibrobed_output(&target.path).map_err(|why| format!("{shown}: --force refused: {why}"))?;

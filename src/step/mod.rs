@@ -159,7 +159,7 @@ impl StepStop {
         match self {
             StepStop::Completed => "completed".into(),
             StepStop::StepBudget(n) => format!("step budget of {n} steps used up"),
-            StepStop::Interrupted(time) => format!("interrupted at t = {time:.9} s"),
+            StepStop::Interrupted(_) => "interrupted".into(),
         }
     }
 }

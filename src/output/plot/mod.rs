@@ -31,7 +31,7 @@ pub mod fig2;
 pub mod fig3;
 pub mod input;
 
-use std::path::{Component, Path, PathBuf};
+use std::path::{Path, PathBuf};
 
 /// Failure of `vibrobed plot`.
 #[derive(Debug, thiserror::Error)]
@@ -137,29 +137,6 @@ pub fn file_suffixes(labels: &[&str]) -> Vec<String> {
         .collect()
 }
 
-/// `path` made absolute with symbolic links resolved, component by component (`..` then goes
-/// up from where a link led, as the file system does); components that do not exist yet are
-/// appended as they are.
-fn resolve(path: &Path) -> std::io::Result<PathBuf> {
-    let mut resolved = PathBuf::new();
-    for component in std::env::current_dir()?.join(path).components() {
-        match component {
-            Component::Prefix(_) | Component::RootDir => resolved.push(component.as_os_str()),
-            Component::CurDir => {}
-            Component::ParentDir => {
-                resolved.pop();
-            }
-            Component::Normal(name) => {
-                resolved.push(name);
-                if std::fs::symlink_metadata(&resolved).is_ok() {
-                    resolved = std::fs::canonicalize(&resolved)?;
-                }
-            }
-        }
-    }
-    Ok(resolved)
-}
-
 /// Refuses a figure folder `out` that is a file or a symbolic link, or that resolves to `/`, the
 /// home directory, or the current directory or one of its ancestors.
 pub fn check_out(out: &Path) -> Result<(), PlotError> {
@@ -174,21 +151,9 @@ pub fn check_out(out: &Path) -> Result<(), PlotError> {
             return Err(refuse("exists and is not a directory"));
         }
     }
-    let resolved = resolve(&out).map_err(|e| refuse(&format!("cannot be resolved ({e})")))?;
-    if resolved.parent().is_none() {
-        return Err(refuse("is the root directory"));
-    }
-    if let Some(home) = std::env::var_os("HOME").filter(|h| !h.is_empty())
-        && std::fs::canonicalize(&home).is_ok_and(|home| home == resolved)
-    {
-        return Err(refuse("is the home directory"));
-    }
-    if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize)
-        && cwd.starts_with(&resolved)
-    {
-        return Err(refuse("is the current directory or one of its ancestors"));
-    }
-    Ok(())
+    crate::output::target::resolve(&out)
+        .map(|_| ())
+        .map_err(|why| PlotError::Input(format!("figure folder {why}; give a folder for the figures")))
 }
 
 /// A staging folder of this process inside the figure folder, removed when dropped.
