@@ -124,9 +124,27 @@ fn killed_and_resumed_matches(name: &str, args: &[String]) -> PathBuf {
     dir
 }
 
+/// Resumes the run into `out` and stops it by `signal` after its first checkpoint; returns its
+/// exit code.
+fn resume_and_stop(dir: &Path, out: &str, signal_name: &str) -> Option<i32> {
+    let mut again = Command::new(BIN)
+        .args(["resume", out])
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // The resumed run checkpoints into its staging directory: wait for its first checkpoint.
+    wait_for_checkpoints(dir, out, 0, &mut again);
+    signal(&again, signal_name);
+    let out = again.wait_with_output().unwrap();
+    assert!(!stderr(&out).contains("panicked"), "{}", stderr(&out));
+    out.status.code()
+}
+
 #[test]
 fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
-    let args = paper(3);
+    let args = paper(6);
     let dir = killed_and_resumed_matches("paper", &args);
     // SIGINT: exit 3, a partial summary; resumed, interrupted again, resumed again.
     let mut run = start(&dir, &[&args[..], &["--out".into(), "int".into()]].concat());
@@ -138,18 +156,11 @@ fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
     let partial = summary_without_wall_clock(&dir.join("int"));
     assert_eq!(partial["stopped"], "interrupted", "{partial}");
     assert!(dir.join("int/checkpoint.bin").is_file() && dir.join("int/fields.csv").is_file());
-    let mut again = Command::new(BIN)
-        .args(["resume", "int"])
-        .current_dir(&dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // The resumed run checkpoints into a fresh staging directory: its first checkpoint.
-    wait_for_checkpoints(&dir, "int", 0, &mut again);
-    signal(&again, "TERM");
-    let out = again.wait_with_output().unwrap();
-    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    // Resumed and killed, resumed and terminated: each leg goes on from the latest checkpoint.
+    assert_eq!(resume_and_stop(&dir, "int", "KILL"), None, "killed by the signal");
+    assert!(dir.join(".int.partial/checkpoint.bin").is_file(), "the killed leg's checkpoint is kept");
+    assert_eq!(resume_and_stop(&dir, "int", "TERM"), Some(3));
+    assert!(!dir.join(".int.partial").exists(), "the terminated leg installed its results");
     let out = vibrobed(
         &dir,
         &[&["run"][..], &args.iter().map(String::as_str).collect::<Vec<_>>()[..], &["--out", "int"]].concat(),

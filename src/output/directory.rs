@@ -98,7 +98,9 @@ impl PendingDirectory {
             let lock = lock(&staging)?;
             let checkpoint = staging.join(CHECKPOINT);
             if checkpoint.is_file() {
-                let directory = PendingDirectory { target, staging, force: false, _lock: lock, keep: true };
+                // A target holding a checkpoint is this run's own, interrupted before it was killed.
+                let force = target.path.join(CHECKPOINT).is_file();
+                let directory = PendingDirectory { target, staging, force, _lock: lock, keep: true };
                 return Ok((directory, checkpoint));
             }
             drop(lock);
