@@ -54,35 +54,39 @@ pub struct Moments {
     touched: Vec<usize>,
 }
 
-/// The accumulated part of [`Moments`], as a checkpoint holds it.
+/// The accumulated part of [`Moments`], as a checkpoint holds it: only the (phase, cell)
+/// entries that ever held a disk (the others are exactly their initial zeros), so that the
+/// checkpoint of a layer in a tall box stays small.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct SavedMoments {
     frames: Vec<u64>,
     plate_velocity: Vec<f64>,
-    reference: Vec<Vec2>,
-    pooled: Vec<Sums>,
-    per_frame: Vec<(f64, u64)>,
+    /// Entries: (index, reference, pooled sums, per-frame sums).
+    visited: Vec<(u64, Vec2, Sums, (f64, u64))>,
 }
 
 impl Moments {
     /// The accumulated sums, exactly.
     pub fn save(&self) -> SavedMoments {
-        SavedMoments {
-            frames: self.frames.clone(),
-            plate_velocity: self.plate_velocity.clone(),
-            reference: self.reference.clone(),
-            pooled: self.pooled.clone(),
-            per_frame: self.per_frame.clone(),
-        }
+        let visited = (0..self.pooled.len())
+            .filter(|&k| self.pooled[k].n != 0.0)
+            .map(|k| (k as u64, self.reference[k], self.pooled[k], self.per_frame[k]))
+            .collect();
+        SavedMoments { frames: self.frames.clone(), plate_velocity: self.plate_velocity.clone(), visited }
     }
 
-    /// Puts back sums saved from moments of the same shape.
+    /// Puts back sums saved from fresh moments of the same shape.
     pub fn restore(&mut self, saved: SavedMoments) -> Result<(), String> {
         super::replace(&mut self.frames, saved.frames, "moments.frames")?;
         super::replace(&mut self.plate_velocity, saved.plate_velocity, "moments.plate_velocity")?;
-        super::replace(&mut self.reference, saved.reference, "moments.reference")?;
-        super::replace(&mut self.pooled, saved.pooled, "moments.pooled")?;
-        super::replace(&mut self.per_frame, saved.per_frame, "moments.per_frame")
+        for (k, reference, pooled, per_frame) in saved.visited {
+            let k = usize::try_from(k)
+                .ok()
+                .filter(|&k| k < self.pooled.len())
+                .ok_or_else(|| format!("moments: entry {k} in the checkpoint, {} for the scene", self.pooled.len()))?;
+            (self.reference[k], self.pooled[k], self.per_frame[k]) = (reference, pooled, per_frame);
+        }
+        Ok(())
     }
 
     /// Empty moments for `phases` × `cells`.
