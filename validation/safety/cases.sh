@@ -51,6 +51,18 @@ echo "  out/ still holds: $(ls out)"
 case_ "validate --out newdir/.." "$BIN" validate "${TINY[@]}" --dt 1e-4 --out newdir/..
 case_ "validate name=x/../../../pdir --force" "$BIN" validate "${TINY[@]}" --dt 1e-4 --set 'name=x/../../../pdir' --force
 [[ -f mine/thesis.tex && -f afile ]] && echo "  mine/thesis.tex and afile survive"
+echo "## plot"
+"$BIN" run "${TINY[@]}" --out p1 >/dev/null 2>&1; cp -r p1 p2
+mkdir -p figs && ln -s ../canary.txt figs/fig3-correlation.png
+case_ "plot p1 p2 --out figs (a planted link; two runs of one label)" "$BIN" plot p1 p2 --out figs
+echo "  canary.txt: $(cat canary.txt); figs holds $(ls figs | wc -l) files: $(ls figs | tr '\n' ' ')"
+cp -r p1 cut && head -c -7 p1/fields.csv > cut/fields.csv
+case_ "plot of a fields.csv cut mid-value" "$BIN" plot cut --out figs-cut
+cp -r p1 arr && echo '[1,2,3]' > arr/summary.json
+case_ "plot with summary.json [1,2,3]" "$BIN" plot arr --out figs-arr
+cp -r p1 wide && sed -i 's/width_d: 40.0/width_d: 1e9/' wide/scene.ron
+case_ "plot with scene.ron width_d 1e9" "$BIN" plot wide --out figs-wide
+echo "  figure folders made for bad input: $(ls -d figs-* 2>/dev/null | wc -l)"
 echo "## Crashes on values that passed validation"
 case_ "frames_per_period 4294967295" "$BIN" check --set sampling.frames_per_period=4294967295
 case_ "frequency 1e-9" "$BIN" run "${TINY[@]}" --set drive.frequency_hz=1e-9
