@@ -17,6 +17,10 @@ use std::fs;
 use std::io::Write;
 use std::path::Path;
 
+/// The name of a run's checkpoint file (in its staging directory, or in its output directory
+/// when it was interrupted).
+pub const FILE_NAME: &str = "checkpoint.bin";
+
 /// The first bytes of a checkpoint file.
 const MAGIC: &[u8; 8] = b"vibrobed";
 /// The format version this program writes and reads; any change of a saved type bumps it.

@@ -3,11 +3,12 @@
 //! finish it into DIR exactly as the uninterrupted run would have: the same files, bit for
 //! bit, but the wall-clock times.
 
-use super::run::{Scheme, finish};
-use super::session::{self, Checkpoints};
+use super::run::finish;
+use super::session::{self, Checkpoints, Scheme};
 use super::{CliError, ResourceArgs};
+use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use crate::checkpoint::{Checkpoint, SavedScheme, program};
-use crate::output::directory::{CHECKPOINT, PendingDirectory};
+use crate::output::directory::PendingDirectory;
 use crate::scene::load::load_scene_str_with;
 use std::path::PathBuf;
 

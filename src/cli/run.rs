@@ -2,10 +2,11 @@
 //! statistics files (fields.csv, correlation.csv, shocks.csv, mach_profile.csv, onset.csv,
 //! snapshot.csv) and scene.ron.
 
-use super::session::{self, Checkpoints};
+use super::session::{self, Checkpoints, Scheme};
 use super::{CliError, SceneArgs, say};
+use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use crate::checkpoint::{Cadence, Checkpoint};
-use crate::output::directory::{CHECKPOINT, PendingDirectory};
+use crate::output::directory::PendingDirectory;
 use crate::output::summary::Summary;
 use crate::physics::effects::Schedule;
 use crate::scene::model::Scene;
@@ -48,21 +49,6 @@ pub struct RunArgs {
     /// SIGTERM).
     #[arg(long, value_name = "K")]
     pub checkpoint_every: Option<u32>,
-}
-
-/// A scheme with its parameters, checked.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Scheme {
-    /// Event-driven, optionally checking all pairs after every event.
-    Event {
-        /// `--full-checks`.
-        full_checks: bool,
-    },
-    /// Time-driven with this step in s.
-    Step {
-        /// The time step in s.
-        dt: f64,
-    },
 }
 
 /// Smallest time step of the step scheme, as a fraction of the drive period (below it a run of

@@ -4,7 +4,6 @@
 //! report. Pauses change nothing, so a run with checkpoints, a run without, and a run resumed
 //! from any of its checkpoints end bit for bit alike.
 
-use super::run::Scheme;
 use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
 use crate::event::{self, Options};
 use crate::output::summary::Summary;
@@ -19,6 +18,21 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, OnceLock};
 use std::time::Instant;
+
+/// A scheme with its parameters, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scheme {
+    /// Event-driven, optionally checking all pairs after every event.
+    Event {
+        /// `--full-checks`.
+        full_checks: bool,
+    },
+    /// Time-driven with this step in s.
+    Step {
+        /// The time step in s.
+        dt: f64,
+    },
+}
 
 /// Wall time between checkpoints when `--checkpoint-every` is not given, in s.
 pub const DEFAULT_WALL_INTERVAL_S: f64 = 300.0;

@@ -3,8 +3,8 @@
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
 //! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
-use super::run::{Scheme, check_dt_for, checked_dt, describe, write_run};
-use super::session::{self, Outcome};
+use super::run::{check_dt_for, checked_dt, describe, write_run};
+use super::session::{self, Outcome, Scheme};
 use super::{CliError, SceneArgs, say};
 use crate::output::directory::PendingDirectory;
 use crate::output::summary::Summary;

@@ -9,13 +9,12 @@
 //! `vibrobed resume` continues either.
 
 use super::target::{Occupant, Target, occupant, resolve, vibrobed_output, write_marker};
+use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 
 /// The lock file of a staging directory, held by the run that writes it.
 const LOCK: &str = ".lock";
-/// The checkpoint file of a staging directory (see `crate::checkpoint`).
-pub const CHECKPOINT: &str = "checkpoint.bin";
 
 /// Why an output directory cannot be used.
 #[derive(Debug, thiserror::Error)]

@@ -104,7 +104,7 @@ pub fn occupant(target: &Target, force: bool) -> Result<Occupant, String> {
         ));
     }
     if !force {
-        if target.path.join(super::directory::CHECKPOINT).is_file() {
+        if target.path.join(crate::checkpoint::FILE_NAME).is_file() {
             return Err(format!(
                 "{shown} holds an interrupted run: `vibrobed resume` continues it, --force discards it"
             ));

@@ -10,8 +10,8 @@
 //! The budget runs on a scene that passed [`super::validate::ranges`] (finite numbers in range)
 //! and before the placement: the initial placement's grid is one of its terms.
 
+use super::error::Issue;
 use super::model::{Bottom, Disks, Drive, Placement, Scene};
-use super::validate::Issue;
 use std::f64::consts::PI;
 use std::fmt;
 

@@ -47,3 +47,15 @@ impl SceneError {
         }
     }
 }
+
+/// One thing wrong with a scene.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Issue {
+    /// Dotted path of the offending field, e.g. `disks.placement[3].x_d`.
+    pub path: String,
+    /// Other fields that take part (e.g. `disks.count` for a placement that does not fit), so
+    /// that an error caused by a `--set` of one of them is reported at that `--set`.
+    pub related: Vec<String>,
+    /// What is wrong, with the allowed range.
+    pub message: String,
+}

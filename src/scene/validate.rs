@@ -78,17 +78,7 @@ pub const CONTACT_S: (f64, f64) = (0.0, 1.0);
 /// Longest scene name in bytes (it names the output directory).
 pub const MAX_NAME_BYTES: usize = 200;
 
-/// One thing wrong with a scene.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Issue {
-    /// Dotted path of the offending field, e.g. `disks.placement[3].x_d`.
-    pub path: String,
-    /// Other fields that take part (e.g. `disks.count` for a placement that does not fit), so
-    /// that an error caused by a `--set` of one of them is reported at that `--set`.
-    pub related: Vec<String>,
-    /// What is wrong, with the allowed range.
-    pub message: String,
-}
+pub use super::error::Issue;
 
 /// All issues of `scene` with the default [`Limits`] (half the machine's memory, 1 GiB of
 /// output): ranges first, then the budget, then the placement; empty when the scene can be run.
