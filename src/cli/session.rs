@@ -185,6 +185,8 @@ impl Driver<'_> {
         let free = fs.f_bavail as f64 * fs.f_frsize as f64;
         let need = checkpoints.results_bytes + 2.0 * size;
         if free < need {
+            // Nothing was simulated: the checkpoint of t = 0 is not worth keeping.
+            let _ = std::fs::remove_file(&checkpoints.path);
             anyhow::bail!(
                 "{} has {} free, the results and checkpoints of this run need about {}: nothing was simulated",
                 checkpoints.path.parent().unwrap_or(&checkpoints.path).display(),
