@@ -219,3 +219,28 @@ fn a_checkpoint_of_another_format_version_or_damaged_is_refused() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     let _ = fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn validate_interrupted_writes_nothing_and_exits_3() {
+    let dir = scratch("resume", "validate");
+    let mut run = Command::new(BIN)
+        .args(["validate", "--dt", "2e-5", "--out", "v", "--set", "run.transient_cycles=0", "--set", "run.cycles=40"])
+        .current_dir(&dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let staging = dir.join(".v.partial");
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while !staging.exists() {
+        assert!(Instant::now() < deadline && run.try_wait().unwrap().is_none(), "validate never started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    signal(&run, "INT");
+    let out = run.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(stderr(&out).contains("validate keeps no checkpoints"), "{}", stderr(&out));
+    assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "nothing written");
+    let _ = fs::remove_dir_all(&dir);
+}
