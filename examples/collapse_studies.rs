@@ -97,13 +97,14 @@ fn outcome(stop: &Stop) -> &'static str {
         Stop::Stalled { .. } => "stalled",
         Stop::Crowded { .. } => "crowded",
         Stop::Escaped { .. } => "escaped",
+        Stop::Crawling { .. } => "crawling",
         Stop::Interrupted { .. } => "interrupted",
     }
 }
 
 /// Every word `outcome` can return, in the order the column tables and figure list them.
-const OUTCOMES: [&str; 8] =
-    ["completed", "collapse", "pinned", "budget", "stalled", "crowded", "escaped", "interrupted"];
+const OUTCOMES: [&str; 9] =
+    ["completed", "collapse", "pinned", "budget", "stalled", "crawling", "crowded", "escaped", "interrupted"];
 
 /// A CSV field: quoted (with inner quotes doubled) when it holds a comma, a quote or a newline.
 fn csv_field(s: &str) -> String {

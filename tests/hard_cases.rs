@@ -666,3 +666,27 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
     assert_completed(&report, budget);
     assert!(report.counters.stacking > 0 && report.counters.halt > 0, "{:?}", report.counters);
 }
+
+// ---------------------------------------------------------------------------------------------
+// 14. A crawl ends the run instead of running forever.
+
+/// The paper's structured bottom with smooth walls (2500 disks, from rest) crawls after about
+/// 1.7 cycles: a chatter in a gap by the faces makes millions of events while simulated time
+/// barely moves, and before the pace watch the run went on for hours. It now stops `Crawling`
+/// within 8 windows of 2²⁰ events of the crawl, naming the disks, at the place they are.
+#[test]
+fn a_crawl_is_reported_not_run_forever() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
+    let overrides: Vec<String> =
+        ["rotation.walls=Smooth", "run.transient_cycles=0", "run.cycles=5"].iter().map(|s| s.to_string()).collect();
+    let mut scene = vibrobed::scene::load_scene(Some(std::path::Path::new(path)), &overrides).unwrap();
+    let budget = 40_000_000;
+    scene.run.max_events = Some(budget);
+    let report = vibrobed::event::simulate(&scene, &Default::default(), &mut vibrobed::observer::Silent);
+    eprintln!("{} after {} events", report.stop.describe(), report.counters.total);
+    let Stop::Crawling { disks, slowdown, x_d, .. } = &report.stop else { panic!("{}", report.stop.describe()) };
+    assert!(*slowdown > 50.0 && !disks.is_empty());
+    assert!((0.0..=200.0).contains(x_d));
+    assert!(report.counters.total < 16_000_000, "stopped within its windows: {}", report.counters.total);
+    assert!(report.max_overlap_d <= 1e-10, "overlap {:e} d", report.max_overlap_d);
+}

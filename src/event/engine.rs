@@ -10,6 +10,7 @@ use super::cells::{Grid, GridMembers};
 use super::collapse::{CollapseLog, CollapseRules, Episode};
 use super::counters::{Counters, Ledger};
 use super::instant::InstantList;
+use super::pace::Pace;
 use super::surfaces::SurfacePredictor;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
@@ -154,6 +155,22 @@ pub enum Stop {
         /// When, in s.
         time: Real,
     },
+    /// Simulated time advanced far slower than the run's own pace for many events in a row: a
+    /// crawl (see [`super::pace`]) that neither the TC model nor resting contact resolved.
+    Crawling {
+        /// When, in s.
+        time: Real,
+        /// Events of the slow windows.
+        events: u64,
+        /// How many times slower than the run's pace the last window was.
+        slowdown: Real,
+        /// The disks that made most of the last window's events, with their share of them.
+        disks: Vec<(usize, Real)>,
+        /// Where the first of them is, in d from the bottom-left corner of the container at rest.
+        x_d: Real,
+        /// Its height, in d.
+        z_d: Real,
+    },
     /// SIGINT or SIGTERM: the run was checkpointed and can be resumed.
     Interrupted {
         /// When, in s.
@@ -186,6 +203,16 @@ impl Stop {
                 format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
             }
             Stop::Escaped { disk, time } => format!("disk {disk} left the container at t = {time:.9} s"),
+            Stop::Crawling { time, events, slowdown, disks, x_d, z_d } => {
+                let named: Vec<String> =
+                    disks.iter().map(|(i, share)| format!("{i} ({:.0} %)", 100.0 * share)).collect();
+                format!(
+                    "crawling at t = {time:.9} s: {events} events advanced simulated time {slowdown:.0} times slower \
+                     than the run's own pace; most of them by disks {} near x = {x_d:.2} d, z = {z_d:.2} d: a \
+                     chatter that neither the TC model nor resting contact resolved",
+                    named.join(", ")
+                )
+            }
             Stop::Interrupted { .. } => "interrupted".into(),
         }
     }
@@ -303,6 +330,8 @@ pub struct Engine<R, T, D, C> {
     structure: Option<Structure>,
     /// Start of the current stall-detection window: events then, and the time.
     window_start: (u64, Real),
+    /// Whether time advances at the run's own pace.
+    pace: Pace,
 }
 
 /// Everything of an engine that changes as it runs, exactly: with the scene (which gives the
@@ -325,6 +354,7 @@ pub struct EngineState {
     max_overlap: Real,
     collapse: CollapseLog,
     window_start: (u64, Real),
+    pace: Pace,
 }
 
 impl EngineState {
@@ -384,6 +414,7 @@ where
             collapse: CollapseLog::new(setup.collapse, n),
             structure,
             window_start: (0, 0.0),
+            pace: Pace::new(n),
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
@@ -451,6 +482,7 @@ where
             max_overlap: self.max_overlap,
             collapse: self.collapse.clone(),
             window_start: self.window_start,
+            pace: self.pace.clone(),
         }
     }
 
@@ -477,6 +509,7 @@ where
         self.max_overlap = state.max_overlap;
         self.collapse = state.collapse;
         self.window_start = state.window_start;
+        self.pace = state.pace;
         Ok(())
     }
 
@@ -512,6 +545,7 @@ where
                 self.take_frame(observer);
             } else {
                 self.last_disk = key;
+                self.pace.hit(key);
                 let plan = self.plans[key];
                 if plan.crossing_time < plan.contact_time {
                     if let Err(stop) = self.cross(key) {
@@ -536,6 +570,19 @@ where
                         events: total - self.window_start.0,
                         span,
                         disk: self.last_disk,
+                    });
+                }
+                if let Some(crawl) = self.pace.judge(total - self.window_start.0, span) {
+                    let d = 2.0 * self.setup.disk.radius;
+                    let first = crawl.disks.first().map_or(self.last_disk, |&(i, _)| i);
+                    let at = self.position_of(&self.disks[first], self.now) / d;
+                    return Some(Stop::Crawling {
+                        time: self.now,
+                        events: u64::from(super::pace::SLOW_WINDOWS) * (total - self.window_start.0),
+                        slowdown: crawl.slowdown,
+                        disks: crawl.disks,
+                        x_d: at.x,
+                        z_d: at.y,
                     });
                 }
                 self.window_start = (total, self.now);

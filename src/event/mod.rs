@@ -8,6 +8,7 @@ pub mod collapse;
 pub mod counters;
 pub mod engine;
 pub mod instant;
+pub mod pace;
 pub mod surfaces;
 
 use crate::initial::initial_disks;
