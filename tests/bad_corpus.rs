@@ -16,9 +16,8 @@
 
 mod common;
 
-use common::cli::{BIN, scratch};
+use common::cli::{Limited, ron_files, scratch, vibrobed_limited};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// One corpus file and what its header asks for.
@@ -30,14 +29,7 @@ struct Case {
 }
 
 fn corpus() -> Vec<Case> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bad");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
+    ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/bad"))
         .into_iter()
         .map(|path| {
             let text = std::fs::read_to_string(&path).unwrap();
@@ -61,38 +53,6 @@ fn corpus() -> Vec<Case> {
             Case { expect: expect[0].clone(), at: header("// expect-at: ").into_iter().next(), args, path }
         })
         .collect()
-}
-
-/// Runs the binary in `dir`, killing it after `limit`; (exit code, stderr, elapsed), the code
-/// None for a signal death or a kill.
-fn run(dir: &Path, args: &[String], limit: Duration) -> (Option<i32>, String, Duration) {
-    let start = Instant::now();
-    let mut child = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the vibrobed binary runs");
-    let mut stderr = child.stderr.take().unwrap();
-    let reader = std::thread::spawn(move || {
-        let mut text = String::new();
-        let _ = std::io::Read::read_to_string(&mut stderr, &mut text);
-        text
-    });
-    let status = loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            break Some(status);
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    };
-    let text = reader.join().unwrap();
-    (status.and_then(|s| s.code()), text, start.elapsed())
 }
 
 /// Whether `text` contains `file:LINE:COL:` with LINE and COL digits.
@@ -122,7 +82,7 @@ fn every_bad_scene_is_refused_by_check_and_run_before_any_work() {
                 args.push(dir.join("x").display().to_string());
             }
             args.extend(case.args.iter().cloned());
-            let (code, stderr, elapsed) = run(&dir, &args, Duration::from_secs(60));
+            let Limited { code, stderr, elapsed, .. } = vibrobed_limited(&dir, &args, Duration::from_secs(60));
             let written: Vec<String> = std::fs::read_dir(&dir)
                 .unwrap()
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

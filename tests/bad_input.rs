@@ -4,19 +4,12 @@
 
 mod common;
 
-use common::cli::vibrobed;
+use common::cli::{ron_files, vibrobed};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
 fn scenes(kind: &str) -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes").join(kind);
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|entry| entry.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "ron"))
-        .collect();
-    files.sort();
-    files
+    ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes").join(kind))
 }
 
 fn work_dir(name: &str) -> PathBuf {

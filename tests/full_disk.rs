@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::cli::{BIN, scratch, vibrobed};
+use common::cli::{BIN, entries, scratch, vibrobed};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -54,13 +54,6 @@ const SCENE: [&str; 12] = [
     "--set",
     "container.height_d=60",
 ];
-
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
-}
 
 #[test]
 fn results_that_cannot_fit_are_refused_before_the_run() {

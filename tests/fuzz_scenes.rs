@@ -16,13 +16,12 @@
 
 mod common;
 
-use common::cli::{BIN, scratch};
+use common::cli::{scratch, vibrobed_limited};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The valid scenes the mutations start from.
 fn seeds() -> Vec<(String, String)> {
@@ -162,36 +161,6 @@ fn apply(text: &str, edit: &Edit) -> String {
     }
 }
 
-/// Runs the binary in `dir`, killed after `limit`: (exit code, stderr); the code None for a
-/// signal death or a kill.
-fn run(dir: &Path, args: &[String], limit: Duration) -> Result<(Option<i32>, String), String> {
-    let start = Instant::now();
-    let mut child = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the vibrobed binary runs");
-    let mut stderr = child.stderr.take().unwrap();
-    let reader = std::thread::spawn(move || {
-        let mut text = String::new();
-        let _ = std::io::Read::read_to_string(&mut stderr, &mut text);
-        text
-    });
-    loop {
-        if let Some(status) = child.try_wait().unwrap() {
-            return Ok((status.code(), reader.join().unwrap()));
-        }
-        if start.elapsed() > limit {
-            let _ = child.kill();
-            let _ = child.wait();
-            return Err(format!("killed after {limit:?}: {}", reader.join().unwrap()));
-        }
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
 fn cases() -> u32 {
     std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(64)
 }
@@ -217,7 +186,12 @@ fn one_case(seed: &(String, String), edits: &[Edit], also_run: bool) -> Result<(
     }
     let mut result = Ok(());
     for args in &commands {
-        let outcome = run(&work, args, Duration::from_secs(60));
+        let limited = vibrobed_limited(&work, args, Duration::from_secs(60));
+        let outcome = if limited.killed {
+            Err(format!("killed after 60 s: {}", limited.stderr))
+        } else {
+            Ok((limited.code, limited.stderr))
+        };
         let written: Vec<String> =
             std::fs::read_dir(&work).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
         let problem = match &outcome {

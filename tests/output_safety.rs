@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::cli::{BIN, scratch as scratch_in, vibrobed};
+use common::cli::{BIN, entries, scratch as scratch_in, vibrobed};
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -73,14 +73,6 @@ fn refused(out: &Output, fragment: &str) {
 
 fn run_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
     [&["run"][..], &TINY[..], extra].concat()
-}
-
-/// Names of the entries of `dir`, sorted.
-fn entries(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
 }
 
 #[test]
