@@ -244,3 +244,38 @@ fn validate_interrupted_writes_nothing_and_exits_3() {
     assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "nothing written");
     let _ = fs::remove_dir_all(&dir);
 }
+
+/// `timeout` sends SIGTERM to the run and again to its process group: the run must still stop
+/// with its checkpoint and partial results, and resume to the uninterrupted results.
+#[test]
+fn a_run_stopped_by_timeout_is_interrupted_not_lost() {
+    let dir = scratch("resume", "timeout");
+    let args = paper(12);
+    let mut reference = start(&dir, &[&args[..], &["--out".into(), "reference".into()]].concat());
+    assert_eq!(reference.wait().unwrap().code(), Some(0));
+    let out = Command::new("timeout")
+        .args(["-s", "TERM", "1", BIN, "run"])
+        .args(&args)
+        .args(["--out", "t"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(124), "timed out: {}", stderr(&out));
+    assert!(stderr(&out).contains("stopped early: interrupted"), "{}", stderr(&out));
+    assert_eq!(summary_without_wall_clock(&dir.join("t"))["stopped"], "interrupted");
+    let out = resume(&dir, "t");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    same_results(&dir.join("reference"), &dir.join("t"));
+    // The two deliveries, apart (they may merge into one under `timeout`): still a checkpoint.
+    let mut run = start(&dir, &[&args[..], &["--out".into(), "twice".into()]].concat());
+    wait_for_checkpoints(&dir, "twice", 0, &mut run);
+    signal(&run, "TERM");
+    std::thread::sleep(Duration::from_millis(30));
+    signal(&run, "TERM");
+    let out = run.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let out = resume(&dir, "twice");
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    same_results(&dir.join("reference"), &dir.join("twice"));
+    let _ = fs::remove_dir_all(&dir);
+}

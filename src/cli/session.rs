@@ -37,14 +37,15 @@ pub enum Scheme {
 /// Wall time between checkpoints when `--checkpoint-every` is not given, in s.
 pub const DEFAULT_WALL_INTERVAL_S: f64 = 300.0;
 
-/// The flag SIGINT and SIGTERM set; a second signal ends the process at once (exit 130 or 143).
+/// The flag SIGINT and SIGTERM set. A repeated signal does not end the process at once: tools
+/// such as `timeout` deliver SIGTERM twice (to the process and to its group), and the run must
+/// still save its checkpoint. SIGKILL or SIGQUIT (Ctrl-\) end it at once.
 fn interrupt_flag() -> &'static Arc<AtomicBool> {
     static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
     FLAG.get_or_init(|| {
         let flag = Arc::new(AtomicBool::new(false));
         for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
             // Registration fails only for forbidden signals, which these are not.
-            let _ = signal_hook::flag::register_conditional_shutdown(signal, 128 + signal, Arc::clone(&flag));
             let _ = signal_hook::flag::register(signal, Arc::clone(&flag));
         }
         flag
