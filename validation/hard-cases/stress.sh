@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The stress corpus of issue 11, run with the release binary: every hard scene class, seeds 1-3
+# (SEEDS="1 2 3 4 5" for the five the issue asks), 20 cycles (or the scene's length), each run
+# limited to LIMIT=60 s of wall time (timeout's SIGTERM makes the run checkpoint and stop
+# `interrupted`, which the table reports as the time limit). Writes
+# runs.csv (one row per run) and table.md (per class: how the runs ended, wall time, events per
+# cycle, the TC-regularised fraction of collisions, collapse episodes, deepest overlap, ledger).
+# Resumable: a run whose summary.json exists is not run again (delete out/ to start over).
+# Usage: cargo build --release && bash validation/hard-cases/stress.sh
+set -uo pipefail
+HERE="$(cd "$(dirname "$0")" && pwd)"
+REPO="$(cd "$HERE/../.." && pwd)"
+BIN="$REPO/target/release/vibrobed"
+OUT="$HERE/out"
+SEEDS=(${SEEDS:-1 2 3})
+LIMIT=${LIMIT:-60}
+mkdir -p "$OUT"
+SHORT=(--set run.transient_cycles=0 --set run.cycles=20)
+
+# one CLASS LABEL [vibrobed run arguments...]: the run of one seed each.
+one() {
+  local class="$1" label="$2"; shift 2
+  for seed in "${SEEDS[@]}"; do
+    local dir="$OUT/$label-s$seed"
+    [[ -f "$dir/summary.json" ]] && continue
+    timeout "$LIMIT" "$BIN" run "$@" --set "seed=$seed" --out "$dir" --force >/dev/null 2>"$OUT/$label-s$seed.err"
+    local code=$?
+    echo "$class,$label,$seed,$code" >> "$OUT/codes.csv"
+    printf '%-28s seed %s: exit %s\n' "$label" "$seed" "$code"
+  done
+}
+
+for e in 0.0 0.3 0.5 0.75 0.9; do one "paper, Constant(e)" "paper-e$e" "${SHORT[@]}" --set "restitution=Constant($e)"; done
+one "paper, its law" "paper-law" "${SHORT[@]}"
+for g in 0.5 0.9 1.2 20; do one "paper, Γ" "paper-gamma$g" "${SHORT[@]}" --set "drive.gamma=$g"; done
+for walls in Reverse Smooth; do
+  one "structured bottom" "structured-$walls" "$REPO/scenarios/huang-fig2-structured.ron" "${SHORT[@]}" --set "rotation.walls=$walls"
+done
+for w in 10 20 40; do
+  for v in 1e-4 1e-3; do
+    one "narrow box" "box$w-rest$v" "${SHORT[@]}" --set "container.width_d=$w" --set "disks.count=$((2500 * w / 200))" \
+      --set "resting.speed_m_s=$v"
+  done
+done
+one "Hexagonal(0.85) on a plate" "hexagonal" "${SHORT[@]}" --set disks.count=500 --set container.width_d=40 \
+  --set container.height_d=40 --set 'disks.placement=Hexagonal(0.85)' --set drive.gamma=0.5
+one "zig-zag column" "zigzag-column" "$REPO/scenarios/collapse-column.ron" "${SHORT[@]}" --set 'collapse.response=Tc(contact_s: 1e-9)' \
+  --set run.max_events=50000000
+one "upright column" "upright-column" "$HERE/upright-column.ron" "${SHORT[@]}"
+for e in 0.3 0.5 0.7 0.9 0.95; do
+  for sides in Periodic Walls; do
+    extra=()
+    [[ $sides == Walls ]] && extra=(--set container.sides=Walls --set bottom=Flat)
+    one "cooling gas, $sides" "gas-$sides-e$e" "$REPO/scenarios/collapse-cooling-gas.ron" --set run.cycles=1 \
+      --set run.max_events=50000000 --set "restitution=Constant($e)" --set 'collapse.response=Tc(contact_s: 1e-9)' "${extra[@]}"
+  done
+done
+
+python3 "$HERE/summarize.py" "$OUT" "$HERE"
