@@ -145,9 +145,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&scene.name));
     session::listen_for_interrupts();
     let directory = PendingDirectory::create(&target, args.force)?;
+    // The checkpoint of t = 0, written before any work, proves the place writable.
     let scene_ron = crate::stats::files::scene_text(&scene)?;
-    std::fs::write(directory.path().join("scene.ron"), &scene_ron)
-        .with_context(|| format!("writing into {}", directory.path().display()))?;
     let cadence =
         Cadence { every_cycles: args.checkpoint_every, next: 1, wall_interval_s: session::DEFAULT_WALL_INTERVAL_S };
     let checkpoints = Checkpoints {

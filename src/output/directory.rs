@@ -62,6 +62,18 @@ fn lock(staging: &Path) -> Result<File, OutputError> {
     }
 }
 
+/// Locks an existing staging directory, refusing one that vibrobed did not make (no lock file)
+/// or that a live run holds.
+fn lock_existing(staging: &Path) -> Result<File, OutputError> {
+    if !staging.join(LOCK).is_file() {
+        return Err(OutputError::Refused(format!(
+            "{} exists but is not a vibrobed staging directory: refused",
+            staging.display()
+        )));
+    }
+    lock(staging)
+}
+
 impl PendingDirectory {
     /// Starts writing `given`: resolves and checks it (an existing target only with `force`,
     /// and only one that vibrobed wrote), removes the staging directory of a dead run there
@@ -88,13 +100,7 @@ impl PendingDirectory {
         let target = resolve(given).map_err(|why| OutputError::Refused(format!("output directory {why}")))?;
         let staging = staging_of(&target);
         if fs::symlink_metadata(&staging).is_ok() {
-            if !staging.join(LOCK).is_file() {
-                return Err(OutputError::Refused(format!(
-                    "{} exists but is not a vibrobed staging directory: refused",
-                    staging.display()
-                )));
-            }
-            let lock = lock(&staging)?;
+            let lock = lock_existing(&staging)?;
             let checkpoint = staging.join(CHECKPOINT);
             if checkpoint.is_file() {
                 // A target holding a checkpoint is this run's own, interrupted before it was killed.
@@ -131,13 +137,7 @@ impl PendingDirectory {
 
     /// Removes the staging directory of a run that died (its lock is free), if it is one.
     fn remove_dead_staging(staging: &Path, force: bool, given: &Path) -> Result<(), OutputError> {
-        if !staging.join(LOCK).is_file() {
-            return Err(OutputError::Refused(format!(
-                "{} exists but is not a vibrobed staging directory: refused",
-                staging.display()
-            )));
-        }
-        drop(lock(staging)?);
+        drop(lock_existing(staging)?);
         if staging.join(CHECKPOINT).is_file() && !force {
             return Err(OutputError::Refused(format!(
                 "{} holds the checkpoint of an interrupted run into {}: `vibrobed resume {}` continues it, \
