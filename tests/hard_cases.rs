@@ -216,7 +216,7 @@ fn line_of_three(x: [f64; 3], v: [f64; 3], e: f64, max: usize) -> (Vec<f64>, [f6
 /// many collisions, more as e comes down to the threshold) above e_c = 7 − 4√3 ≈ 0.0718 and
 /// real below it, where this start collapses: the relative speeds shrink by λ ≈ 0.16 per two
 /// collisions (e = 0.05) at collision times converging to a finite t*.
-fn three_on_a_line(e: f64, response: CollapseResponse, max_rapid: u32) -> (Report, Log) {
+fn three_on_a_line(e: f64, response: CollapseResponse) -> (Report, Log) {
     let u = 0.1;
     let list = vec![disk(50.0, 1.5, u, 0.0), disk(51.2, 1.5, 0.0, 0.0), disk(52.5, 1.5, -u, 0.0)];
     // Three collision-free "cycles" of d/u: the disks separate long before they reach a wall.
@@ -225,7 +225,7 @@ fn three_on_a_line(e: f64, response: CollapseResponse, max_rapid: u32) -> (Repor
     scene.drive = Drive::Fixed { period_s: D / u };
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(e);
-    scene.collapse = Collapse { rapid_s: 1e-6, max_rapid, response };
+    scene.collapse = Collapse { response };
     run(scene, 1_000)
 }
 
@@ -239,7 +239,7 @@ fn three_on_a_line_separate_above_the_collapse_threshold() {
         assert!(e > e_c);
         let (times, v) = line_of_three([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, 10_000);
         assert_eq!(times.len(), expected, "1D iteration at e = {e}");
-        let (report, log) = three_on_a_line(e, CollapseResponse::Stop, 1000);
+        let (report, log) = three_on_a_line(e, CollapseResponse::Stop);
         assert_completed(&report, 1_000);
         assert_eq!(report.counters.side_wall, 0);
         assert_eq!(log.pairs(), expected, "e = {e}: {:?}", report.counters);
@@ -259,10 +259,11 @@ fn three_on_a_line_separate_above_the_collapse_threshold() {
 
 /// Below the threshold (e = 0.05) the same start collapses: in the 1D iteration the relative
 /// speeds fall by λ ≈ 0.16 per two collisions (below 1e-7 u after 20) while the collision
-/// times converge to t* = 0.2714286 d/u; they come less than 1 µs apart after the first dozen. With `collapse.response: Stop` (and 10 rapid collisions counting as an episode: three
-/// disks cannot otherwise collide ten times within a microsecond each) the engine stops with an
-/// inelastic-collapse report naming the middle disk; with the TC model (t_c = 1e-9 s, the
-/// default) collisions closer than t_c are elastic, the disks separate and the run completes.
+/// times converge to t* = 0.2714286 d/u. The engine follows the sequence until the gaps reach
+/// the round-off of the positions (a disk still touches its previous partner): with
+/// `collapse.response: Stop` it stops there with an inelastic-collapse report naming a disk of
+/// the line, just before t*; with the TC model (the default) the collisions of the run from then
+/// on are elastic, the episode is reported and the run completes.
 #[test]
 fn three_on_a_line_collapse_below_the_threshold() {
     let e = 0.05;
@@ -274,18 +275,24 @@ fn three_on_a_line_collapse_below_the_threshold() {
     assert!((t_star - 0.2714286).abs() < 1e-7, "t* = {t_star}");
     let t_star = t_star * D / 0.1;
 
-    let (report, log) = three_on_a_line(e, CollapseResponse::Stop, 10);
+    let (report, log) = three_on_a_line(e, CollapseResponse::Stop);
     assert_sound(&report, 1_000, MAX_LEDGER_ERROR);
     let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
-    assert_eq!(episode.disks[0], 1, "{episode:?}");
-    assert!((episode.x_d - 51.0).abs() < 1.0, "{episode:?}");
-    // Detected at the 10th rapid collision, less than the rapid interval (1 µs) before t*.
-    assert!(episode.time_s < t_star && t_star - episode.time_s < 1e-6, "{episode:?} vs t* = {t_star}");
-    assert!(log.pairs() >= 10);
+    assert!(episode.disks[0] < 3 && !episode.regularised, "{episode:?}");
+    assert!((episode.x_d - 51.0).abs() < 2.0, "{episode:?}");
+    // Detected when the gaps reach the round-off of the positions (2e-8 of t* before it), and
+    // the last intervals extrapolated to t* within 1e-8 (measured: 5e-9).
+    assert!(episode.time_s < t_star && t_star - episode.time_s < 1e-6 * t_star, "{episode:?} vs t* = {t_star}");
+    assert!((episode.accumulation_s - t_star).abs() < 1e-8 * t_star, "{episode:?} vs t* = {t_star}");
+    assert!(
+        episode.collisions >= vibrobed::event::collapse::ACCUMULATING && log.pairs() >= episode.collisions as usize
+    );
 
-    let (report, _) = three_on_a_line(e, CollapseResponse::default(), 10);
+    let (report, _) = three_on_a_line(e, CollapseResponse::default());
     assert_completed(&report, 1_000);
     assert!(report.collapse.tc_collisions > 0);
+    let first = report.collapse.first.as_ref().expect("the regularised episode is reported");
+    assert!((first.accumulation_s - t_star).abs() < 1e-8 * t_star, "{first:?}");
     assert_eq!(report.counters.side_wall, 0);
 }
 
@@ -318,6 +325,8 @@ fn dense_elastic_packing_keeps_its_energy() {
     assert_eq!(report.ledger.dissipated_j, 0.0);
     let drift = (report.ledger.final_j - report.ledger.initial_j).abs() / report.ledger.initial_j;
     assert!(drift <= 1e-10, "relative energy drift {drift:e}");
+    // Elastic: nothing collapses, and the collapse watch must not say otherwise.
+    assert_eq!((report.collapse.episodes, report.collapse.tc_collisions), (0, 0));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -416,8 +425,7 @@ fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
 /// binary-collision sequence at that instant (left–middle, middle–right, middle–left) gives
 /// the symmetric result of the simultaneous one, −u, 0, +u. With e = 0.5 the outcome of the
 /// pure model (`Stop`: no TC) depends on the order, but momentum (zero) and the ledger must
-/// hold and the disks must separate; under the default TC rule the second and third
-/// collisions, at the same instant as the first, are elastic.
+/// hold and the disks must separate, and the default TC rule changes nothing.
 #[test]
 fn disk_struck_from_both_sides_at_once() {
     let u = 0.1;
@@ -446,9 +454,9 @@ fn disk_struck_from_both_sides_at_once() {
                 assert!((v[k] - expected).abs() <= 1e-12 * u, "disk {k}: {v:?}");
             }
         }
-        if response != CollapseResponse::Stop {
-            assert!(report.collapse.tc_collisions >= 2);
-        }
+        // Three collisions at one instant are a finite sequence, not a collapse: the TC rule,
+        // for collapse in progress only, leaves them alone.
+        assert_eq!((log.pairs(), report.collapse.tc_collisions, report.collapse.episodes), (3, 0, 0));
     }
 }
 

@@ -204,7 +204,7 @@ fn a_checkpoint_of_another_format_version_or_damaged_is_refused() {
     let out = resume(&dir, "v");
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("format version 99"), "{}", stderr(&out));
-    bytes[8..12].copy_from_slice(&1u32.to_le_bytes());
+    bytes[8..12].copy_from_slice(&vibrobed::checkpoint::VERSION.to_le_bytes());
     let last = bytes.len() - 1;
     bytes[last] ^= 0xFF;
     fs::write(&path, &bytes).unwrap();

@@ -105,15 +105,13 @@ pub fn summary(scene: &Scene) -> String {
         "sampling",
         format!("{} frames per {} cycles", scene.sampling.frames_per_period, scene.sampling.period_cycles),
     );
-    let collapse = &scene.collapse;
-    let response = match collapse.response {
+    let response = match scene.collapse.response {
         CollapseResponse::Stop => "stop at the first episode".to_string(),
-        CollapseResponse::Tc { contact_s } => format!("TC model, t_c = {contact_s:e} s"),
+        CollapseResponse::Tc { contact_fraction } => {
+            format!("TC model, t_c = {contact_fraction:e} of each disk's free time")
+        }
     };
-    line(
-        "collapse",
-        format!("{} collisions each < {:e} s apart is an episode; {response}", collapse.max_rapid, collapse.rapid_s),
-    );
+    line("collapse", response);
     let resting = scene.resting.speed_m_s;
     line(
         "resting contact",

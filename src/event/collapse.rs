@@ -1,19 +1,37 @@
-//! Inelastic-collapse bookkeeping: per-disk bursts of rapid collisions, collapse episodes, and
-//! the TC rule (Luding & McNamara 1998) that decides which collisions are made elastic.
+//! Inelastic collapse without units: each disk's collisions are compared with its own earlier
+//! ones, and an episode is a run of accumulating collisions (each one's normal speed below that
+//! of the collision two before, or at the same instant as the previous one) that double
+//! precision can no longer follow. Also the TC rule
+//! (Luding & McNamara 1998) in the disk's own time scale, which decides which collisions are
+//! made elastic.
+//!
+//! Why this rule: in a collapse the relative velocities shrink geometrically (every two
+//! collisions in a line, where a disk alternates between its two partners or a partner and a
+//! wall), for ever. In double precision the sequence cannot go on: the gaps reach the
+//! round-off of the positions (two collisions of a disk at one instant) or the normal speed
+//! reaches the round-off of the disks' velocities. A finite sequence near the threshold
+//! shrinks too, but ends while both are still resolved, except for rare starts that need more
+//! than double precision (`tests/collapse_verdict.rs` decides and counts both).
 
 use crate::math::Real;
 use serde::{Deserialize, Serialize};
 
-/// The scene's collapse rules, in SI.
+/// Accumulating collisions of one disk in a row that, with one double precision cannot follow,
+/// make an episode.
+pub const ACCUMULATING: u32 = 8;
+/// A normal speed at most this many ulps of the colliding velocities is at their round-off, and
+/// so is a gap of at most this many ulps of the positions it is the difference of.
+pub const ROUND_OFF_ULPS: Real = 16.0;
+/// `Burst::partner` of a disk whose latest collision was with the container.
+const CONTAINER: u32 = u32::MAX;
+
+/// The scene's collapse rules.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CollapseRules {
-    /// TC contact duration t_c: a collision of a disk that collided less than this long ago is
-    /// elastic and smooth. 0 turns the TC model off.
-    pub contact_time: Real,
-    /// Longest interval between two collisions of a disk that counts as rapid.
-    pub rapid_interval: Real,
-    /// Consecutive rapid collisions of one disk that make an episode.
-    pub max_rapid: u32,
+    /// TC contact duration as a fraction of the disk's free time: a collision that comes less
+    /// than this fraction of its free time after the disk's previous one (one at the same
+    /// instant included) is elastic and smooth. 0 turns the TC model off.
+    pub contact_fraction: Real,
     /// Stop the run at the first episode (otherwise record it and go on).
     pub stop: bool,
 }
@@ -23,22 +41,72 @@ pub struct CollapseRules {
 pub struct Episode {
     /// Simulated time of detection, in s.
     pub time_s: Real,
-    /// The disk whose burst reached the threshold, then its neighbours in a burst too.
+    /// The disk whose run completed the episode, then its neighbours in a run too.
     pub disks: Vec<usize>,
     /// Where: the first disk's centre, in diameters from the bottom-left corner of the
     /// container at rest.
     pub x_d: Real,
     /// Height of that centre, in diameters.
     pub z_d: Real,
-    /// Consecutive rapid collisions of the first disk.
+    /// Accumulating collisions of the first disk in a row, the last one included.
     pub collisions: u32,
+    /// When the collisions would have accumulated, in s: extrapolated from the disk's last
+    /// intervals as a geometric series (the detection time if they do not shrink).
+    pub accumulation_s: Real,
+    /// Whether the TC rule took the run over (otherwise round-off ended it).
+    pub regularised: bool,
 }
 
 /// A disk's recent collisions.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 struct Burst {
+    /// Time of its latest collision (0 before the first: the run's start).
     last: Real,
-    rapid: u32,
+    /// The latest three intervals between its collisions that were not zero (NaN until it has
+    /// had them), for the estimate of the accumulation time.
+    intervals: [Real; 3],
+    /// The normal speeds of its latest two collisions (NaN until it has had them).
+    speeds: [Real; 2],
+    /// Accumulating collisions in a row.
+    run: u32,
+    /// The disk of its latest collision ([`CONTAINER`] for a wall, the bottom or the lid).
+    partner: u32,
+    /// Whether the current run has already filed an episode.
+    filed: bool,
+    /// Its free time: the longest interval of its current run (the one the run started from).
+    free_time: Real,
+}
+
+/// A collision as the collapse watch sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Impact {
+    /// Its normal speed (relative, approaching).
+    pub speed: Real,
+    /// The sum of the magnitudes of the velocities it was computed from.
+    pub scale: Real,
+    /// Whether the TC rule made it elastic.
+    pub regularised: bool,
+}
+
+/// One disk's part in an impact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Side {
+    /// The disk.
+    pub disk: usize,
+    /// The disk it collides with (None: the container).
+    pub partner: Option<usize>,
+    /// Whether it still touches the partner of its previous collision, another disk, to the
+    /// round-off of their positions (the gaps of the sequence are no longer resolved).
+    pub touching_previous: bool,
+}
+
+/// What a collision of one disk did to its burst.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Recorded {
+    /// Accumulating collisions in a row, this one included.
+    pub run: u32,
+    /// The estimated accumulation time.
+    pub accumulation: Real,
 }
 
 /// Everything the engine tracks about collapse.
@@ -59,14 +127,16 @@ pub struct CollapseLog {
 impl CollapseLog {
     /// A log for `disks` disks that have not collided yet.
     pub fn new(rules: CollapseRules, disks: usize) -> Self {
-        CollapseLog {
-            rules,
-            bursts: vec![Burst { last: Real::NEG_INFINITY, rapid: 0 }; disks],
-            episodes: 0,
-            first: None,
-            latest: None,
-            tc_collisions: 0,
-        }
+        let quiet = Burst {
+            last: 0.0,
+            intervals: [Real::NAN; 3],
+            speeds: [Real::NAN; 2],
+            run: 0,
+            partner: CONTAINER,
+            filed: false,
+            free_time: 0.0,
+        };
+        CollapseLog { rules, bursts: vec![quiet; disks], episodes: 0, first: None, latest: None, tc_collisions: 0 }
     }
 
     /// The rules in force.
@@ -74,10 +144,13 @@ impl CollapseLog {
         &self.rules
     }
 
-    /// Whether disk `i` collided less than t_c before `now` (the TC rule).
+    /// Whether disk `i`, in an accumulating run of [`ACCUMULATING`] collisions or more, collided
+    /// less than its TC contact duration before `now`.
     #[inline]
-    pub fn in_contact(&self, i: usize, now: Real) -> bool {
-        now - self.bursts[i].last < self.rules.contact_time
+    fn in_contact(&self, i: usize, now: Real) -> bool {
+        let burst = &self.bursts[i];
+        let (since, fraction) = (now - burst.last, self.rules.contact_fraction);
+        fraction > 0.0 && burst.run >= ACCUMULATING && (since < fraction * burst.free_time || since == 0.0)
     }
 
     /// Whether the TC rule applies to a collision of `disks` at `now` (any of them in contact);
@@ -88,24 +161,49 @@ impl CollapseLog {
         tc
     }
 
-    /// Records a collision of disk `i` at `now`; true when it completes an episode (the
-    /// disk's burst then starts again from zero).
+    /// The disk of disk `i`'s latest collision, when it was a disk and `i` is one collision
+    /// short of a run that could make an episode (the engine then checks their gap).
     #[inline]
-    pub fn record(&mut self, i: usize, now: Real) -> bool {
-        let burst = &mut self.bursts[i];
-        burst.rapid = if now - burst.last < self.rules.rapid_interval { burst.rapid + 1 } else { 0 };
-        burst.last = now;
-        if burst.rapid >= self.rules.max_rapid {
-            burst.rapid = 0;
-            true
-        } else {
-            false
-        }
+    pub fn previous_partner(&self, i: usize) -> Option<usize> {
+        let burst = &self.bursts[i];
+        (burst.run + 1 >= ACCUMULATING && burst.partner != CONTAINER).then_some(burst.partner as usize)
     }
 
-    /// Consecutive rapid collisions of disk `i` so far.
-    pub fn rapid(&self, i: usize) -> u32 {
-        self.bursts[i].rapid
+    /// Records `impact` of one side at `now`; Some when it completes an episode: a run of
+    /// [`ACCUMULATING`] or more accumulating collisions whose latest one double precision cannot
+    /// follow (at one instant with the previous, at the round-off of the velocities, or still
+    /// touching the previous partner at the round-off of the positions) or the TC rule took over.
+    #[inline]
+    pub fn record(&mut self, side: Side, now: Real, impact: Impact) -> Option<Recorded> {
+        let burst = &mut self.bursts[side.disk];
+        burst.partner = side.partner.map_or(CONTAINER, |k| k as u32);
+        let interval = now - burst.last;
+        let accumulating = impact.speed < burst.speeds[1] || interval == 0.0;
+        burst.run = if accumulating { burst.run + 1 } else { 0 };
+        burst.filed &= accumulating;
+        burst.last = now;
+        if interval > 0.0 {
+            burst.intervals = [interval, burst.intervals[0], burst.intervals[1]];
+        }
+        burst.speeds = [impact.speed, burst.speeds[0]];
+        burst.free_time = if accumulating { burst.free_time.max(interval) } else { interval };
+        let unresolved =
+            interval == 0.0 || impact.speed <= ROUND_OFF_ULPS * Real::EPSILON * impact.scale || side.touching_previous;
+        if burst.run < ACCUMULATING || !(unresolved || impact.regularised) || burst.filed {
+            return None;
+        }
+        burst.filed = true;
+        // The geometric series the last intervals follow, two collisions at a time, summed from
+        // the latest one (the collision before a run of them at one instant).
+        let [latest, previous, before] = burst.intervals;
+        let ratio = latest / before;
+        let remaining = if ratio < 1.0 { (latest + previous) * ratio / (1.0 - ratio) } else { 0.0 };
+        Some(Recorded { run: burst.run, accumulation: now + remaining })
+    }
+
+    /// Accumulating collisions of disk `i` in a row so far.
+    pub fn run(&self, i: usize) -> u32 {
+        self.bursts[i].run
     }
 
     /// Files an episode.
@@ -115,5 +213,101 @@ impl CollapseLog {
             self.first = Some(episode.clone());
         }
         self.latest = Some(episode);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn log(contact_fraction: Real) -> CollapseLog {
+        CollapseLog::new(CollapseRules { contact_fraction, stop: false }, 1)
+    }
+
+    /// Disk 0 against the container.
+    const ALONE: Side = Side { disk: 0, partner: None, touching_previous: false };
+
+    /// An impact at `speed` among velocities of magnitude 1.
+    fn at(speed: Real) -> Impact {
+        Impact { speed, scale: 1.0, regularised: false }
+    }
+
+    #[test]
+    fn a_shrinking_run_that_reaches_one_instant_or_the_round_off_is_an_episode_once() {
+        let mut log = log(0.0);
+        let (mut t, mut interval, mut speed) = (0.0, 1.0, 1.0);
+        for k in 1..=20 {
+            t += interval;
+            interval *= 0.5;
+            speed *= 0.5;
+            assert_eq!(log.record(ALONE, t, at(speed)), None, "collision {k}: time and speeds still resolved");
+        }
+        speed *= 0.5;
+        let recorded = log.record(ALONE, t, at(speed)).expect("at one instant after a run of eighteen");
+        // The series of the last intervals (2^-19, 2^-18, 2^-17) sums to 2^-19 from here on.
+        assert_eq!(recorded, Recorded { run: 19, accumulation: t + 2f64.powi(-19) });
+        assert_eq!(log.record(ALONE, t, at(speed * 0.5)), None, "the same run files once");
+        // A faster collision ends the run; a new run must accumulate again.
+        assert_eq!(log.record(ALONE, t + 10.0, at(1.0)), None);
+        assert_eq!(log.run(0), 0);
+        // Time resolved, but the normal speed reaches the velocities' round-off (16 ε = 3.6e-15
+        // after 28 collisions at 0.3 each): an episode too.
+        let mut log = self::log(0.0);
+        for k in 0..30 {
+            let recorded = log.record(ALONE, Real::from(k), at(0.3f64.powi(k)));
+            assert_eq!(recorded.is_some(), k == 28, "collision {k}: {recorded:?}");
+        }
+    }
+
+    #[test]
+    fn steady_or_merely_shrinking_runs_are_not_episodes() {
+        let mut log = log(0.0);
+        let mut t = 0.0;
+        for k in 0..1000 {
+            t += if k % 2 == 0 { 1.0 } else { 0.3 };
+            assert_eq!(log.record(ALONE, t, at(if k % 2 == 0 { 1.0 } else { 0.5 })), None);
+        }
+        assert_eq!(log.run(0), 0, "a steady alternation does not accumulate");
+        // Shrinking for ever, but resolved in time and speed: no verdict.
+        let (mut interval, mut speed) = (1.0, 1.0);
+        for _ in 0..40 {
+            t += interval;
+            interval *= 0.7;
+            speed *= 0.7;
+            assert_eq!(log.record(ALONE, t, at(speed)), None);
+        }
+        assert_eq!(log.run(0), 40);
+    }
+
+    #[test]
+    fn the_tc_rule_acts_in_a_run_within_its_fraction_of_the_free_time_and_the_run_is_an_episode() {
+        let mut log = log(1e-3);
+        log.record(ALONE, 1.0, at(1.0));
+        assert_eq!(log.bursts[0].free_time, 1.0);
+        assert!(!log.tc_applies(&[0], 1.0), "no run yet: not even at the same instant");
+        // Halving intervals and speeds (the first two start the run) that the rule takes over
+        // at the tenth: the estimate sums the rest.
+        let (mut t, mut interval, mut speed) = (1.0, 0.5, 0.5);
+        for _ in 0..9 {
+            t += interval;
+            interval *= 0.5;
+            speed *= 0.5;
+            log.record(ALONE, t, at(speed));
+        }
+        assert_eq!(log.run(0), 8);
+        // Free time: the interval the run started from.
+        assert_eq!(log.bursts[0].free_time, 0.5);
+        assert!(!log.tc_applies(&[0], t + 2e-3 * 0.5));
+        assert!(log.tc_applies(&[0], t + 0.5e-3 * 0.5));
+        assert!(log.tc_applies(&[0], t), "a collision at the same instant");
+        assert_eq!(log.tc_collisions, 2);
+        let mut off = log.clone();
+        off.rules.contact_fraction = 0.0;
+        assert!(!off.tc_applies(&[0], t), "the rule off (response Stop): not even at one instant");
+        t += interval;
+        let recorded = log.record(ALONE, t, Impact { regularised: true, ..at(speed * 0.5) }).expect("regularised");
+        assert_eq!(recorded.run, 9);
+        // Remaining: (Δ_k + Δ_{k-1}) ρ / (1 − ρ) with ρ = 1/4: the geometric tail Δ_k.
+        assert!((recorded.accumulation - (t + interval)).abs() < 1e-15, "{recorded:?}");
     }
 }

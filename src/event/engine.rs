@@ -7,7 +7,7 @@
 
 use super::calendar::Calendar;
 use super::cells::{Grid, GridMembers};
-use super::collapse::{CollapseLog, CollapseRules, Episode};
+use super::collapse::{CollapseLog, CollapseRules, Episode, Impact, ROUND_OFF_ULPS, Recorded, Side};
 use super::counters::{Counters, Ledger};
 use super::instant::InstantList;
 use super::pace::Pace;
@@ -195,9 +195,10 @@ impl Stop {
                  the bottom with resting contact off: impulses cannot resolve it)"
             ),
             Stop::Collapse(e) => format!(
-                "inelastic collapse at t = {:.9} s: disk {} made {} consecutive rapid collisions at \
-                 x = {:.3} d, z = {:.3} d",
-                e.time_s, e.disks[0], e.collisions, e.x_d, e.z_d
+                "inelastic collapse at t = {:.9} s: disk {} made {} collisions in a row, each slower than \
+                 the one two before, until double precision could no longer follow them (estimated \
+                 accumulation at t = {:.9} s), at x = {:.3} d, z = {:.3} d",
+                e.time_s, e.disks[0], e.collisions, e.accumulation_s, e.x_d, e.z_d
             ),
             Stop::Crowded { disk, time } => {
                 format!("disk {disk} entered an overfull cell at t = {time:.9} s: disks overlap")
@@ -1101,13 +1102,19 @@ where
         Ok(())
     }
 
-    /// Books a collision of the given disks for collapse detection; an episode is filed, and
-    /// stops the run if the scene says so.
-    fn watch_collapse(&mut self, disks: &[usize]) -> Result<(), Stop> {
+    /// Books `impact`, a collision of the given disks (one: with the container), for collapse
+    /// detection; an episode is filed, and stops the run if the scene says so.
+    fn watch_collapse(&mut self, disks: &[usize], impact: Impact) -> Result<(), Stop> {
         let now = self.now;
-        for &i in disks {
-            if self.collapse.record(i, now) {
-                let episode = self.episode(i);
+        for (k, &i) in disks.iter().enumerate() {
+            let partner = (disks.len() == 2).then(|| disks[1 - k]);
+            let touching_previous = self
+                .collapse
+                .previous_partner(i)
+                .is_some_and(|previous| Some(previous) != partner && self.touching(i, previous));
+            let side = Side { disk: i, partner, touching_previous };
+            if let Some(recorded) = self.collapse.record(side, now, impact) {
+                let episode = self.episode(i, recorded, impact.regularised);
                 self.collapse.file(episode.clone());
                 if self.collapse.rules().stop {
                     return Err(Stop::Collapse(episode));
@@ -1117,8 +1124,16 @@ where
         Ok(())
     }
 
-    /// The episode completed by disk `i` now: it and its neighbours that are in a burst too.
-    fn episode(&self, i: usize) -> Episode {
+    /// Whether disks `i` and `j` touch now to the round-off of their positions.
+    #[inline(never)]
+    fn touching(&self, i: usize, j: usize) -> bool {
+        let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
+        let gap = self.nearest_image(q - p).norm() - 2.0 * self.setup.disk.radius;
+        gap <= ROUND_OFF_ULPS * Real::EPSILON * p.abs().max().max(q.abs().max())
+    }
+
+    /// The episode completed by disk `i` now: it and its neighbours in an accumulating run too.
+    fn episode(&self, i: usize, recorded: Recorded, regularised: bool) -> Episode {
         let d = 2.0 * self.setup.disk.radius;
         let position = self.position_of(&self.disks[i], self.now);
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
@@ -1127,7 +1142,7 @@ where
         let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
         for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
-                if j as usize != i && self.collapse.rapid(j as usize) > 0 {
+                if j as usize != i && self.collapse.run(j as usize) > 0 {
                     disks.push(j as usize);
                 }
             }
@@ -1137,7 +1152,9 @@ where
             disks,
             x_d: position.x / d,
             z_d: position.y / d,
-            collisions: self.collapse.rules().max_rapid,
+            collisions: recorded.run,
+            accumulation_s: recorded.accumulation,
+            regularised,
         }
     }
 
@@ -1169,19 +1186,20 @@ where
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
+        let scale = a.velocity.norm() + b.velocity.norm();
         if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
             let (motion, support) = if upper == i { (a, b) } else { (b, a) };
-            self.come_to_rest_on(upper, lower, motion, support, observer);
+            let speed = self.come_to_rest_on(upper, lower, motion, support, observer);
             self.predict(i);
             self.predict(j);
-            return self.watch_collapse(&[i, j]);
+            return self.watch_collapse(&[i, j], Impact { speed, scale, regularised: false });
         }
         if self.disks[i].riding() && self.disks[j].riding() {
             let approach = (a.velocity - b.velocity).dot(&n);
             let (first, second) = (self.stack_of(i), self.stack_of(j));
             if approach > 0.0 && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
                 self.collide_stacks(first, second, approach, (i, j), observer);
-                return self.watch_collapse(&[i, j]);
+                return self.watch_collapse(&[i, j], Impact { speed: approach, scale, regularised: false });
             }
         } else if self.disks[i].riding() || self.disks[j].riding() {
             let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
@@ -1190,7 +1208,8 @@ where
                 return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
             }
         }
-        let outcome = if self.collapse.tc_applies(&[i, j], self.now) {
+        let tc = self.collapse.tc_applies(&[i, j], self.now);
+        let outcome = if tc {
             disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, a, b)
         } else {
             disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
@@ -1219,7 +1238,11 @@ where
         }
         self.predict(i);
         self.predict(j);
-        if outcome.normal_speed > 0.0 { self.watch_collapse(&[i, j]) } else { Ok(()) }
+        if outcome.normal_speed > 0.0 {
+            self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, scale, regularised: tc })
+        } else {
+            Ok(())
+        }
     }
 
     /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
@@ -1341,7 +1364,8 @@ where
         observer: &mut dyn Observer,
     ) -> Result<(), Stop> {
         let (i, j) = pair;
-        let outcome = if self.collapse.tc_applies(&[i, j], self.now) {
+        let tc = self.collapse.tc_applies(&[i, j], self.now);
+        let outcome = if tc {
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, towards, support, motion)
         } else {
             disk_surface(&self.law, &Frictionless, &self.setup.disk, towards, support, motion)
@@ -1367,7 +1391,8 @@ where
         });
         self.predict(i);
         self.predict(j);
-        self.watch_collapse(&[i, j])
+        let scale = motion.velocity.norm() + support.norm();
+        self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, scale, regularised: tc })
     }
 
     /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
@@ -1388,7 +1413,8 @@ where
 
     /// Disk `upper` comes to rest on the resting disk `lower`: it takes on `lower`'s velocity
     /// (a perfectly inelastic contact with a body carried by the bottom; its spin is kept) and
-    /// from then on moves with the container, at its present height above the bottom.
+    /// from then on moves with the container, at its present height above the bottom. Returns the
+    /// normal speed it met `lower` with.
     fn come_to_rest_on(
         &mut self,
         upper: usize,
@@ -1396,7 +1422,7 @@ where
         motion: Motion,
         support: Motion,
         observer: &mut dyn Observer,
-    ) {
+    ) -> Real {
         let m = self.setup.disk.mass;
         let change = support.velocity - motion.velocity;
         let dissipated = 0.5 * m * change.norm_squared();
@@ -1410,13 +1436,15 @@ where
         self.ledger.dissipated_j += dissipated;
         self.ledger.wall_work_j += work;
         let normal = self.position_of(&self.disks[lower], self.now) - self.position_of(&self.disks[upper], self.now);
+        let normal_speed = -change.dot(&normal.normalize());
         observer.collision(&CollisionEvent {
             time: self.now,
             kind: CollisionKind::Pair(upper, lower),
-            normal_speed: -change.dot(&normal.normalize()),
+            normal_speed,
             dissipated,
             work,
         });
+        normal_speed
     }
 
     fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
@@ -1464,6 +1492,7 @@ where
         let lands = matches!(surface, Contact::Bottom | Contact::Top)
             && approach.abs() < self.setup.resting_speed
             && self.drive.acceleration(t) > -self.setup.gravity;
+        let tc = !lands && self.collapse.tc_applies(&[i], t);
         let outcome = if lands {
             // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
             let mut outcome = disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a);
@@ -1475,7 +1504,7 @@ where
                 self.counters.halt += 1;
             }
             outcome
-        } else if self.collapse.tc_applies(&[i], t) {
+        } else if tc {
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
         } else {
             disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
@@ -1510,7 +1539,12 @@ where
             });
         }
         self.predict(i);
-        if applied { self.watch_collapse(&[i]) } else { Ok(()) }
+        if applied {
+            let scale = a.velocity.norm() + wall_velocity.norm();
+            self.watch_collapse(&[i], Impact { speed: outcome.normal_speed, scale, regularised: tc })
+        } else {
+            Ok(())
+        }
     }
 
     /// The resting disks that slide as one body with the resting disk `i`: the disk at the foot

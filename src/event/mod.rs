@@ -187,12 +187,10 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
             stall_span: 1e-9 * period,
             full_checks: self.options.full_checks,
             collapse: CollapseRules {
-                contact_time: match scene.collapse.response {
+                contact_fraction: match scene.collapse.response {
                     model::CollapseResponse::Stop => 0.0,
-                    model::CollapseResponse::Tc { contact_s } => contact_s,
+                    model::CollapseResponse::Tc { contact_fraction } => contact_fraction,
                 },
-                rapid_interval: scene.collapse.rapid_s,
-                max_rapid: scene.collapse.max_rapid,
                 stop: scene.collapse.response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,

@@ -16,14 +16,14 @@ pub struct CollapseSummary {
     pub detected: bool,
     /// Episodes detected.
     pub episodes: u64,
-    /// The first episode (time, disks, where, collisions), if any.
+    /// The first episode (time, disks, where, collisions, accumulation time), if any.
     pub first: Option<Episode>,
     /// The latest episode, if any.
     pub latest: Option<Episode>,
     /// The response in force: "stop" or "tc".
     pub response: &'static str,
-    /// TC contact duration t_c in s (0 when the response is "stop").
-    pub tc_contact_s: f64,
+    /// TC contact duration as a fraction of a disk's free time (0 when the response is "stop").
+    pub tc_contact_fraction: f64,
     /// Collisions made elastic and smooth by the TC rule.
     pub tc_collisions: u64,
 }
@@ -36,7 +36,7 @@ impl From<&CollapseLog> for CollapseSummary {
             first: log.first.clone(),
             latest: log.latest.clone(),
             response: if log.rules().stop { "stop" } else { "tc" },
-            tc_contact_s: log.rules().contact_time,
+            tc_contact_fraction: log.rules().contact_fraction,
             tc_collisions: log.tc_collisions,
         }
     }

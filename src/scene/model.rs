@@ -117,28 +117,17 @@ impl Default for Resting {
     }
 }
 
-/// Inelastic-collapse detection and response.
-///
-/// A collision that comes less than `rapid_s` after the disk's previous collision is rapid;
-/// `max_rapid` consecutive rapid collisions of one disk make a collapse episode.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// What the engine does about inelastic collapse. Detection has no parameters and no units
+/// (`event::collapse`): an episode is an accumulating run of eight or more collisions of one
+/// disk, each with a normal speed below that of its collision two before, ending in one double
+/// precision cannot follow (at the same instant as the previous one, or with a normal speed at
+/// the round-off of the velocities) or one the TC rule took over.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Collapse {
-    /// Longest interval (s) between two collisions of a disk that counts as rapid.
-    #[serde(default = "default_rapid_s")]
-    pub rapid_s: f64,
-    /// Consecutive rapid collisions of one disk that make an episode.
-    #[serde(default = "default_max_rapid")]
-    pub max_rapid: u32,
     /// What the engine does about collapse.
     #[serde(default)]
     pub response: CollapseResponse,
-}
-
-impl Default for Collapse {
-    fn default() -> Self {
-        Collapse { rapid_s: default_rapid_s(), max_rapid: default_max_rapid(), response: CollapseResponse::default() }
-    }
 }
 
 /// The response to inelastic collapse.
@@ -147,18 +136,22 @@ impl Default for Collapse {
 pub enum CollapseResponse {
     /// Stop the run at the first episode and report it.
     Stop,
-    /// The TC model (Luding & McNamara 1998), always in force: a collision is elastic and
-    /// leaves the tangential motion alone when either disk collided less than `contact_s` ago.
-    /// Episodes are still detected and reported, and the run goes on.
+    /// The TC model (Luding & McNamara 1998) in each disk's own time scale, for collapse in
+    /// progress: a collision is elastic and leaves the tangential motion alone when either disk
+    /// is in an accumulating run (see `Collapse`) and collided less than `contact_fraction` of
+    /// its free time ago (the interval its run started from), a collision at the same instant
+    /// included. Episodes are still detected and reported, and the run goes on.
     Tc {
-        /// The contact duration t_c in seconds.
-        contact_s: f64,
+        /// The contact duration as a fraction of the disk's free time.
+        contact_fraction: f64,
     },
 }
 
 impl Default for CollapseResponse {
     fn default() -> Self {
-        CollapseResponse::Tc { contact_s: 1e-9 }
+        // Far below the factor (about 1e-6) by which a finite collision sequence near the
+        // collapse threshold shrinks a disk's intervals: the rule leaves those alone.
+        CollapseResponse::Tc { contact_fraction: 1e-9 }
     }
 }
 
@@ -408,12 +401,6 @@ fn default_alpha() -> f64 {
 }
 fn default_e() -> f64 {
     0.75
-}
-fn default_rapid_s() -> f64 {
-    1e-6
-}
-fn default_max_rapid() -> u32 {
-    1000
 }
 fn default_delta() -> f64 {
     0.28

@@ -69,12 +69,9 @@ pub const MIN_CELL_D: f64 = 0.05;
 pub const ONSET_THRESHOLD_D: (f64, f64) = (0.0, 1e6);
 /// Least mean count of a cell with a Mach number.
 pub const MACH_MIN_COUNT: (f64, f64) = (0.0, 1e6);
-/// Rapid-collision interval of collapse detection, in s.
-pub const RAPID_S: (f64, f64) = (1e-15, 1e3);
-/// Consecutive rapid collisions that make a collapse episode.
-pub const MAX_RAPID: (u32, u32) = (2, 1_000_000_000);
-/// TC contact duration in s.
-pub const CONTACT_S: (f64, f64) = (0.0, 1.0);
+/// TC contact duration as a fraction of a disk's free time (a tenth at most: the rule is for
+/// collisions that the hard-disk dynamics cannot tell apart, not for ordinary ones).
+pub const CONTACT_FRACTION: (f64, f64) = (0.0, 0.1);
 /// Longest scene name in bytes (it names the output directory).
 pub const MAX_NAME_BYTES: usize = 200;
 
@@ -179,9 +176,8 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
     put("statistics.cell_width_d", s.cell_width_d);
     put("statistics.cell_height_d", s.cell_height_d);
     put("statistics.mach_min_count", s.mach_min_count);
-    put("collapse.rapid_s", scene.collapse.rapid_s);
-    if let CollapseResponse::Tc { contact_s } = scene.collapse.response {
-        put("collapse.response.contact_s", contact_s);
+    if let CollapseResponse::Tc { contact_fraction } = scene.collapse.response {
+        put("collapse.response.contact_fraction", contact_fraction);
     }
     out
 }
@@ -280,11 +276,9 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
             }
         }
     }
-    v.within("collapse.rapid_s", scene.collapse.rapid_s, RAPID_S, "s");
     v.within("resting.speed_m_s", scene.resting.speed_m_s, RESTING_SPEED_M_S, "m/s; 0 turns resting contact off");
-    v.count("collapse.max_rapid", scene.collapse.max_rapid, MAX_RAPID);
-    if let CollapseResponse::Tc { contact_s } = scene.collapse.response {
-        v.within("collapse.response.contact_s", contact_s, CONTACT_S, "s");
+    if let CollapseResponse::Tc { contact_fraction } = scene.collapse.response {
+        v.within("collapse.response.contact_fraction", contact_fraction, CONTACT_FRACTION, "of a disk's free time");
     }
     let c = &scene.container;
     let width_ok = v.within("container.width_d", c.width_d, CONTAINER_D, "d");

@@ -44,7 +44,7 @@ for w in 10 20 40; do
 done
 one "Hexagonal(0.85) on a plate" "hexagonal" "${SHORT[@]}" --set disks.count=500 --set container.width_d=40 \
   --set container.height_d=40 --set 'disks.placement=Hexagonal(0.85)' --set drive.gamma=0.5
-one "zig-zag column" "zigzag-column" "$REPO/scenarios/collapse-column.ron" "${SHORT[@]}" --set 'collapse.response=Tc(contact_s: 1e-9)' \
+one "zig-zag column" "zigzag-column" "$REPO/scenarios/collapse-column.ron" "${SHORT[@]}" --set 'collapse.response=Tc(contact_fraction: 1e-9)' \
   --set run.max_events=50000000
 one "upright column" "upright-column" "$HERE/upright-column.ron" "${SHORT[@]}"
 for e in 0.3 0.5 0.7 0.9 0.95; do
@@ -52,7 +52,7 @@ for e in 0.3 0.5 0.7 0.9 0.95; do
     extra=()
     [[ $sides == Walls ]] && extra=(--set container.sides=Walls --set bottom=Flat)
     one "cooling gas, $sides" "gas-$sides-e$e" "$REPO/scenarios/collapse-cooling-gas.ron" --set run.cycles=1 \
-      --set run.max_events=50000000 --set "restitution=Constant($e)" --set 'collapse.response=Tc(contact_s: 1e-9)' "${extra[@]}"
+      --set run.max_events=50000000 --set "restitution=Constant($e)" --set 'collapse.response=Tc(contact_fraction: 1e-9)' "${extra[@]}"
   done
 done
 
