@@ -1,0 +1,182 @@
+//! The stress corpus of issue 11 in short form, for CI: the scene classes of
+//! `validation/hard-cases/stress.sh`, seed 1, cut to a few cycles, with the corpus' criteria:
+//! the run completes (no pinned, stalled, crawling or budget stop), the deepest overlap is at
+//! most 1e-11 d and the energy ledger closes to 1e-11; the paper scene's variants also make at
+//! most 5 times the events per cycle of the paper scene with its own law.
+//!
+//! The classes that do not meet them yet are in `classes_that_do_not_complete_yet`, ignored so
+//! that CI stays green while they are worked on; `cargo test --release --test stress_corpus --
+//! --ignored --nocapture` shows where each stands. The full corpus (3–5 seeds, 20 cycles) is
+//! `validation/hard-cases/stress.sh`.
+
+mod common;
+
+use common::event_runs::{paper, run};
+use vibrobed::event::Report;
+use vibrobed::event::engine::Stop;
+use vibrobed::scene::load::load_scene_str;
+use vibrobed::scene::model::Scene;
+
+/// Deepest overlap the corpus allows, in diameters.
+const OVERLAP_D: f64 = 1e-11;
+/// Largest relative closing error of the ledger the corpus allows.
+const LEDGER: f64 = 1e-11;
+/// Events per cycle a variant of the paper scene may make, over the paper scene's own.
+const EVENTS_PER_CYCLE: f64 = 5.0;
+/// No class needs anywhere near this many events in its short form.
+const BUDGET: u64 = 20_000_000;
+
+/// A scene file of the repository with `--set` overrides.
+fn file(path: &str, overrides: &[&str]) -> Scene {
+    let path = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap();
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load_scene_str(&path, &text, &overrides).expect("valid overrides")
+}
+
+/// A class: its label and scene (seed 1, short).
+struct Class {
+    label: String,
+    scene: Scene,
+    /// Whether it is a variant of the paper scene (held to its events per cycle).
+    paper_variant: bool,
+}
+
+fn class(label: impl Into<String>, scene: Scene, paper_variant: bool) -> Class {
+    Class { label: label.into(), scene, paper_variant }
+}
+
+/// The paper scene from rest, two cycles, with `overrides`.
+fn paper_short(overrides: &[&str]) -> Scene {
+    paper(&[&["run.transient_cycles=0", "run.cycles=2"], overrides].concat())
+}
+
+/// A narrow box of the paper's depth at a resting speed.
+fn narrow_box(width: u32, resting: &str) -> Scene {
+    let count = format!("disks.count={}", 2500 * width / 200);
+    let (width, resting) = (format!("container.width_d={width}"), format!("resting.speed_m_s={resting}"));
+    paper_short(&[&width, &count, &resting])
+}
+
+/// A freely cooling gas, periodic or walled, for a tenth of a second.
+fn gas(e: f64, walled: bool) -> Class {
+    let restitution = format!("restitution=Constant({e})");
+    let mut overrides = vec!["run.cycles=0.1", "collapse.response=Tc(contact_fraction: 1e-9)", &restitution];
+    if walled {
+        overrides.extend(["container.sides=Walls", "bottom=Flat"]);
+    }
+    let label = format!("gas {} e = {e}", if walled { "walled" } else { "periodic" });
+    class(label, file("scenarios/collapse-cooling-gas.ron", &overrides), false)
+}
+
+/// The events per cycle of a run.
+fn events_per_cycle(report: &Report, scene: &Scene) -> f64 {
+    report.counters.total as f64 / (report.simulated_time / scene.drive.period_s())
+}
+
+/// Runs the classes against the criteria; returns what each failed (empty: all met them).
+fn check(classes: Vec<Class>) -> Vec<String> {
+    let (reference, _) = run(paper_short(&[]), BUDGET);
+    let reference = events_per_cycle(&reference, &paper_short(&[]));
+    let mut failures = Vec::new();
+    for Class { label, scene, paper_variant } in classes {
+        let (report, _) = run(scene.clone(), BUDGET);
+        let mut problems = Vec::new();
+        if report.stop != Stop::Completed {
+            problems.push(report.stop.describe());
+        }
+        if report.max_overlap_d > OVERLAP_D {
+            problems.push(format!("overlap {:e} d", report.max_overlap_d));
+        }
+        if report.ledger.ledger_error_rel > LEDGER {
+            problems.push(format!("ledger {:e}", report.ledger.ledger_error_rel));
+        }
+        let ratio = events_per_cycle(&report, &scene) / reference;
+        if paper_variant && ratio > EVENTS_PER_CYCLE {
+            problems.push(format!("{ratio:.1} times the paper scene's events per cycle"));
+        }
+        eprintln!(
+            "{label}: {} in {:.1} s; {ratio:.2} × the paper's events per cycle; {} episodes, {} TC collisions",
+            report.stop.describe(),
+            report.wall_time_s,
+            report.collapse.episodes,
+            report.collapse.tc_collisions
+        );
+        if !problems.is_empty() {
+            failures.push(format!("{label}: {}", problems.join("; ")));
+        }
+    }
+    failures
+}
+
+/// The classes that meet the criteria today.
+#[test]
+fn classes_that_complete() {
+    let mut classes = vec![
+        class("paper scene, its law", paper_short(&[]), true),
+        class("paper scene, Constant(0.9)", paper_short(&["restitution=Constant(0.9)"]), true),
+        class("paper scene, Γ = 20", paper_short(&["drive.gamma=20"]), true),
+        class(
+            "structured bottom, Reverse walls",
+            file(
+                "scenarios/huang-fig2-structured.ron",
+                &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Reverse"],
+            ),
+            false,
+        ),
+        class("upright column", file("validation/hard-cases/upright-column.ron", &["run.cycles=5"]), false),
+    ];
+    classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-4 m/s"), narrow_box(w, "1e-4"), true)));
+    for e in [0.3, 0.5, 0.7, 0.9, 0.95] {
+        classes.extend([gas(e, false), gas(e, true)]);
+    }
+    let failures = check(classes);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The classes of the corpus that still stop early (issue 11, part 2): pinned or stalled at one
+/// instant in the resting layer or a column's packing, or crawling in the gaps of the
+/// structured bottom.
+#[test]
+#[ignore = "issue 11 part 2: these classes still stop pinned, stalled or crawling"]
+fn classes_that_do_not_complete_yet() {
+    let mut classes: Vec<Class> = [0.0, 0.3, 0.5, 0.75]
+        .map(|e| {
+            class(format!("paper scene, Constant({e})"), paper_short(&[&format!("restitution=Constant({e})")]), true)
+        })
+        .into();
+    classes.extend(
+        [0.5, 0.9, 1.2]
+            .map(|g| class(format!("paper scene, Γ = {g}"), paper_short(&[&format!("drive.gamma={g}")]), true)),
+    );
+    // Completed under the old TC rule (every collision within 1e-9 s of a disk's previous one
+    // elastic, a chatter at that time scale); under the new rule, which waits for a collapse in
+    // progress, the column collapses into a packing leaning on the walls and stops pinned.
+    classes.push(class(
+        "zig-zag column",
+        file("scenarios/collapse-column.ron", &["collapse.response=Tc(contact_fraction: 1e-9)", "run.cycles=5"]),
+        false,
+    ));
+    classes.push(class(
+        "structured bottom, Smooth walls",
+        file(
+            "scenarios/huang-fig2-structured.ron",
+            &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Smooth"],
+        ),
+        false,
+    ));
+    classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
+    classes.push(class(
+        "Hexagonal(0.85) on a plate, Γ = 0.5",
+        paper_short(&[
+            "disks.count=500",
+            "container.width_d=40",
+            "container.height_d=40",
+            "disks.placement=Hexagonal(0.85)",
+            "drive.gamma=0.5",
+        ]),
+        true,
+    ));
+    let failures = check(classes);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
