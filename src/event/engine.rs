@@ -191,8 +191,8 @@ impl Stop {
             ),
             Stop::Pinned { disk, time, events } => format!(
                 "disk {disk} pinned at t = {time:.9} s: {events} predicted contacts in a row at one instant had \
-                 zero normal speed while it is pushed into its partner (a disk resting on another disk, or on \
-                 the bottom with resting contact off: impulses cannot resolve it)"
+                 zero normal speed while it is pushed into its partner (a disk pressed into a packing at one \
+                 instant, against the bottom, a wall or resting disks: impulses cannot resolve it)"
             ),
             Stop::Collapse(e) => format!(
                 "inelastic collapse at t = {:.9} s: disk {} made {} collisions in a row, each slower than \
