@@ -1,9 +1,8 @@
 //! Inelastic collapse without units: each disk's collisions are compared with its own earlier
 //! ones, and an episode is a run of accumulating collisions (each one's normal speed below that
 //! of the collision two before, or at the same instant as the previous one) that double
-//! precision can no longer follow. Also the TC rule
-//! (Luding & McNamara 1998) in the disk's own time scale, which decides which collisions are
-//! made elastic.
+//! precision can no longer follow. Also the TC rule (Luding & McNamara 1998) in the disk's own
+//! time scale, which decides which collisions of a collapse in progress are made elastic.
 //!
 //! Why this rule: in a collapse the relative velocities shrink geometrically (every two
 //! collisions in a line, where a disk alternates between its two partners or a partner and a
@@ -13,7 +12,7 @@
 //! shrinks too, but ends while both are still resolved, except for rare starts that need more
 //! than double precision (`tests/collapse_verdict.rs` decides and counts both).
 
-use crate::math::Real;
+use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};
 
 /// Accumulating collisions of one disk in a row that, with one double precision cannot follow,
@@ -28,9 +27,10 @@ const CONTAINER: u32 = u32::MAX;
 /// The scene's collapse rules.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CollapseRules {
-    /// TC contact duration as a fraction of the disk's free time: a collision that comes less
-    /// than this fraction of its free time after the disk's previous one (one at the same
-    /// instant included) is elastic and smooth. 0 turns the TC model off.
+    /// TC contact duration as a fraction of the disk's free time: a collision of a disk in an
+    /// accumulating run of [`ACCUMULATING`] or more that comes less than this fraction of its
+    /// free time after its previous one (or at the same instant) is elastic and smooth. 0 turns
+    /// the TC model off.
     pub contact_fraction: Real,
     /// Stop the run at the first episode (otherwise record it and go on).
     pub stop: bool,
@@ -82,10 +82,18 @@ struct Burst {
 pub struct Impact {
     /// Its normal speed (relative, approaching).
     pub speed: Real,
-    /// The sum of the magnitudes of the velocities it was computed from.
-    pub scale: Real,
+    /// The two velocities it was computed from (a surface's as the second).
+    pub velocities: [Vec2; 2],
     /// Whether the TC rule made it elastic.
     pub regularised: bool,
+}
+
+impl Impact {
+    /// The sum of the magnitudes of its velocities, which its speed's round-off is relative to
+    /// (taken only for a disk whose run could make an episode: two square roots).
+    fn scale(&self) -> Real {
+        self.velocities[0].norm() + self.velocities[1].norm()
+    }
 }
 
 /// One disk's part in an impact.
@@ -187,9 +195,13 @@ impl CollapseLog {
         }
         burst.speeds = [impact.speed, burst.speeds[0]];
         burst.free_time = if accumulating { burst.free_time.max(interval) } else { interval };
-        let unresolved =
-            interval == 0.0 || impact.speed <= ROUND_OFF_ULPS * Real::EPSILON * impact.scale || side.touching_previous;
-        if burst.run < ACCUMULATING || !(unresolved || impact.regularised) || burst.filed {
+        if burst.run < ACCUMULATING || burst.filed {
+            return None;
+        }
+        let unresolved = interval == 0.0
+            || impact.speed <= ROUND_OFF_ULPS * Real::EPSILON * impact.scale()
+            || side.touching_previous;
+        if !(unresolved || impact.regularised) {
             return None;
         }
         burst.filed = true;
@@ -229,7 +241,7 @@ mod tests {
 
     /// An impact at `speed` among velocities of magnitude 1.
     fn at(speed: Real) -> Impact {
-        Impact { speed, scale: 1.0, regularised: false }
+        Impact { speed, velocities: [Vec2::new(1.0, 0.0), Vec2::zeros()], regularised: false }
     }
 
     #[test]

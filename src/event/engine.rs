@@ -1186,20 +1186,20 @@ where
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
-        let scale = a.velocity.norm() + b.velocity.norm();
+        let velocities = [a.velocity, b.velocity];
         if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
             let (motion, support) = if upper == i { (a, b) } else { (b, a) };
             let speed = self.come_to_rest_on(upper, lower, motion, support, observer);
             self.predict(i);
             self.predict(j);
-            return self.watch_collapse(&[i, j], Impact { speed, scale, regularised: false });
+            return self.watch_collapse(&[i, j], Impact { speed, velocities, regularised: false });
         }
         if self.disks[i].riding() && self.disks[j].riding() {
             let approach = (a.velocity - b.velocity).dot(&n);
             let (first, second) = (self.stack_of(i), self.stack_of(j));
             if approach > 0.0 && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
                 self.collide_stacks(first, second, approach, (i, j), observer);
-                return self.watch_collapse(&[i, j], Impact { speed: approach, scale, regularised: false });
+                return self.watch_collapse(&[i, j], Impact { speed: approach, velocities, regularised: false });
             }
         } else if self.disks[i].riding() || self.disks[j].riding() {
             let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
@@ -1239,7 +1239,7 @@ where
         self.predict(i);
         self.predict(j);
         if outcome.normal_speed > 0.0 {
-            self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, scale, regularised: tc })
+            self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
         } else {
             Ok(())
         }
@@ -1391,8 +1391,8 @@ where
         });
         self.predict(i);
         self.predict(j);
-        let scale = motion.velocity.norm() + support.norm();
-        self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, scale, regularised: tc })
+        let velocities = [motion.velocity, support];
+        self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
     }
 
     /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
@@ -1540,8 +1540,8 @@ where
         }
         self.predict(i);
         if applied {
-            let scale = a.velocity.norm() + wall_velocity.norm();
-            self.watch_collapse(&[i], Impact { speed: outcome.normal_speed, scale, regularised: tc })
+            let velocities = [a.velocity, wall_velocity];
+            self.watch_collapse(&[i], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
         } else {
             Ok(())
         }

@@ -119,9 +119,10 @@ impl Default for Resting {
 
 /// What the engine does about inelastic collapse. Detection has no parameters and no units
 /// (`event::collapse`): an episode is an accumulating run of eight or more collisions of one
-/// disk, each with a normal speed below that of its collision two before, ending in one double
-/// precision cannot follow (at the same instant as the previous one, or with a normal speed at
-/// the round-off of the velocities) or one the TC rule took over.
+/// disk, each with a normal speed below that of its collision two before or at the same instant
+/// as the previous one, ending in one double precision cannot follow (at the same instant, with
+/// a normal speed at the round-off of the velocities, or still touching the previous partner to
+/// the round-off of the positions) or one the TC rule took over.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Collapse {
