@@ -30,7 +30,7 @@
 
 mod common;
 
-use common::event_runs::{disk, paper};
+use common::event_runs::{disk, paper, scene_file};
 use proptest::prelude::*;
 use vibrobed::event::engine::Stop;
 use vibrobed::event::{Options, simulate};
@@ -329,10 +329,7 @@ fn the_map_has_the_wall_threshold() {
 /// between the plate and a disk above collides with both eight times at one instant; see README.)
 #[test]
 fn no_episode_in_an_elastic_gas_or_the_paper_scene() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/collapse-cooling-gas.ron");
-    let text = std::fs::read_to_string(path).unwrap();
-    let overrides = ["restitution=Constant(1.0)".to_string(), "run.max_events=500000".to_string()];
-    let gas = vibrobed::scene::load::load_scene_str(path, &text, &overrides).unwrap();
+    let gas = scene_file("scenarios/collapse-cooling-gas.ron", &["restitution=Constant(1.0)", "run.max_events=500000"]);
     let layer = paper(&["run.transient_cycles=0", "run.cycles=1", "collapse.response=Stop"]);
     for (scene, expected) in [(gas, Stop::EventBudget(500_000)), (layer, Stop::Completed)] {
         let report = simulate(&scene, &Options::default(), &mut Silent);

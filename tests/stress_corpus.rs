@@ -11,10 +11,9 @@
 
 mod common;
 
-use common::event_runs::{paper, run};
+use common::event_runs::{paper, run, scene_file as file};
 use vibrobed::event::Report;
 use vibrobed::event::engine::Stop;
-use vibrobed::scene::load::load_scene_str;
 use vibrobed::scene::model::Scene;
 
 /// Deepest overlap the corpus allows, in diameters.
@@ -25,14 +24,6 @@ const LEDGER: f64 = 1e-11;
 const EVENTS_PER_CYCLE: f64 = 5.0;
 /// No class needs anywhere near this many events in its short form.
 const BUDGET: u64 = 20_000_000;
-
-/// A scene file of the repository with `--set` overrides.
-fn file(path: &str, overrides: &[&str]) -> Scene {
-    let path = format!("{}/{path}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap();
-    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    load_scene_str(&path, &text, &overrides).expect("valid overrides")
-}
 
 /// A class: its label and scene (seed 1, short).
 struct Class {

@@ -25,6 +25,13 @@ pub fn paper(overrides: &[&str]) -> Scene {
     load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &overrides).expect("valid overrides")
 }
 
+/// A scene file of the repository (path relative to its root) with `--set` overrides.
+pub fn scene_file(path: &str, overrides: &[&str]) -> Scene {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    vibrobed::scene::load_scene(Some(&path), &overrides).expect("valid overrides")
+}
+
 /// Every collision and, for each frame, the time, disk 0's centre and the plate's height.
 #[derive(Default)]
 pub struct Log {
