@@ -262,8 +262,8 @@ fn three_on_a_line_separate_above_the_collapse_threshold() {
 /// times converge to t* = 0.2714286 d/u. The engine follows the sequence until the gaps reach
 /// the round-off of the positions (a disk still touches its previous partner): with
 /// `collapse.response: Stop` it stops there with an inelastic-collapse report naming a disk of
-/// the line, just before t*; with the TC model (the default) the collisions of the run from then
-/// on are elastic, the episode is reported and the run completes.
+/// the line, just before t*; with the default response the cluster is settled at once (see
+/// `event::settle`), the episode is reported and the run completes.
 #[test]
 fn three_on_a_line_collapse_below_the_threshold() {
     let e = 0.05;
@@ -288,11 +288,18 @@ fn three_on_a_line_collapse_below_the_threshold() {
         episode.collisions >= vibrobed::event::collapse::ACCUMULATING && log.pairs() >= episode.collisions as usize
     );
 
+    // With the default response the collapse, once at one instant, is settled at once: the
+    // three move on together at their centre of mass velocity (0 here), where the sequence
+    // left them 1e-7 u apart in speed.
     let (report, _) = three_on_a_line(e, CollapseResponse::default());
     assert_completed(&report, 1_000);
-    assert!(report.collapse.tc_collisions > 0);
-    let first = report.collapse.first.as_ref().expect("the regularised episode is reported");
+    assert!(report.collapse.clusters > 0 && report.collapse.unsettled_clusters == 0, "{:?}", report.collapse);
+    // The episode that round-off ends is reported, then the one the settling took over.
+    let first = report.collapse.first.as_ref().expect("the episode is reported");
     assert!((first.accumulation_s - t_star).abs() < 1e-8 * t_star, "{first:?}");
+    assert!(report.collapse.latest.as_ref().is_some_and(|e| e.regularised), "{:?}", report.collapse.latest);
+    let v: Vec<Real> = report.final_state.iter().map(|s| s.1.x).collect();
+    assert!(v.iter().all(|v| v.abs() <= 1e-15), "not moving together: {v:?}");
     assert_eq!(report.counters.side_wall, 0);
 }
 

@@ -87,11 +87,13 @@ fn check(classes: Vec<Class>) -> Vec<String> {
             problems.push(format!("{ratio:.1} times the paper scene's events per cycle"));
         }
         eprintln!(
-            "{label}: {} in {:.1} s; {ratio:.2} × the paper's events per cycle; {} episodes, {} TC collisions",
+            "{label}: {} in {:.1} s; {ratio:.2} × the paper's events per cycle; {} episodes, {} TC collisions, \
+             {} clusters settled",
             report.stop.describe(),
             report.wall_time_s,
             report.collapse.episodes,
-            report.collapse.tc_collisions
+            report.collapse.tc_collisions,
+            report.collapse.clusters
         );
         if !problems.is_empty() {
             failures.push(format!("{label}: {}", problems.join("; ")));

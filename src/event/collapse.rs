@@ -2,7 +2,8 @@
 //! ones, and an episode is a run of accumulating collisions (each one's normal speed below that
 //! of the collision two before, or at the same instant as the previous one) that double
 //! precision can no longer follow. Also the TC rule (Luding & McNamara 1998) in the disk's own
-//! time scale, which decides which collisions of a collapse in progress are made elastic.
+//! time scale, which decides which collisions of a collapse in progress are made elastic, and
+//! when a collapse has reached one instant, so that its cluster is settled at once (`settle`).
 //!
 //! Why this rule: in a collapse the relative velocities shrink geometrically (every two
 //! collisions in a line, where a disk alternates between its two partners or a partner and a
@@ -53,7 +54,8 @@ pub struct Episode {
     /// When the collisions would have accumulated, in s: extrapolated from the disk's last
     /// intervals as a geometric series (the detection time if they do not shrink).
     pub accumulation_s: Real,
-    /// Whether the TC rule took the run over (otherwise round-off ended it).
+    /// Whether the TC rule or a settling of its cluster took the run over (otherwise
+    /// round-off ended it).
     pub regularised: bool,
 }
 
@@ -84,7 +86,7 @@ pub struct Impact {
     pub speed: Real,
     /// The two velocities it was computed from (a surface's as the second).
     pub velocities: [Vec2; 2],
-    /// Whether the TC rule made it elastic.
+    /// Whether the TC rule made it elastic, or it was a cluster settled at once.
     pub regularised: bool,
 }
 
@@ -130,6 +132,14 @@ pub struct CollapseLog {
     pub latest: Option<Episode>,
     /// Collisions made elastic and smooth by the TC rule.
     pub tc_collisions: u64,
+    /// Clusters settled at once (see `settle`).
+    pub clusters: u64,
+    /// Disks in them, summed.
+    pub cluster_disks: u64,
+    /// Contacts given an impulse in them, summed.
+    pub cluster_impulses: u64,
+    /// Clusters whose settling reached its sweep limit (left to collide pair by pair).
+    pub unsettled_clusters: u64,
 }
 
 impl CollapseLog {
@@ -144,7 +154,18 @@ impl CollapseLog {
             filed: false,
             free_time: 0.0,
         };
-        CollapseLog { rules, bursts: vec![quiet; disks], episodes: 0, first: None, latest: None, tc_collisions: 0 }
+        CollapseLog {
+            rules,
+            bursts: vec![quiet; disks],
+            episodes: 0,
+            first: None,
+            latest: None,
+            tc_collisions: 0,
+            clusters: 0,
+            cluster_disks: 0,
+            cluster_impulses: 0,
+            unsettled_clusters: 0,
+        }
     }
 
     /// The rules in force.
@@ -158,7 +179,25 @@ impl CollapseLog {
     fn in_contact(&self, i: usize, now: Real) -> bool {
         let burst = &self.bursts[i];
         let (since, fraction) = (now - burst.last, self.rules.contact_fraction);
-        fraction > 0.0 && burst.run >= ACCUMULATING && (since < fraction * burst.free_time || since == 0.0)
+        fraction > 0.0 && burst.run >= ACCUMULATING && since > 0.0 && since < fraction * burst.free_time
+    }
+
+    /// Whether a collision of `disks` at `now` is one of a collapse that has reached one
+    /// instant (any of them in an accumulating run of [`ACCUMULATING`] or more whose previous
+    /// collision was at `now`), so that the cluster around them is settled at once; never
+    /// when the response is to stop.
+    #[inline]
+    pub fn persists(&self, disks: &[usize], now: Real) -> bool {
+        !self.rules.stop && disks.iter().any(|&i| self.bursts[i].run >= ACCUMULATING && self.bursts[i].last == now)
+    }
+
+    /// Books a cluster of `disks` disks settled at once, `impulses` of its contacts pushed
+    /// apart, and whether the settling converged.
+    pub fn settled(&mut self, disks: usize, impulses: usize, converged: bool) {
+        self.clusters += 1;
+        self.cluster_disks += disks as u64;
+        self.cluster_impulses += impulses as u64;
+        self.unsettled_clusters += u64::from(!converged);
     }
 
     /// Whether the TC rule applies to a collision of `disks` at `now` (any of them in contact);
@@ -296,7 +335,7 @@ mod tests {
         let mut log = log(1e-3);
         log.record(ALONE, 1.0, at(1.0));
         assert_eq!(log.bursts[0].free_time, 1.0);
-        assert!(!log.tc_applies(&[0], 1.0), "no run yet: not even at the same instant");
+        assert!(!log.tc_applies(&[0], 1.0) && !log.persists(&[0], 1.0), "no run yet");
         // Halving intervals and speeds (the first two start the run) that the rule takes over
         // at the tenth: the estimate sums the rest.
         let (mut t, mut interval, mut speed) = (1.0, 0.5, 0.5);
@@ -311,11 +350,15 @@ mod tests {
         assert_eq!(log.bursts[0].free_time, 0.5);
         assert!(!log.tc_applies(&[0], t + 2e-3 * 0.5));
         assert!(log.tc_applies(&[0], t + 0.5e-3 * 0.5));
-        assert!(log.tc_applies(&[0], t), "a collision at the same instant");
-        assert_eq!(log.tc_collisions, 2);
+        assert!(!log.tc_applies(&[0], t), "at the same instant the cluster is settled instead");
+        assert!(log.persists(&[0], t) && !log.persists(&[0], t + 1e-12));
+        assert_eq!(log.tc_collisions, 1);
         let mut off = log.clone();
         off.rules.contact_fraction = 0.0;
-        assert!(!off.tc_applies(&[0], t), "the rule off (response Stop): not even at one instant");
+        assert!(!off.tc_applies(&[0], t + 0.5e-3 * 0.5), "TC off");
+        assert!(off.persists(&[0], t), "clusters are still settled with TC off");
+        off.rules.stop = true;
+        assert!(!off.persists(&[0], t), "but not when the response is to stop");
         t += interval;
         let recorded = log.record(ALONE, t, Impact { regularised: true, ..at(speed * 0.5) }).expect("regularised");
         assert_eq!(recorded.run, 9);

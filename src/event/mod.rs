@@ -9,6 +9,7 @@ pub mod counters;
 pub mod engine;
 pub mod instant;
 pub mod pace;
+pub mod settle;
 pub mod surfaces;
 
 use crate::initial::initial_disks;

@@ -26,6 +26,15 @@ pub struct CollapseSummary {
     pub tc_contact_fraction: f64,
     /// Collisions made elastic and smooth by the TC rule.
     pub tc_collisions: u64,
+    /// Clusters of touching disks settled at once by the plastic simultaneous impact, once a
+    /// collapse reached one instant.
+    pub clusters: u64,
+    /// Disks in those clusters, summed.
+    pub cluster_disks: u64,
+    /// Contacts given an impulse in those clusters, summed.
+    pub cluster_impulses: u64,
+    /// Clusters whose settling reached its sweep limit (left to collide pair by pair).
+    pub unsettled_clusters: u64,
 }
 
 impl From<&CollapseLog> for CollapseSummary {
@@ -38,6 +47,10 @@ impl From<&CollapseLog> for CollapseSummary {
             response: if log.rules().stop { "stop" } else { "tc" },
             tc_contact_fraction: log.rules().contact_fraction,
             tc_collisions: log.tc_collisions,
+            clusters: log.clusters,
+            cluster_disks: log.cluster_disks,
+            cluster_impulses: log.cluster_impulses,
+            unsettled_clusters: log.unsettled_clusters,
         }
     }
 }

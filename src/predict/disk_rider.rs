@@ -6,6 +6,9 @@ use super::disk_plate::OscillatingSurface;
 use super::roots::{DerivativeBounds, Jet, earliest_approach_root};
 use crate::math::{Real, Vec2};
 
+/// Ulps of the positions within which a side-by-side pair counts as apart.
+const ROUND_OFF: Real = 16.0;
+
 /// A disk riding a surface: horizontal position and velocity; its centre's height is the
 /// surface's (`OscillatingSurface::level` already includes the radius).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,6 +33,16 @@ pub fn time_to_contact_with_rider(
     sigma: Real,
     horizon: Real,
 ) -> Option<Real> {
+    // Side by side and not closing horizontally: |dr| ≥ |dx|, and dx alone (linear) keeps them
+    // apart to the round-off of the positions over the horizon. Such a pair (disks moving on together after a
+    // cluster was settled) would otherwise cost the root finder a step count that grows
+    // without bound, the gap opening only at fourth order as the bottom carries the rider by.
+    let (dx, dvx) = (position.x - rider.x, velocity.x - rider.vx);
+    let round_off = ROUND_OFF * Real::EPSILON * (position.x.abs() + rider.x.abs() + sigma);
+    let (apart, later) = (sigma - round_off, dx + dvx * horizon);
+    if dx.abs() >= apart && later.abs() >= apart && dx.signum() == later.signum() {
+        return None;
+    }
     let (a, w, phase) = (surface.amplitude, surface.omega, surface.phase);
     let gap = |tau: Real| {
         let (sin, cos) = (w * tau + phase).sin_cos();
@@ -51,6 +64,37 @@ pub fn time_to_contact_with_rider(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::predict::roots::{MAX_ITERATIONS, search_earliest_approach};
+
+    #[test]
+    fn side_by_side_at_one_speed_never_meets_and_costs_nothing() {
+        // A free disk touching a rider sideways, both sliding at 0.01 m/s, while the bottom
+        // accelerates up: the rider is carried past the free disk, which only separates them.
+        let (d, g, omega) = (3.0e-4, 9.81, 2.0 * std::f64::consts::PI * 20.0);
+        let surface = OscillatingSurface { level: 0.5 * d, amplitude: 3.0 * g / (omega * omega), omega, phase: -1.2 };
+        let rider = Rider { x: 0.0, vx: 0.01 };
+        let (position, velocity) =
+            (Vec2::new(d, surface.level + surface.amplitude * (-1.2f64).sin()), Vec2::new(0.01, 0.0));
+        assert_eq!(time_to_contact_with_rider(position, velocity, g, rider, &surface, d, 0.02), None);
+        // Closing sideways at 1e-3 m/s instead, from 1e-7 m apart: found.
+        let closing = Vec2::new(-0.99e-2, 0.0);
+        let apart = position + Vec2::new(1e-7, 0.0);
+        let tau = time_to_contact_with_rider(apart, closing, g, rider, &surface, d, 0.02).expect("closing");
+        assert!(tau > 0.0 && tau < 2e-4, "{tau}");
+        // Without the sideways argument the guaranteed search cannot finish: its steps shrink
+        // with the fourth-order gap (why the shortcut is taken).
+        let gap = |tau: Real| {
+            let (sin, cos) = (omega * tau - 1.2).sin_cos();
+            let dr = Vec2::new(d, position.y - 0.5 * g * tau * tau - surface.level - surface.amplitude * sin);
+            let dv = Vec2::new(0.0, -g * tau - surface.amplitude * omega * cos);
+            let da = Vec2::new(0.0, -g + surface.amplitude * omega * omega * sin);
+            let distance = dr.norm();
+            let rate = dr.dot(&dv) / distance;
+            Jet { h: distance - d, dh: rate, d2h: (dv.norm_squared() + dr.dot(&da) - rate * rate) / distance }
+        };
+        let bounds = DerivativeBounds { curvature_min: -(g + surface.amplitude * omega * omega), jerk_max: 1e30 };
+        assert_eq!(search_earliest_approach(gap, bounds, 0.02).iterations, MAX_ITERATIONS);
+    }
 
     /// Brute force: the first sampled sign change of the gap, refined by bisection.
     fn brute(f: impl Fn(Real) -> Real, horizon: Real) -> Option<Real> {

@@ -10,7 +10,7 @@
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
-BIN="$REPO/target/release/vibrobed"
+BIN="${BIN:-$REPO/target/release/vibrobed}"
 OUT="$HERE/out"
 SEEDS=(${SEEDS:-1 2 3})
 LIMIT=${LIMIT:-60}

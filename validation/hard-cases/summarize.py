@@ -29,10 +29,13 @@ for (label, seed), (cls, code) in sorted(codes.items()):
         continue
     cycles = s["simulated_time_s"] / (1.0 / 20.0) if "gas" not in label else s["simulated_time_s"]
     col = s["collisions"]
-    tc = (s.get("collapse") or {}).get("tc_collisions", 0)
+    # Collisions the regularisation altered: made elastic by TC, or contacts given an impulse
+    # when a cluster was settled at once.
+    collapse = s.get("collapse") or {}
+    tc = collapse.get("tc_collisions", 0) + collapse.get("cluster_impulses", 0)
     rows.append(dict(cls=cls, label=label, seed=seed, code=code, stop=kind(s["stopped"]),
                      wall=s["wall_time_s"], events=s["events"]["total"], cycles=cycles,
-                     tc=tc / col if col else 0.0, episodes=(s.get("collapse") or {}).get("episodes", 0),
+                     tc=tc / col if col else 0.0, episodes=collapse.get("episodes", 0),
                      overlap=s["max_overlap_d"], ledger=s["energy"]["ledger_error_rel"]))
 with open(os.path.join(here, "runs.csv"), "w") as f:
     keys = ["cls", "label", "seed", "code", "stop", "wall", "events", "cycles", "tc", "episodes", "overlap", "ledger"]
@@ -43,7 +46,7 @@ with open(os.path.join(here, "runs.csv"), "w") as f:
 by = collections.OrderedDict()
 for r in rows:
     by.setdefault(r["label"], []).append(r)
-lines = ["| scene | runs: how they ended | wall s (max) | events per cycle (max) | TC fraction (max) | episodes (max) | overlap d (max) | ledger (max) |",
+lines = ["| scene | runs: how they ended | wall s (max) | events per cycle (max) | regularised fraction (max) | episodes (max) | overlap d (max) | ledger (max) |",
          "| --- | --- | --- | --- | --- | --- | --- | --- |"]
 for label, rs in by.items():
     ends = collections.Counter(r["stop"] for r in rs)

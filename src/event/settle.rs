@@ -1,0 +1,268 @@
+//! Contacts that persist through an instant: a cluster of touching bodies settled at once by
+//! the perfectly plastic simultaneous impact (frictionless normal impulses λ ≥ 0 at every
+//! contact, after which no contact approaches, and no impulse where a contact separates).
+//!
+//! Why: a collapse that reaches one instant (a disk hit again at the instant of its previous
+//! collision while still touching that partner) is the limit in which the disks of a cluster
+//! move together; resolving it pair by pair would trade the last bits of their velocities
+//! for ever. The plastic impulses are the minimum of the cluster's kinetic energy (relative to
+//! the surfaces that bound it) over the velocities no contact approaches with: a convex
+//! problem, solved here by symmetric projected Gauss–Seidel on the impulses.
+
+use crate::math::{Real, Vec2};
+
+/// Gauss–Seidel sweeps (forward and back) at most.
+const MAX_SWEEPS: u32 = 20_000;
+
+/// One body of a cluster.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Body {
+    /// A disk in free flight: both velocity components respond.
+    Free {
+        /// Its mass, in kg.
+        mass: Real,
+        /// Its velocity now, in m/s.
+        velocity: Vec2,
+    },
+    /// A stack of resting disks: it slides as one along x; its vertical velocity is the
+    /// bottom's, which absorbs every vertical impulse.
+    Slider {
+        /// The mass of its disks, in kg.
+        mass: Real,
+        /// Its sliding velocity and the bottom's vertical velocity now, in m/s.
+        velocity: Vec2,
+    },
+    /// A surface of the container (wall, bottom, lid, a piece of the structure) or anything
+    /// else that moves as prescribed whatever it meets.
+    Fixed {
+        /// Its velocity now, in m/s.
+        velocity: Vec2,
+    },
+}
+
+impl Body {
+    /// Its velocity (a slider's: its sliding speed and the bottom's vertical speed).
+    pub fn velocity(&self) -> Vec2 {
+        match *self {
+            Body::Free { velocity, .. } | Body::Slider { velocity, .. } | Body::Fixed { velocity } => velocity,
+        }
+    }
+
+    /// Its inverse mass along the unit vector `n`.
+    fn inverse_mass_along(&self, n: Vec2) -> Real {
+        match *self {
+            Body::Free { mass, .. } => 1.0 / mass,
+            Body::Slider { mass, .. } => n.x * n.x / mass,
+            Body::Fixed { .. } => 0.0,
+        }
+    }
+
+    /// Receives the impulse `p`.
+    fn receive(&mut self, p: Vec2) {
+        match self {
+            Body::Free { mass, velocity } => *velocity += p / *mass,
+            Body::Slider { mass, velocity } => velocity.x += p.x / *mass,
+            Body::Fixed { .. } => {}
+        }
+    }
+}
+
+/// A contact between bodies `a` and `b`; `normal` is the unit vector from `a` towards `b`
+/// (it approaches while `(v_b − v_a)·normal < 0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// The body the normal points away from.
+    pub a: usize,
+    /// The body the normal points towards.
+    pub b: usize,
+    /// Unit normal, from `a` to `b`.
+    pub normal: Vec2,
+}
+
+/// What settling a cluster did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settled {
+    /// The impulse at each link (≥ 0, along its normal on `b`).
+    pub impulses: Vec<Real>,
+    /// Sweeps taken.
+    pub sweeps: u32,
+    /// Whether every link ended within the tolerance (not approaching; separating only
+    /// where its impulse is zero). Otherwise the sweep limit was reached.
+    pub converged: bool,
+}
+
+/// Relative normal velocity of `link` (negative: approaching).
+fn normal_speed(bodies: &[Body], link: &Link) -> Real {
+    (bodies[link.b].velocity() - bodies[link.a].velocity()).dot(&link.normal)
+}
+
+/// Settles `bodies` through `links` (in the order given, which should follow the cluster's
+/// growth so that a sweep carries an impact along it): afterwards no link approaches faster
+/// than `tolerance` and a link with an impulse separates no faster than `tolerance`.
+pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
+    let effective: Vec<Real> = links
+        .iter()
+        .map(|l| {
+            let k = bodies[l.a].inverse_mass_along(l.normal) + bodies[l.b].inverse_mass_along(l.normal);
+            if k > 0.0 { 1.0 / k } else { 0.0 }
+        })
+        .collect();
+    let mut impulses = vec![0.0; links.len()];
+    let update = |bodies: &mut [Body], impulses: &mut [Real], k: usize| {
+        let link = &links[k];
+        let change = (impulses[k] - effective[k] * normal_speed(bodies, link)).max(0.0) - impulses[k];
+        if change != 0.0 {
+            impulses[k] += change;
+            bodies[link.b].receive(link.normal * change);
+            bodies[link.a].receive(-link.normal * change);
+        }
+    };
+    let within = |bodies: &[Body], impulses: &[Real]| {
+        links.iter().zip(impulses).zip(&effective).all(|((link, &impulse), &m)| {
+            let u = normal_speed(bodies, link);
+            m == 0.0 || (u >= -tolerance && (impulse == 0.0 || u <= tolerance))
+        })
+    };
+    for sweep in 1..=MAX_SWEEPS {
+        for k in 0..links.len() {
+            update(bodies, &mut impulses, k);
+        }
+        for k in (0..links.len()).rev() {
+            update(bodies, &mut impulses, k);
+        }
+        if within(bodies, &impulses) {
+            align_with_surfaces(bodies, links, &mut impulses);
+            return Settled { impulses, sweeps: sweep, converged: true };
+        }
+    }
+    Settled { impulses, sweeps: MAX_SWEEPS, converged: false }
+}
+
+/// Makes each contact with a fixed body at rest (a side wall) along an axis that still
+/// approaches by round-off exactly non-approaching, by giving the other body that velocity
+/// component (its impulse grows to match): the wall then sees exactly no approach, and the
+/// contact is not found again at this instant. Not for a moving surface: one accelerating into
+/// a disk at exactly its velocity would be found touching, not approaching, at once, forever.
+fn align_with_surfaces(bodies: &mut [Body], links: &[Link], impulses: &mut [Real]) {
+    for (link, impulse) in links.iter().zip(impulses.iter_mut()) {
+        let Body::Fixed { velocity: wall } = bodies[link.a] else { continue };
+        if wall != Vec2::zeros() {
+            continue;
+        }
+        let axis = if link.normal.y == 0.0 {
+            0
+        } else if link.normal.x == 0.0 {
+            1
+        } else {
+            continue;
+        };
+        if normal_speed(bodies, link) >= 0.0 {
+            continue;
+        }
+        match &mut bodies[link.b] {
+            Body::Free { mass, velocity } => {
+                *impulse += *mass * (wall[axis] - velocity[axis]).abs();
+                velocity[axis] = wall[axis];
+            }
+            Body::Slider { mass, velocity } if axis == 0 => {
+                *impulse += *mass * (wall.x - velocity.x).abs();
+                velocity.x = wall.x;
+            }
+            _ => {}
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    fn free(vx: Real, vy: Real) -> Body {
+        Body::Free { mass: 1.0, velocity: Vec2::new(vx, vy) }
+    }
+
+    /// The unit vector along x.
+    fn x() -> Vec2 {
+        Vec2::new(1.0, 0.0)
+    }
+
+    #[test]
+    fn a_row_of_touching_disks_struck_at_one_end_moves_on_as_one_body() {
+        // A striker at 1 m/s and nine disks at rest, in a line: momentum shared by all ten.
+        let mut bodies: Vec<Body> = std::iter::once(free(1.0, 0.0)).chain((0..9).map(|_| free(0.0, 0.0))).collect();
+        let links: Vec<Link> = (0..9).map(|k| Link { a: k, b: k + 1, normal: x() }).collect();
+        let settled = settle(&mut bodies, &links, 1e-15);
+        assert!(settled.converged, "{settled:?}");
+        for body in &bodies {
+            assert_relative_eq!(body.velocity().x, 0.1, max_relative = 1e-13);
+        }
+        // The impulse across link k carries the momentum of the disks behind it.
+        for (k, impulse) in settled.impulses.iter().enumerate() {
+            assert_relative_eq!(*impulse, 0.1 * (9 - k) as Real, max_relative = 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_disk_wedged_between_two_walls_stops_and_one_leaving_is_untouched() {
+        let wall = Body::Fixed { velocity: Vec2::zeros() };
+        let mut bodies = vec![wall, free(0.3, -0.2), wall, free(0.0, 1.0), wall];
+        let links = [
+            Link { a: 0, b: 1, normal: x() },
+            Link { a: 1, b: 2, normal: x() },
+            // Disk 3 on the bottom (body 4, below it), moving up: it separates.
+            Link { a: 4, b: 3, normal: Vec2::new(0.0, 1.0) },
+        ];
+        let settled = settle(&mut bodies, &links, 1e-15);
+        assert!(settled.converged);
+        assert_eq!(bodies[1].velocity(), Vec2::new(0.0, -0.2), "the normal motion stops; the tangential stays");
+        assert_eq!(settled.impulses[2], 0.0);
+        assert_eq!(bodies[3].velocity(), Vec2::new(0.0, 1.0));
+    }
+
+    #[test]
+    fn a_slider_takes_only_horizontal_impulses_and_the_bottom_carries_the_rest() {
+        // A free disk falls at 45° onto a resting disk (sliding at 0.1, carried up at 0.5).
+        let n = Vec2::new(1.0, -1.0).normalize();
+        let mut bodies = vec![free(0.0, -1.0), Body::Slider { mass: 1.0, velocity: Vec2::new(0.1, 0.5) }];
+        let links = [Link { a: 0, b: 1, normal: n }];
+        let settled = settle(&mut bodies, &links, 1e-15);
+        assert!(settled.converged);
+        assert!(normal_speed(&bodies, &links[0]).abs() < 1e-15);
+        assert_eq!(bodies[1].velocity().y, 0.5);
+        // Approach (1.5 − 0.1)/√2 along the normal; effective mass 1/(1 + 1/2): impulse 2/3 of it.
+        let approach = (1.5 - 0.1) / Real::sqrt(2.0);
+        assert_relative_eq!(settled.impulses[0], approach * 2.0 / 3.0, max_relative = 1e-14);
+    }
+
+    #[test]
+    fn a_hexagonal_cluster_struck_from_two_sides_ends_with_no_contact_approaching() {
+        // Seven disks of a hexagon (a centre and six around it), two of them thrown inwards.
+        let mut bodies = vec![free(0.0, 0.0)];
+        let mut links = Vec::new();
+        let directions: Vec<Vec2> = (0..6)
+            .map(|k| {
+                let angle = std::f64::consts::PI / 3.0 * Real::from(k);
+                Vec2::new(angle.cos(), angle.sin())
+            })
+            .collect();
+        for (k, &u) in directions.iter().enumerate() {
+            let speed = if k == 0 || k == 2 { -1.0 } else { 0.0 };
+            bodies.push(free(speed * u.x, speed * u.y));
+            links.push(Link { a: 0, b: k + 1, normal: u });
+            let next = directions[(k + 1) % 6];
+            links.push(Link { a: k + 1, b: (k + 1) % 6 + 1, normal: (next - u).normalize() });
+        }
+        let momentum: Vec2 = bodies.iter().map(Body::velocity).sum();
+        let energy = |bodies: &[Body]| bodies.iter().map(|b| 0.5 * b.velocity().norm_squared()).sum::<Real>();
+        let before = energy(&bodies);
+        let settled = settle(&mut bodies, &links, 1e-14);
+        assert!(settled.converged, "{settled:?}");
+        for link in &links {
+            assert!(normal_speed(&bodies, link) >= -1e-14);
+        }
+        let after: Vec2 = bodies.iter().map(Body::velocity).sum();
+        assert!((after - momentum).norm() < 1e-14, "free bodies only: momentum is kept");
+        assert!(energy(&bodies) < before, "plastic impulses dissipate");
+    }
+}
