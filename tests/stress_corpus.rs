@@ -49,6 +49,22 @@ fn narrow_box(width: u32, resting: &str) -> Scene {
     paper_short(&[&width, &count, &resting])
 }
 
+/// The zig-zag column of 30 disks in a channel 1.5 d wide on a plate at Γ = 2, with TC.
+fn zigzag_column() -> Scene {
+    file("scenarios/collapse-column.ron", &["collapse.response=Tc(contact_fraction: 1e-9)", "run.cycles=5"])
+}
+
+/// 500 disks in a Hexagonal(0.85) packing on a plate at Γ = 0.5 (the layer never leaves it).
+fn hexagonal() -> Scene {
+    paper_short(&[
+        "disks.count=500",
+        "container.width_d=40",
+        "container.height_d=40",
+        "disks.placement=Hexagonal(0.85)",
+        "drive.gamma=0.5",
+    ])
+}
+
 /// A freely cooling gas, periodic or walled, for a tenth of a second.
 fn gas(e: f64, walled: bool) -> Class {
     let restitution = format!("restitution=Constant({e})");
@@ -118,8 +134,11 @@ fn classes_that_complete() {
             false,
         ),
         class("upright column", file("validation/hard-cases/upright-column.ron", &["run.cycles=5"]), false),
+        class("zig-zag column", zigzag_column(), false),
+        class("Hexagonal(0.85) on a plate, Γ = 0.5", hexagonal(), true),
     ];
     classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-4 m/s"), narrow_box(w, "1e-4"), true)));
+    classes.extend([10, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
     for e in [0.3, 0.5, 0.7, 0.9, 0.95] {
         classes.extend([gas(e, false), gas(e, true)]);
     }
@@ -128,8 +147,8 @@ fn classes_that_complete() {
 }
 
 /// The classes of the corpus that still stop early (issue 11, part 2): pinned or stalled at one
-/// instant in the resting layer or a column's packing, or crawling in the gaps of the
-/// structured bottom.
+/// instant in the resting layer, running far slower than their pace near the plate at Γ ≤ 1.2,
+/// or crawling in the gaps of the structured bottom.
 #[test]
 #[ignore = "issue 11 part 2: these classes still stop pinned, stalled or crawling"]
 fn classes_that_do_not_complete_yet() {
@@ -142,14 +161,6 @@ fn classes_that_do_not_complete_yet() {
         [0.5, 0.9, 1.2]
             .map(|g| class(format!("paper scene, Γ = {g}"), paper_short(&[&format!("drive.gamma={g}")]), true)),
     );
-    // Completed under the old TC rule (every collision within 1e-9 s of a disk's previous one
-    // elastic, a chatter at that time scale); under the new rule, which waits for a collapse in
-    // progress, the column collapses into a packing leaning on the walls and stops pinned.
-    classes.push(class(
-        "zig-zag column",
-        file("scenarios/collapse-column.ron", &["collapse.response=Tc(contact_fraction: 1e-9)", "run.cycles=5"]),
-        false,
-    ));
     classes.push(class(
         "structured bottom, Smooth walls",
         file(
@@ -158,18 +169,7 @@ fn classes_that_do_not_complete_yet() {
         ),
         false,
     ));
-    classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
-    classes.push(class(
-        "Hexagonal(0.85) on a plate, Γ = 0.5",
-        paper_short(&[
-            "disks.count=500",
-            "container.width_d=40",
-            "container.height_d=40",
-            "disks.placement=Hexagonal(0.85)",
-            "drive.gamma=0.5",
-        ]),
-        true,
-    ));
+    classes.push(class("box 20 d, resting 1e-3 m/s", narrow_box(20, "1e-3"), true));
     let failures = check(classes);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
