@@ -1512,7 +1512,11 @@ where
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
-        if self.disks[i].riding()
+        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
+        let lands = matches!(surface, Contact::Bottom | Contact::Top)
+            && approach.abs() < self.setup.resting_speed
+            && self.drive.acceleration(t) > -self.setup.gravity;
+        if !lands
             && self.settles(&[i], approach, [a.velocity, wall_velocity])
             && let Some(settled) = self.settle_cluster(&[i], kind, observer)
         {
@@ -1527,16 +1531,6 @@ where
                 self.bounce_stack(&stack, approach, slow, kind, observer);
                 return Ok(());
             }
-        }
-        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
-        let lands = matches!(surface, Contact::Bottom | Contact::Top)
-            && approach.abs() < self.setup.resting_speed
-            && self.drive.acceleration(t) > -self.setup.gravity;
-        if !lands
-            && self.settles(&[i], approach, [a.velocity, wall_velocity])
-            && let Some(settled) = self.settle_cluster(&[i], kind, observer)
-        {
-            return settled;
         }
         let tc = !lands && self.collapse.tc_applies(&[i], t);
         let outcome = if lands {
@@ -1561,10 +1555,7 @@ where
         } else {
             self.set_motion(i, outcome.apply(a));
             if lands {
-                let disk = &mut self.disks[i];
-                disk.position.y = if surface == Contact::Top { r + height } else { r };
-                disk.support = BOTTOM;
-                self.counters.landing += 1;
+                self.rest_on_bottom(i, if surface == Contact::Top { height } else { 0.0 });
             }
             match surface {
                 Contact::Bottom => self.counters.plate += 1,
@@ -1667,22 +1658,16 @@ where
             }
         }
         let Cluster { members, place, mut bodies, links, pairs, floored } = cluster;
-        let kinetic = |bodies: &[Body]| -> Real {
-            bodies
-                .iter()
-                .map(|body| match *body {
-                    Body::Free { mass, velocity } => 0.5 * mass * velocity.norm_squared(),
-                    Body::Slider { mass, velocity } => 0.5 * mass * velocity.x * velocity.x,
-                    Body::Fixed { .. } => 0.0,
-                })
-                .sum()
-        };
+        let kinetic = |bodies: &[Body]| -> Real { bodies.iter().map(Body::kinetic_energy).sum() };
         let before = kinetic(&bodies);
         let scale = bodies.iter().map(|b| b.velocity().abs().max()).fold(0.0, Real::max);
         // Relative to the cluster's speeds, but not below the smallest normal double: speeds
         // in the subnormal range (a line of disks settled at rest) carry no precision to settle.
         let tolerance = (ROUND_OFF_ULPS * Real::EPSILON * scale).max(Real::MIN_POSITIVE);
         let settled = settle(&mut bodies, &links, tolerance);
+        if members.iter().all(|&k| bodies[place[&k].0].velocity() == self.velocity_of(&self.disks[k], t)) {
+            return None;
+        }
         // The work of the container: through the surfaces, and through the bottom carrying the
         // sliders vertically (it takes up every vertical impulse on them).
         let mut work = 0.0;
@@ -1696,9 +1681,6 @@ where
                     work -= sign * p.y * velocity.y;
                 }
             }
-        }
-        if members.iter().all(|&k| bodies[place[&k].0].velocity() == self.velocity_of(&self.disks[k], t)) {
-            return None;
         }
         let dissipated = work - (kinetic(&bodies) - before);
         for &k in &members {
@@ -1736,7 +1718,7 @@ where
         if self.drive.acceleration(t) <= -self.setup.gravity {
             return;
         }
-        let (r, m) = (self.setup.disk.radius, self.setup.disk.mass);
+        let m = self.setup.disk.mass;
         let support = self.drive.velocity(t);
         for &k in floored {
             let level = self.structure.as_ref().map_or(0.0, |s| s.profile.stretch_at(self.disks[k].position.x).2);
@@ -1745,10 +1727,8 @@ where
             self.ledger.dissipated_j += 0.5 * m * change * change;
             self.ledger.wall_work_j += m * change * support;
             disk.velocity.y = support;
-            disk.position.y = r + level;
-            disk.support = BOTTOM;
             disk.stamp = disk.stamp.wrapping_add(1);
-            self.counters.landing += 1;
+            self.rest_on_bottom(k, level);
         }
         for &(i, j) in pairs {
             for (upper, lower) in [(i, j), (j, i)] {
@@ -1759,6 +1739,15 @@ where
                 }
             }
         }
+    }
+
+    /// Disk `i` (brought to now, moving with the bottom) rests on the bottom from now on, its
+    /// centre r above the stretch at `level` above the plate.
+    fn rest_on_bottom(&mut self, i: usize, level: Real) {
+        let disk = &mut self.disks[i];
+        disk.position.y = self.setup.disk.radius + level;
+        disk.support = BOTTOM;
+        self.counters.landing += 1;
     }
 
     /// Adds disk `k` (brought to now) to `cluster`, a resting disk with its whole stack as one

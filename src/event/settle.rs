@@ -48,6 +48,16 @@ impl Body {
         }
     }
 
+    /// Its kinetic energy in the motion the impulses can change (a slider's sliding only; a
+    /// fixed body has none to change).
+    pub fn kinetic_energy(&self) -> Real {
+        match *self {
+            Body::Free { mass, velocity } => 0.5 * mass * velocity.norm_squared(),
+            Body::Slider { mass, velocity } => 0.5 * mass * velocity.x * velocity.x,
+            Body::Fixed { .. } => 0.0,
+        }
+    }
+
     /// Its inverse mass along the unit vector `n`.
     fn inverse_mass_along(&self, n: Vec2) -> Real {
         match *self {

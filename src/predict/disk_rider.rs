@@ -34,9 +34,10 @@ pub fn time_to_contact_with_rider(
     horizon: Real,
 ) -> Option<Real> {
     // Side by side and not closing horizontally: |dr| ≥ |dx|, and dx alone (linear) keeps them
-    // apart to the round-off of the positions over the horizon. Such a pair (disks moving on together after a
-    // cluster was settled) would otherwise cost the root finder a step count that grows
-    // without bound, the gap opening only at fourth order as the bottom carries the rider by.
+    // apart to the round-off of the positions over the horizon. Such a pair (disks moving on
+    // together after a cluster was settled) would otherwise cost the root finder a step count
+    // that grows without bound, the gap opening only at fourth order as the bottom carries the
+    // rider by.
     let (dx, dvx) = (position.x - rider.x, velocity.x - rider.vx);
     let round_off = ROUND_OFF * Real::EPSILON * (position.x.abs() + rider.x.abs() + sigma);
     let (apart, later) = (sigma - round_off, dx + dvx * horizon);
