@@ -10,9 +10,18 @@
 //! problem, solved here by symmetric projected Gauss–Seidel on the impulses.
 
 use crate::math::{Real, Vec2};
+use nalgebra::{DMatrix, DVector};
 
 /// Gauss–Seidel sweeps (forward and back) at most.
 const MAX_SWEEPS: u32 = 20_000;
+/// Sweeps between two direct solves of the links that carry an impulse.
+const SWEEPS_PER_SOLVE: u32 = 8;
+/// Links with an impulse that a direct solve takes at most (its cost grows as their cube).
+const MAX_DIRECT: usize = 600;
+/// Direct solves in a row, each after an impulse reached zero, before the sweeps go on.
+const MAX_BLOCKED: usize = 16;
+/// Rounds of iterative refinement of one direct solve.
+const REFINEMENTS: usize = 3;
 
 /// One body of a cluster.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,11 +67,12 @@ impl Body {
         }
     }
 
-    /// Its inverse mass along the unit vector `n`.
-    fn inverse_mass_along(&self, n: Vec2) -> Real {
+    /// The velocity change along `n` per unit impulse along `m` (its inverse mass along `n`
+    /// when `m` is `n`).
+    fn inverse_mass(&self, n: Vec2, m: Vec2) -> Real {
         match *self {
-            Body::Free { mass, .. } => 1.0 / mass,
-            Body::Slider { mass, .. } => n.x * n.x / mass,
+            Body::Free { mass, .. } => n.dot(&m) / mass,
+            Body::Slider { mass, .. } => n.x * m.x / mass,
             Body::Fixed { .. } => 0.0,
         }
     }
@@ -108,12 +118,13 @@ fn normal_speed(bodies: &[Body], link: &Link) -> Real {
 
 /// Settles `bodies` through `links` (in the order given, which should follow the cluster's
 /// growth so that a sweep carries an impact along it): afterwards no link approaches faster
-/// than `tolerance` and a link with an impulse separates no faster than `tolerance`.
+/// than `tolerance` and a link with an impulse separates no faster than `tolerance`. Gauss–Seidel
+/// sweeps find the links that carry impulses; a direct solve of those every few sweeps finishes.
 pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
     let effective: Vec<Real> = links
         .iter()
         .map(|l| {
-            let k = bodies[l.a].inverse_mass_along(l.normal) + bodies[l.b].inverse_mass_along(l.normal);
+            let k = bodies[l.a].inverse_mass(l.normal, l.normal) + bodies[l.b].inverse_mass(l.normal, l.normal);
             if k > 0.0 { 1.0 / k } else { 0.0 }
         })
         .collect();
@@ -140,12 +151,99 @@ pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
         for k in (0..links.len()).rev() {
             update(bodies, &mut impulses, k);
         }
-        if within(bodies, &impulses) {
+        let mut done = within(bodies, &impulses);
+        if !done && sweep % SWEEPS_PER_SOLVE == 0 {
+            let mut direct = Direct::Blocked;
+            for _ in 0..MAX_BLOCKED {
+                direct = solve_active(bodies, links, &mut impulses, tolerance);
+                if direct != Direct::Blocked {
+                    break;
+                }
+            }
+            match direct {
+                Direct::Stuck => return Settled { impulses, sweeps: sweep, converged: false },
+                Direct::Solved => done = within(bodies, &impulses),
+                Direct::Blocked | Direct::Skipped => {}
+            }
+        }
+        if done {
             align_with_surfaces(bodies, links, &mut impulses);
             return Settled { impulses, sweeps: sweep, converged: true };
         }
     }
     Settled { impulses, sweeps: MAX_SWEEPS, converged: false }
+}
+
+/// What a direct solve of the active links achieved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Direct {
+    /// Every active link is within the tolerance.
+    Solved,
+    /// An impulse reached zero on the way: the active set changes, the sweeps go on.
+    Blocked,
+    /// The active links cannot be brought within the tolerance in double precision (a disk
+    /// wedged in a slot whose walls are parallel to ~1e-7: the impulses that would hold it
+    /// exceed its momentum by as much); sweeps cannot do better either.
+    Stuck,
+    /// Too many active links for a direct solve.
+    Skipped,
+}
+
+/// The direct step that Gauss–Seidel alone takes thousands of sweeps for when heavy sliders
+/// and light disks alternate: the links that now carry an impulse (the active set) are made
+/// exactly non-approaching at once, by solving D Δλ = −u for them (D: the Delassus matrix of
+/// those links, u: their normal speeds; D may be singular where contacts are redundant, so
+/// through its SVD, least squares), with iterative refinement. An impulse that the step would
+/// make negative stops it at that bound; that link leaves the active set.
+fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tolerance: Real) -> Direct {
+    let active: Vec<usize> = (0..links.len()).filter(|&k| impulses[k] > 0.0).collect();
+    let n = active.len();
+    if n == 0 || n > MAX_DIRECT {
+        return Direct::Skipped;
+    }
+    // For each body, the active links that touch it and the sign of their impulse on it.
+    let mut touching: Vec<Vec<(usize, Real)>> = vec![Vec::new(); bodies.len()];
+    for (row, &k) in active.iter().enumerate() {
+        touching[links[k].a].push((row, -1.0));
+        touching[links[k].b].push((row, 1.0));
+    }
+    let mut delassus = DMatrix::<Real>::zeros(n, n);
+    for (body, sides) in bodies.iter().zip(&touching) {
+        for &(r, sr) in sides {
+            for &(c, sc) in sides {
+                delassus[(r, c)] += sr * sc * body.inverse_mass(links[active[r]].normal, links[active[c]].normal);
+            }
+        }
+    }
+    let svd = delassus.svd(true, true);
+    let cutoff = 1e3 * Real::EPSILON * svd.singular_values.max();
+    for _ in 0..REFINEMENTS {
+        let speeds = DVector::from_iterator(n, active.iter().map(|&k| -normal_speed(bodies, &links[k])));
+        if speeds.amax() <= tolerance {
+            return Direct::Solved;
+        }
+        let Ok(step) = svd.solve(&speeds, cutoff) else { return Direct::Stuck };
+        // The longest step along Δλ that keeps every impulse ≥ 0.
+        let (mut fraction, mut blocking) = (1.0, None);
+        for (row, &k) in active.iter().enumerate() {
+            if step[row] < 0.0 && impulses[k] + step[row] < 0.0 {
+                let reach = impulses[k] / -step[row];
+                if reach < fraction {
+                    (fraction, blocking) = (reach, Some(row));
+                }
+            }
+        }
+        for (row, &k) in active.iter().enumerate() {
+            let change = if Some(row) == blocking { -impulses[k] } else { (fraction * step[row]).max(-impulses[k]) };
+            impulses[k] += change;
+            bodies[links[k].b].receive(links[k].normal * change);
+            bodies[links[k].a].receive(-links[k].normal * change);
+        }
+        if blocking.is_some() {
+            return Direct::Blocked;
+        }
+    }
+    if active.iter().all(|&k| normal_speed(bodies, &links[k]).abs() <= tolerance) { Direct::Solved } else { Direct::Stuck }
 }
 
 /// Makes each contact with a fixed body at rest (a side wall) along an axis that still
@@ -211,6 +309,29 @@ mod tests {
         for (k, impulse) in settled.impulses.iter().enumerate() {
             assert_relative_eq!(*impulse, 0.1 * (9 - k) as Real, max_relative = 1e-12);
         }
+    }
+
+    #[test]
+    fn heavy_sliders_and_light_disks_in_a_row_settle_in_few_sweeps_to_the_closed_form() {
+        // Sliders of 50 disk masses and single free disks alternate in a row of 40 against a
+        // wall, all moving into it at 1 m/s: every body stops, and the wall takes all momentum.
+        // Gauss–Seidel alone passes the impulse along the row one link per sweep, damped by
+        // the mass ratio, and takes thousands of sweeps for it.
+        let wall = Body::Fixed { velocity: Vec2::zeros() };
+        let mut bodies = vec![wall];
+        for k in 0..40 {
+            let mass = if k % 2 == 0 { 50.0 } else { 1.0 };
+            let velocity = Vec2::new(-1.0, 0.0);
+            bodies.push(if k % 2 == 0 { Body::Slider { mass, velocity } } else { Body::Free { mass, velocity } });
+        }
+        let links: Vec<Link> = (0..40).map(|k| Link { a: k, b: k + 1, normal: x() }).collect();
+        let settled = settle(&mut bodies, &links, 1e-15);
+        assert!(settled.converged && settled.sweeps <= 2 * SWEEPS_PER_SOLVE, "{:?}", (settled.sweeps, settled.converged));
+        for body in &bodies {
+            assert!(body.velocity().x.abs() <= 1e-15, "{body:?}");
+        }
+        let total: Real = (0..40).map(|k| if k % 2 == 0 { 50.0 } else { 1.0 }).sum();
+        assert_relative_eq!(settled.impulses[0], total, max_relative = 1e-13);
     }
 
     #[test]
