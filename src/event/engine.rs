@@ -1230,7 +1230,8 @@ where
         if self.disks[i].riding() && self.disks[j].riding() {
             let approach = (a.velocity - b.velocity).dot(&n);
             let (first, second) = (self.stack_of(i), self.stack_of(j));
-            if approach > 0.0 && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
+            let closing = approach > round_off(a.velocity, b.velocity);
+            if closing && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
                 self.collide_stacks(first, second, approach, (i, j), observer);
                 return self.watch_collapse(&[i, j], Impact { speed: approach, velocities, regularised: false });
             }
@@ -1318,6 +1319,8 @@ where
             let feet = self.slide_together(first[0], second[0]);
             let disks: Vec<usize> = feet.into_iter().flat_map(|foot| self.stack_of(foot)).collect();
             let mean = disks.iter().map(|&k| self.disks[k].velocity.x).sum::<Real>() / disks.len() as Real;
+            // Sliding slower than the resting speed, the group stops, as a disk landing so does.
+            let mean = if mean.abs() < self.setup.resting_speed { 0.0 } else { mean };
             vec![(disks, mean)]
         } else {
             let e = self.law.coefficient(approach);
@@ -1730,12 +1733,18 @@ where
             disk.stamp = disk.stamp.wrapping_add(1);
             self.rest_on_bottom(k, level);
         }
-        for &(i, j) in pairs {
-            for (upper, lower) in [(i, j), (j, i)] {
-                let (above, below) = (&self.disks[upper], &self.disks[lower]);
-                if !above.riding() && below.riding() && self.position_of(above, t).y > self.position_of(below, t).y {
-                    let (motion, support) = (self.bring_to_now(upper), self.bring_to_now(lower));
-                    self.come_to_rest_on(upper, lower, motion, support, observer);
+        // Until none is left: a disk can rest on one that came to rest in this pass.
+        let mut resting_more = true;
+        while resting_more {
+            resting_more = false;
+            for &(i, j) in pairs {
+                for (upper, lower) in [(i, j), (j, i)] {
+                    let (above, below) = (&self.disks[upper], &self.disks[lower]);
+                    if !above.riding() && below.riding() && self.position_of(above, t).y > self.position_of(below, t).y {
+                        let (motion, support) = (self.bring_to_now(upper), self.bring_to_now(lower));
+                        self.come_to_rest_on(upper, lower, motion, support, observer);
+                        resting_more = true;
+                    }
                 }
             }
         }
