@@ -3,7 +3,7 @@
 //! root finder of `roots` solves it.
 
 use super::disk_plate::OscillatingSurface;
-use super::roots::{DerivativeBounds, Jet, earliest_approach_root};
+use super::roots::{DerivativeBounds, Jet, RootSearch, search_earliest_approach};
 use crate::math::{Real, Vec2};
 
 /// Ulps of the positions within which a side-by-side pair counts as apart.
@@ -23,7 +23,9 @@ pub struct Rider {
 /// gravity `g`) and the rider come within `sigma` while approaching, or None.
 ///
 /// Gap h = |dr| − σ with dr = free − rider; its curvature is at least −|d²dr/dτ²| ≥
-/// −(g + A ω²), which is all the root finder needs to be unable to skip a root.
+/// −(g + A ω²), which is all the root finder needs to be unable to skip a root. The search runs
+/// in windows of doubling length, each with a bound on h''' for that window ([`jerk_bound`]),
+/// so that near a grazing touch its steps are not those of the global curvature bound alone.
 pub fn time_to_contact_with_rider(
     position: Vec2,
     velocity: Vec2,
@@ -33,6 +35,21 @@ pub fn time_to_contact_with_rider(
     sigma: Real,
     horizon: Real,
 ) -> Option<Real> {
+    search_contact_with_rider(position, velocity, g, rider, surface, sigma, horizon).time
+}
+
+/// [`time_to_contact_with_rider`] with the search's total cost (windows summed; `capped` if one
+/// hit the iteration cap, its time then a conservative re-check time).
+pub fn search_contact_with_rider(
+    position: Vec2,
+    velocity: Vec2,
+    g: Real,
+    rider: Rider,
+    surface: &OscillatingSurface,
+    sigma: Real,
+    horizon: Real,
+) -> RootSearch {
+    let total = RootSearch { time: None, iterations: 0, capped: false };
     // Side by side and not closing horizontally: |dr| ≥ |dx|, and dx alone (linear) keeps them
     // apart to the round-off of the positions over the horizon. Such a pair (disks moving on
     // together after a cluster was settled) would otherwise cost the root finder a step count
@@ -41,11 +58,11 @@ pub fn time_to_contact_with_rider(
     let (dx, dvx) = (position.x - rider.x, velocity.x - rider.vx);
     let round_off = ROUND_OFF * Real::EPSILON * (position.x.abs() + rider.x.abs() + sigma);
     let (apart, later) = (sigma - round_off, dx + dvx * horizon);
-    if dx.abs() >= apart && later.abs() >= apart && dx.signum() == later.signum() {
-        return None;
+    if horizon.is_nan() || dx.abs() >= apart && later.abs() >= apart && dx.signum() == later.signum() {
+        return total;
     }
     let (a, w, phase) = (surface.amplitude, surface.omega, surface.phase);
-    let gap = |tau: Real| {
+    let relative = |tau: Real| {
         let (sin, cos) = (w * tau + phase).sin_cos();
         let dr = Vec2::new(
             position.x + velocity.x * tau - (rider.x + rider.vx * tau),
@@ -53,13 +70,48 @@ pub fn time_to_contact_with_rider(
         );
         let dv = Vec2::new(velocity.x - rider.vx, velocity.y - g * tau - a * w * cos);
         let da = Vec2::new(0.0, -g + a * w * w * sin);
+        (dr, dv, da)
+    };
+    let gap = |tau: Real| {
+        let (dr, dv, da) = relative(tau);
         let distance = dr.norm();
         let rate = dr.dot(&dv) / distance;
         Jet { h: distance - sigma, dh: rate, d2h: (dv.norm_squared() + dr.dot(&da) - rate * rate) / distance }
     };
-    // No usable bound on h''' (it grows as 1/|dr|): only the global curvature bound certifies.
-    let bounds = DerivativeBounds { curvature_min: -(g + a * w * w), jerk_max: 1e30 };
-    earliest_approach_root(gap, bounds, horizon)
+    let curvature = g + a * w * w;
+    let (mut start, mut window, mut iterations) = (0.0, 0.0, 0);
+    while start < horizon {
+        let (dr, dv, _) = relative(start);
+        // First window: about the time the relative velocity takes to double; then doubling.
+        window = if window == 0.0 { (dv.norm() / curvature).max(1e-6 * horizon) } else { 2.0 * window };
+        let length = window.min(horizon - start);
+        let bounds = DerivativeBounds {
+            curvature_min: -curvature,
+            jerk_max: jerk_bound(dr, dv, curvature, a * w * w * w, sigma, length),
+        };
+        let search = search_earliest_approach(|u| gap(start + u), bounds, length);
+        iterations += search.iterations;
+        if let Some(u) = search.time {
+            return RootSearch { time: Some(start + u), iterations, capped: search.capped };
+        }
+        start += length;
+    }
+    RootSearch { iterations, ..total }
+}
+
+/// A bound on |h'''| over a window of `length` from relative position `dr` and velocity `dv`.
+/// With f = |dr|: f''' = (3 dr'·dr'' + dr·dr''' − 3 f' f'')/f, f'' = (|dr'|² − f'² + dr·dr'')/f;
+/// dr'' and dr''' are vertical (|dr''| ≤ G = g + A ω², |dr'''| ≤ J₃ = A ω³), so over the window
+/// |dr'| ≤ V = |dv| + G T, |dr_y| ≤ Y = |dr_y| + V T, |f''| ≤ (V² + Y G)/ρ and
+/// |f'''| ≤ (3 V G + Y J₃ + 3 V |f''|)/ρ for f ≥ ρ. The search steps only through h ≥ 0 (f ≥ σ)
+/// or, from an overlap by round-off, while f rises: ρ is half the smaller of σ and f now.
+fn jerk_bound(dr: Vec2, dv: Vec2, curvature: Real, jerk: Real, sigma: Real, length: Real) -> Real {
+    let rho = 0.5 * dr.norm().min(sigma);
+    let speed = dv.norm() + curvature * length;
+    let height = dr.y.abs() + speed * length;
+    let bend = (speed * speed + height * curvature) / rho;
+    let bound = (3.0 * speed * curvature + height * jerk + 3.0 * speed * bend) / rho;
+    if bound.is_finite() { bound } else { Real::MAX }
 }
 
 #[cfg(test)]
@@ -155,5 +207,40 @@ mod tests {
             }
         }
         assert!(found > 20, "only {found} contacts exercised");
+    }
+
+    #[test]
+    fn a_rider_sliding_up_past_a_touching_disk_is_certified_apart_in_few_steps() {
+        // Measured in the paper's scene with Constant(0.75): a free disk touching a rider sideways,
+        // the bottom carrying the rider up past it at 3.5e-5 m/s while the disk closes sideways at
+        // 1e-11 m/s, the normal speed ~0 at their contact point. With the global curvature bound
+        // alone the search crept by h'/(g + A ω²) and returned its cap as a re-check 1e-11 s on,
+        // over and over; with the bounds of each window it certifies the whole horizon.
+        let (d, g, omega) = (3.0e-4, 9.81, 2.0 * std::f64::consts::PI * 20.0);
+        let surface = OscillatingSurface { level: 0.5 * d, amplitude: 3.0 * g / (omega * omega), omega, phase: -1.2 };
+        let rider = Rider { x: 0.0, vx: 0.0 };
+        let (sin, cos) = surface.phase.sin_cos();
+        let dy = -8.6e-11;
+        let position = Vec2::new((d * d - dy * dy).sqrt(), surface.level + surface.amplitude * sin + dy);
+        let velocity = Vec2::new(-1e-11, surface.amplitude * omega * cos - 3.5e-5);
+        let horizon = 0.05;
+        let search = search_contact_with_rider(position, velocity, g, rider, &surface, d, horizon);
+        assert_eq!(search.time, None);
+        assert!(!search.capped && search.iterations < 100, "{search:?}");
+        let gap = |tau: Real| {
+            let (sin, cos) = (omega * tau + surface.phase).sin_cos();
+            let dr = Vec2::new(
+                position.x + velocity.x * tau,
+                position.y + (velocity.y - 0.5 * g * tau) * tau - surface.level - surface.amplitude * sin,
+            );
+            let dv = Vec2::new(velocity.x, velocity.y - g * tau - surface.amplitude * omega * cos);
+            let da = Vec2::new(0.0, -g + surface.amplitude * omega * omega * sin);
+            let distance = dr.norm();
+            let rate = dr.dot(&dv) / distance;
+            Jet { h: distance - d, dh: rate, d2h: (dv.norm_squared() + dr.dot(&da) - rate * rate) / distance }
+        };
+        assert_eq!(brute(|tau| gap(tau).h, horizon), None, "brute force finds a contact");
+        let global = DerivativeBounds { curvature_min: -(g + surface.amplitude * omega * omega), jerk_max: 1e30 };
+        assert!(search_earliest_approach(gap, global, horizon).capped);
     }
 }
