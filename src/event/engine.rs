@@ -11,7 +11,7 @@ use super::collapse::{CollapseLog, CollapseRules, Episode, Impact, ROUND_OFF_ULP
 use super::counters::{Counters, Ledger};
 use super::instant::InstantList;
 use super::pace::Pace;
-use super::settle::{Body, Link, settle};
+use super::settle::{Body, Link, Tolerance, grazing_depth, settle};
 use super::surfaces::SurfacePredictor;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
@@ -51,7 +51,12 @@ struct Disk {
     position: Vec2,
     velocity: Vec2,
     spin: Real,
+    /// When `position` and `velocity` were stored; of a resting disk, when its horizontal
+    /// reference was set (kept while its horizontal velocity is, so that disks sliding together
+    /// stay apart to the bit).
     time: Real,
+    /// Of a resting disk: the time up to which the bottom's work on it is in the ledger.
+    booked: Real,
     /// Bumped at every collision; predictions that named an older stamp are stale.
     stamp: u32,
     cell: u32,
@@ -454,6 +459,7 @@ where
                 velocity: start.velocity,
                 spin: start.spin,
                 time: 0.0,
+                booked: 0.0,
                 stamp: 0,
                 cell: cell as u32,
                 slot,
@@ -677,12 +683,15 @@ where
         let riding_work: Real =
             self.disks.iter().filter(|disk| disk.riding()).map(|disk| self.riding_work(disk, t)).sum();
         self.ledger.wall_work_j += riding_work;
+        for disk in self.disks.iter_mut().filter(|disk| disk.riding()) {
+            disk.booked = t;
+        }
         let final_energy = self.energy_at(t);
         self.ledger.close(final_energy);
     }
 
-    /// Work done by the bottom (through its supports) on a resting disk from the disk's own
-    /// time to `t`: the change of its vertical kinetic and potential energy (its horizontal
+    /// Work done by the bottom (through its supports) on a resting disk from its booked time
+    /// to `t`: the change of its vertical kinetic and potential energy (its horizontal
     /// motion is untouched).
     fn riding_work(&self, disk: &Disk, t: Real) -> Real {
         let (m, g, offset) = (self.setup.disk.mass, self.setup.gravity, disk.position.y);
@@ -690,7 +699,7 @@ where
             let speed = self.drive.velocity(time);
             0.5 * m * speed * speed + m * g * (self.drive.height(time) + offset)
         };
-        vertical(t) - vertical(disk.time)
+        vertical(t) - vertical(disk.booked)
     }
 
     /// Remakes disk `i`'s whole plan at the current time.
@@ -1077,6 +1086,7 @@ where
     /// too slow at a wall: a regularisation, like static friction. Returns whether it left.
     fn reach_edge(&mut self, i: usize) -> bool {
         let motion = self.bring_to_now(i);
+        self.rebase(i);
         let faces = &self.structure.as_ref().expect("edges belong to a structured bottom").profile.faces;
         let x = self.disks[i].position.x;
         let k = faces.partition_point(|f| f.0 < x);
@@ -1097,10 +1107,9 @@ where
         let stack = self.stack_of(i);
         for &j in &stack {
             self.bring_to_now(j);
-            let disk = &mut self.disks[j];
-            self.ledger.dissipated_j += 0.5 * self.setup.disk.mass * disk.velocity.x * disk.velocity.x;
-            disk.velocity.x = 0.0;
-            disk.stamp = disk.stamp.wrapping_add(1);
+            let vx = self.disks[j].velocity.x;
+            self.ledger.dissipated_j += 0.5 * self.setup.disk.mass * vx * vx;
+            self.slide(j, 0.0);
         }
         self.counters.halt += 1;
         for &j in &stack {
@@ -1152,6 +1161,20 @@ where
         Ok(())
     }
 
+    /// Whether free disks `i` and `j` (brought to now, touching along `n`) close so nearly
+    /// tangentially that, left alone, they would overlap by less than the round-off of their
+    /// positions before they separate: to working precision they do not approach (a null
+    /// contact, exact while neither changes: their relative motion is straight).
+    fn grazes(&self, i: usize, j: usize, n: Vec2, a: Vec2, b: Vec2) -> bool {
+        let approach = (a - b).dot(&n);
+        if self.disks[i].riding() || self.disks[j].riding() || approach <= 0.0 {
+            return false;
+        }
+        let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
+        let depth = ROUND_OFF_ULPS * Real::EPSILON * p.abs().max().max(q.abs().max());
+        grazing_depth(approach, b - a, 2.0 * self.setup.disk.radius) <= depth
+    }
+
     /// Whether disks `i` and `j` touch now to the round-off of their positions.
     #[inline(never)]
     fn touching(&self, i: usize, j: usize) -> bool {
@@ -1186,17 +1209,16 @@ where
         }
     }
 
-    /// Brings disk `i` to the current time (its stored state becomes its state now; a resting
-    /// disk keeps its height above the bottom) and returns its motion now.
+    /// Brings disk `i` to the current time and returns its motion now: a free disk's stored
+    /// state becomes its state now; a resting disk's riding work is booked to now, its height
+    /// above the bottom and its horizontal reference kept (see [`Engine::slide`]).
     #[inline]
     fn bring_to_now(&mut self, i: usize) -> Motion {
         let t = self.now;
         let velocity = self.velocity_of(&self.disks[i], t);
         if self.disks[i].riding() {
             self.ledger.wall_work_j += self.riding_work(&self.disks[i], t);
-            let disk = &mut self.disks[i];
-            disk.position.x += disk.velocity.x * (t - disk.time);
-            disk.time = t;
+            self.disks[i].booked = t;
         } else {
             let position = self.position_of(&self.disks[i], t);
             let disk = &mut self.disks[i];
@@ -1215,6 +1237,13 @@ where
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
         let velocities = [a.velocity, b.velocity];
+        if self.grazes(i, j, n, a.velocity, b.velocity) {
+            self.note_null_pair(i, j);
+            self.note_receding(i)?;
+            self.predict(i);
+            self.predict(j);
+            return Ok(());
+        }
         if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
             let (motion, support) = if upper == i { (a, b) } else { (b, a) };
             let speed = self.come_to_rest_on(upper, lower, motion, support, observer);
@@ -1335,10 +1364,9 @@ where
         for (stack, vx) in &groups {
             for &k in stack {
                 self.bring_to_now(k);
-                let disk = &mut self.disks[k];
-                dissipated += 0.5 * self.setup.disk.mass * (disk.velocity.x * disk.velocity.x - vx * vx);
-                disk.velocity.x = *vx;
-                disk.stamp = disk.stamp.wrapping_add(1);
+                let before = self.disks[k].velocity.x;
+                dissipated += 0.5 * self.setup.disk.mass * (before * before - vx * vx);
+                self.slide(k, *vx);
             }
         }
         self.counters.disk_disk += 1;
@@ -1468,6 +1496,7 @@ where
         let disk = &mut self.disks[upper];
         disk.position.y -= self.drive.height(self.now);
         disk.support = lower as u32;
+        disk.booked = self.now;
         self.counters.disk_disk += 1;
         self.counters.stacking += 1;
         self.ledger.dissipated_j += dissipated;
@@ -1666,7 +1695,10 @@ where
         let scale = bodies.iter().map(|b| b.velocity().abs().max()).fold(0.0, Real::max);
         // Relative to the cluster's speeds, but not below the smallest normal double: speeds
         // in the subnormal range (a line of disks settled at rest) carry no precision to settle.
-        let tolerance = (ROUND_OFF_ULPS * Real::EPSILON * scale).max(Real::MIN_POSITIVE);
+        let speed = (ROUND_OFF_ULPS * Real::EPSILON * scale).max(Real::MIN_POSITIVE);
+        let reach = members.iter().map(|&k| self.position_of(&self.disks[k], t).abs().max()).fold(0.0, Real::max);
+        let tolerance =
+            Tolerance { speed, depth: ROUND_OFF_ULPS * Real::EPSILON * reach, sigma: 2.0 * self.setup.disk.radius };
         let settled = settle(&mut bodies, &links, tolerance);
         if members.iter().all(|&k| bodies[place[&k].0].velocity() == self.velocity_of(&self.disks[k], t)) {
             return None;
@@ -1689,9 +1721,7 @@ where
         for &k in &members {
             let velocity = bodies[place[&k].0].velocity();
             if self.disks[k].riding() {
-                let disk = &mut self.disks[k];
-                disk.velocity.x = velocity.x;
-                disk.stamp = disk.stamp.wrapping_add(1);
+                self.slide(k, velocity.x);
             } else {
                 let spin = self.disks[k].spin;
                 self.set_motion(k, Motion { velocity, spin });
@@ -1740,7 +1770,8 @@ where
             for &(i, j) in pairs {
                 for (upper, lower) in [(i, j), (j, i)] {
                     let (above, below) = (&self.disks[upper], &self.disks[lower]);
-                    if !above.riding() && below.riding() && self.position_of(above, t).y > self.position_of(below, t).y {
+                    if !above.riding() && below.riding() && self.position_of(above, t).y > self.position_of(below, t).y
+                    {
                         let (motion, support) = (self.bring_to_now(upper), self.bring_to_now(lower));
                         self.come_to_rest_on(upper, lower, motion, support, observer);
                         resting_more = true;
@@ -1756,6 +1787,7 @@ where
         let disk = &mut self.disks[i];
         disk.position.y = self.setup.disk.radius + level;
         disk.support = BOTTOM;
+        disk.booked = self.now;
         self.counters.landing += 1;
     }
 
@@ -1890,11 +1922,9 @@ where
         let mut dissipated = 0.0;
         for &j in stack {
             self.bring_to_now(j);
-            let disk = &mut self.disks[j];
-            let (before, after) = (disk.velocity.x, -e * disk.velocity.x);
+            let (before, after) = (self.disks[j].velocity.x, -e * self.disks[j].velocity.x);
             dissipated += 0.5 * self.setup.disk.mass * (before * before - after * after);
-            disk.velocity.x = after;
-            disk.stamp = disk.stamp.wrapping_add(1);
+            self.slide(j, after);
         }
         self.counters.side_wall += 1;
         self.counters.halt += u64::from(slow);
@@ -1905,12 +1935,35 @@ where
         }
     }
 
+    /// Sets the horizontal velocity of resting disk `k` (brought to now). Its horizontal
+    /// reference moves to now only if the velocity changes: re-rounding x at every event of a
+    /// disk let disks resting on one another drift into each other by ulps.
+    fn slide(&mut self, k: usize, vx: Real) {
+        if self.disks[k].velocity.x != vx {
+            self.rebase(k);
+            self.disks[k].velocity.x = vx;
+        }
+        let disk = &mut self.disks[k];
+        disk.stamp = disk.stamp.wrapping_add(1);
+    }
+
+    /// Moves resting disk `k`'s horizontal reference to now, before its motion changes.
+    fn rebase(&mut self, k: usize) {
+        let t = self.now;
+        let disk = &mut self.disks[k];
+        disk.position.x += disk.velocity.x * (t - disk.time);
+        disk.time = t;
+    }
+
     /// Gives disk `i` (brought to now) a new motion in free flight; a resting disk leaves its
     /// support, and the disks resting on it leave theirs.
     #[inline]
     fn set_motion(&mut self, i: usize, motion: Motion) {
         let was_riding = self.disks[i].riding();
         let height = if was_riding { self.drive.height(self.now) } else { 0.0 };
+        if was_riding {
+            self.rebase(i);
+        }
         let disk = &mut self.disks[i];
         debug_assert!(disk.time == self.now, "set_motion on a disk not brought to now");
         disk.position.y += height;
