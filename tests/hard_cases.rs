@@ -293,11 +293,11 @@ fn three_on_a_line_collapse_below_the_threshold() {
     // left them 1e-7 u apart in speed.
     let (report, _) = three_on_a_line(e, CollapseResponse::default());
     assert_completed(&report, 1_000);
-    assert!(report.collapse.clusters > 0 && report.collapse.unsettled_clusters == 0, "{:?}", report.collapse);
-    // The episode that round-off ends is reported, then the one the settling took over.
+    // One episode, the one round-off ends, which one settling then takes over: the collapse is
+    // filed once.
+    assert_eq!((report.collapse.episodes, report.collapse.clusters, report.collapse.unsettled_clusters), (1, 1, 0));
     let first = report.collapse.first.as_ref().expect("the episode is reported");
     assert!((first.accumulation_s - t_star).abs() < 1e-8 * t_star, "{first:?}");
-    assert!(report.collapse.latest.as_ref().is_some_and(|e| e.regularised), "{:?}", report.collapse.latest);
     let v: Vec<Real> = report.final_state.iter().map(|s| s.1.x).collect();
     assert!(v.iter().all(|v| v.abs() <= 1e-15), "not moving together: {v:?}");
     assert_eq!(report.counters.side_wall, 0);

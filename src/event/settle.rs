@@ -23,6 +23,25 @@ const MAX_BLOCKED: usize = 16;
 /// Rounds of iterative refinement of one direct solve.
 const REFINEMENTS: usize = 3;
 
+/// How near to no approach a settled cluster must come.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    /// A normal speed counted as zero: the round-off of the cluster's speeds.
+    pub speed: Real,
+    /// An overlap counted as none: the round-off of the cluster's positions.
+    pub depth: Real,
+    /// The contact distance of two disks (their diameter).
+    pub sigma: Real,
+}
+
+/// The deepest overlap two free disks touching at contact distance `sigma` reach if left
+/// alone, closing at `approach` (> 0) with relative velocity `relative`: their relative motion
+/// is straight, so the centres come within σ √(1 − (approach/|relative|)²) before separating.
+pub fn grazing_depth(approach: Real, relative: Vec2, sigma: Real) -> Real {
+    let sine = (approach / relative.norm()).min(1.0);
+    sigma * sine * sine / (1.0 + (1.0 - sine * sine).sqrt())
+}
+
 /// One body of a cluster.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Body {
@@ -116,11 +135,27 @@ fn normal_speed(bodies: &[Body], link: &Link) -> Real {
     (bodies[link.b].velocity() - bodies[link.a].velocity()).dot(&link.normal)
 }
 
+/// Whether `link`, at normal speed `u`, approaches to working precision: faster than the
+/// round-off of the speeds, and, between two free disks, not so nearly tangentially that left
+/// alone they would overlap by less than the round-off of the positions (a row of disks
+/// filling a slot between parallel faces, its contacts tilted by 1e-7 as the disks slide past
+/// each other vertically, closes so at 1e-10 m/s; holding it would take impulses 1e5 times the
+/// disks' momentum, and the contacts turn away within 1e-8 s).
+fn approaching(bodies: &[Body], link: &Link, u: Real, tolerance: Tolerance) -> bool {
+    if u >= -tolerance.speed {
+        return false;
+    }
+    let (Body::Free { velocity: va, .. }, Body::Free { velocity: vb, .. }) = (bodies[link.a], bodies[link.b]) else {
+        return true;
+    };
+    grazing_depth(-u, vb - va, tolerance.sigma) > tolerance.depth
+}
+
 /// Settles `bodies` through `links` (in the order given, which should follow the cluster's
 /// growth so that a sweep carries an impact along it): afterwards no link approaches faster
-/// than `tolerance` and a link with an impulse separates no faster than `tolerance`. Gauss–Seidel
+/// (see [`approaching`]) and a link with an impulse separates no faster than `tolerance.speed`. Gauss–Seidel
 /// sweeps find the links that carry impulses; a direct solve of those every few sweeps finishes.
-pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
+pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Tolerance) -> Settled {
     let effective: Vec<Real> = links
         .iter()
         .map(|l| {
@@ -131,7 +166,7 @@ pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
     let mut impulses = vec![0.0; links.len()];
     let update = |bodies: &mut [Body], impulses: &mut [Real], k: usize| {
         let link = &links[k];
-        let change = (impulses[k] - effective[k] * normal_speed(bodies, link)).max(0.0) - impulses[k];
+        let change = (impulses[k] - effective[k] * target_speed(bodies, link, tolerance)).max(0.0) - impulses[k];
         if change != 0.0 {
             impulses[k] += change;
             bodies[link.b].receive(link.normal * change);
@@ -141,7 +176,7 @@ pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Real) -> Settled {
     let within = |bodies: &[Body], impulses: &[Real]| {
         links.iter().zip(impulses).zip(&effective).all(|((link, &impulse), &m)| {
             let u = normal_speed(bodies, link);
-            m == 0.0 || (u >= -tolerance && (impulse == 0.0 || u <= tolerance))
+            m == 0.0 || (!approaching(bodies, link, u, tolerance) && (impulse == 0.0 || u <= tolerance.speed))
         })
     };
     for sweep in 1..=MAX_SWEEPS {
@@ -195,7 +230,7 @@ enum Direct {
 /// those links, u: their normal speeds; D may be singular where contacts are redundant, so
 /// through its SVD, least squares), with iterative refinement. An impulse that the step would
 /// make negative stops it at that bound; that link leaves the active set.
-fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tolerance: Real) -> Direct {
+fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tolerance: Tolerance) -> Direct {
     let active: Vec<usize> = (0..links.len()).filter(|&k| impulses[k] > 0.0).collect();
     let n = active.len();
     if n == 0 || n > MAX_DIRECT {
@@ -218,10 +253,10 @@ fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tole
     let svd = delassus.svd(true, true);
     let cutoff = 1e3 * Real::EPSILON * svd.singular_values.max();
     for _ in 0..REFINEMENTS {
-        let speeds = DVector::from_iterator(n, active.iter().map(|&k| -normal_speed(bodies, &links[k])));
-        if speeds.amax() <= tolerance {
+        if active_within(bodies, links, &active, tolerance) {
             return Direct::Solved;
         }
+        let speeds = DVector::from_iterator(n, active.iter().map(|&k| -target_speed(bodies, &links[k], tolerance)));
         let Ok(step) = svd.solve(&speeds, cutoff) else { return Direct::Stuck };
         // The longest step along Δλ that keeps every impulse ≥ 0.
         let (mut fraction, mut blocking) = (1.0, None);
@@ -243,7 +278,22 @@ fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tole
             return Direct::Blocked;
         }
     }
-    if active.iter().all(|&k| normal_speed(bodies, &links[k]).abs() <= tolerance) { Direct::Solved } else { Direct::Stuck }
+    if active_within(bodies, links, &active, tolerance) { Direct::Solved } else { Direct::Stuck }
+}
+
+/// The normal speed of `link` that the impulses work on: none where it closes but does not
+/// approach to working precision (see [`approaching`]).
+fn target_speed(bodies: &[Body], link: &Link, tolerance: Tolerance) -> Real {
+    let u = normal_speed(bodies, link);
+    if u < 0.0 && !approaching(bodies, link, u, tolerance) { 0.0 } else { u }
+}
+
+/// Whether every active link neither approaches nor separates beyond the tolerance.
+fn active_within(bodies: &[Body], links: &[Link], active: &[usize], tolerance: Tolerance) -> bool {
+    active.iter().all(|&k| {
+        let u = normal_speed(bodies, &links[k]);
+        u <= tolerance.speed && !approaching(bodies, &links[k], u, tolerance)
+    })
 }
 
 /// Makes each contact with a fixed body at rest (a side wall) along an axis that still
@@ -290,6 +340,11 @@ mod tests {
         Body::Free { mass: 1.0, velocity: Vec2::new(vx, vy) }
     }
 
+    /// A tolerance on speeds alone (no overlap counted as none).
+    fn speeds(speed: Real) -> Tolerance {
+        Tolerance { speed, depth: 0.0, sigma: 1.0 }
+    }
+
     /// The unit vector along x.
     fn x() -> Vec2 {
         Vec2::new(1.0, 0.0)
@@ -300,7 +355,7 @@ mod tests {
         // A striker at 1 m/s and nine disks at rest, in a line: momentum shared by all ten.
         let mut bodies: Vec<Body> = std::iter::once(free(1.0, 0.0)).chain((0..9).map(|_| free(0.0, 0.0))).collect();
         let links: Vec<Link> = (0..9).map(|k| Link { a: k, b: k + 1, normal: x() }).collect();
-        let settled = settle(&mut bodies, &links, 1e-15);
+        let settled = settle(&mut bodies, &links, speeds(1e-15));
         assert!(settled.converged, "{settled:?}");
         for body in &bodies {
             assert_relative_eq!(body.velocity().x, 0.1, max_relative = 1e-13);
@@ -325,8 +380,12 @@ mod tests {
             bodies.push(if k % 2 == 0 { Body::Slider { mass, velocity } } else { Body::Free { mass, velocity } });
         }
         let links: Vec<Link> = (0..40).map(|k| Link { a: k, b: k + 1, normal: x() }).collect();
-        let settled = settle(&mut bodies, &links, 1e-15);
-        assert!(settled.converged && settled.sweeps <= 2 * SWEEPS_PER_SOLVE, "{:?}", (settled.sweeps, settled.converged));
+        let settled = settle(&mut bodies, &links, speeds(1e-15));
+        assert!(
+            settled.converged && settled.sweeps <= 2 * SWEEPS_PER_SOLVE,
+            "{:?}",
+            (settled.sweeps, settled.converged)
+        );
         for body in &bodies {
             assert!(body.velocity().x.abs() <= 1e-15, "{body:?}");
         }
@@ -344,7 +403,7 @@ mod tests {
             // Disk 3 on the bottom (body 4, below it), moving up: it separates.
             Link { a: 4, b: 3, normal: Vec2::new(0.0, 1.0) },
         ];
-        let settled = settle(&mut bodies, &links, 1e-15);
+        let settled = settle(&mut bodies, &links, speeds(1e-15));
         assert!(settled.converged);
         assert_eq!(bodies[1].velocity(), Vec2::new(0.0, -0.2), "the normal motion stops; the tangential stays");
         assert_eq!(settled.impulses[2], 0.0);
@@ -357,7 +416,7 @@ mod tests {
         let n = Vec2::new(1.0, -1.0).normalize();
         let mut bodies = vec![free(0.0, -1.0), Body::Slider { mass: 1.0, velocity: Vec2::new(0.1, 0.5) }];
         let links = [Link { a: 0, b: 1, normal: n }];
-        let settled = settle(&mut bodies, &links, 1e-15);
+        let settled = settle(&mut bodies, &links, speeds(1e-15));
         assert!(settled.converged);
         assert!(normal_speed(&bodies, &links[0]).abs() < 1e-15);
         assert_eq!(bodies[1].velocity().y, 0.5);
@@ -387,7 +446,7 @@ mod tests {
         let momentum: Vec2 = bodies.iter().map(Body::velocity).sum();
         let energy = |bodies: &[Body]| bodies.iter().map(|b| 0.5 * b.velocity().norm_squared()).sum::<Real>();
         let before = energy(&bodies);
-        let settled = settle(&mut bodies, &links, 1e-14);
+        let settled = settle(&mut bodies, &links, speeds(1e-14));
         assert!(settled.converged, "{settled:?}");
         for link in &links {
             assert!(normal_speed(&bodies, link) >= -1e-14);
@@ -395,5 +454,35 @@ mod tests {
         let after: Vec2 = bodies.iter().map(Body::velocity).sum();
         assert!((after - momentum).norm() < 1e-14, "free bodies only: momentum is kept");
         assert!(energy(&bodies) < before, "plastic impulses dissipate");
+    }
+
+    #[test]
+    fn a_row_filling_a_slot_and_sliding_past_itself_is_not_held_by_huge_impulses() {
+        // Wall, three disks, wall, touching: the middle disk slides up at 1e-3 m/s past its
+        // neighbours, its contacts tilted by 1e-7, so the row closes at 1e-10 m/s against the
+        // walls. Left alone the disks would overlap by 1.5e-18 m before the contacts turn away
+        // (σ (u/v)²/2): below the round-off of positions, not an approach. Counted as one, the
+        // plastic impact would need impulses of 1e4 times the disks' momentum.
+        let sigma = 3e-4;
+        let tilted = |y: Real| Vec2::new(1.0, y).normalize();
+        let bodies = vec![Body::Fixed { velocity: Vec2::zeros() }, free(0.0, 0.0), free(0.0, 1e-3), free(0.0, 0.0)];
+        let bodies = [bodies, vec![Body::Fixed { velocity: Vec2::zeros() }]].concat();
+        let links = vec![
+            Link { a: 0, b: 1, normal: x() },
+            Link { a: 1, b: 2, normal: tilted(-1e-7) },
+            Link { a: 2, b: 3, normal: tilted(1e-7) },
+            Link { a: 3, b: 4, normal: x() },
+        ];
+        let depth = grazing_depth(1e-10, Vec2::new(0.0, 1e-3), sigma);
+        assert_relative_eq!(depth, 0.5 * sigma * 1e-14, max_relative = 1e-9);
+        let tolerance = Tolerance { speed: 16.0 * Real::EPSILON * 1e-3, depth: 1e-16, sigma };
+        let mut settled_bodies = bodies.clone();
+        let settled = settle(&mut settled_bodies, &links, tolerance);
+        assert!(settled.converged, "{settled:?}");
+        assert!(settled.impulses.iter().all(|&p| p <= 1e-9), "{:?}", settled.impulses);
+        // Without the overlap allowance the row cannot be settled in double precision.
+        let mut held = bodies.clone();
+        let strict = settle(&mut held, &links, Tolerance { depth: 0.0, ..tolerance });
+        assert!(!strict.converged, "{strict:?}");
     }
 }
