@@ -58,7 +58,7 @@ fn measure<C: Calendar>(c: &mut Criterion, name: &str, scene: &Scene) {
 
 fn benches(c: &mut Criterion) {
     let rough = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse };
-    let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75 };
+    let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None };
     let elastic = gas(Restitution::Constant(1.0), Rotation::Off);
     measure::<TreeCalendar>(c, "elastic gas N=1e4 phi=0.5", &elastic);
     measure::<HeapCalendar>(c, "elastic gas, priority-queue calendar", &elastic);

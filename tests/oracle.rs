@@ -89,7 +89,7 @@ fn oracle_scene(cycles: Real, frames_per_cycle: u32) -> Scene {
     let mut s = load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &[]).expect("the built-in scene loads");
     assert_eq!((s.container.width_d, s.container.height_d), (200.0, 100.0));
     assert_eq!(s.drive, model::Drive::Sine { frequency_hz: 20.0, gamma: 4.0 });
-    assert_eq!(s.restitution, model::Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75 });
+    assert_eq!(s.restitution, model::Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None });
     assert_eq!(s.rotation, model::Rotation::Rough { delta: 0.28, walls: model::WallTangential::Reverse });
     s.name = "oracle".into();
     assert_eq!(s.disks.velocities, InitialVelocities::Rest);

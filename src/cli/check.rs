@@ -81,8 +81,10 @@ pub fn summary(scene: &Scene) -> String {
     line(
         "restitution",
         match scene.restitution {
-            Restitution::Paper { b, alpha, e } => {
-                format!("e(v) = 1 − {b} v^{alpha} below v0, {e} above (eq. 2)")
+            Restitution::Paper { b, alpha, e, v0_m_s } => {
+                let v0 = Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+                let given = if v0_m_s.is_some() { "" } else { " = sqrt(g d)" };
+                format!("e(v) = 1 − {b} v^{alpha} below v0{given} = {v0:.4} m/s, {e} above (eq. 2)")
             }
             Restitution::Constant(e) => format!("constant e = {e}"),
         },

@@ -42,8 +42,9 @@ pub trait EffectVisitor {
 /// Builds the scene's effects and hands them to `visitor`.
 pub fn dispatch<V: EffectVisitor>(scene: &Scene, visitor: V) -> V::Output {
     match scene.restitution {
-        model::Restitution::Paper { b, alpha, e } => {
-            with_law(scene, visitor, PaperLaw::new(b, alpha, e, scene.gravity_m_s2, scene.disks.diameter_m))
+        model::Restitution::Paper { b, alpha, e, v0_m_s } => {
+            let v0 = model::Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+            with_law(scene, visitor, PaperLaw { b, alpha, e, v0 })
         }
         model::Restitution::Constant(e) => with_law(scene, visitor, ConstantLaw(e)),
     }

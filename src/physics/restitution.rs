@@ -8,7 +8,8 @@ pub trait RestitutionLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
     fn coefficient(&self, speed: Real) -> Real;
 }
 
-/// The paper's law (eq. 2): e(v) = 1 − B v^α for v < v0, e for v ≥ v0, with v0 = sqrt(g d).
+/// The paper's law (eq. 2): e(v) = 1 − B v^α for v < v0, e for v ≥ v0, with v0 = sqrt(g d)
+/// unless a scene sets it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PaperLaw {
     /// B in SI units (s^α m^−α).
@@ -17,7 +18,8 @@ pub struct PaperLaw {
     pub alpha: Real,
     /// The coefficient above the cutoff.
     pub e: Real,
-    /// The cutoff speed v0 = sqrt(g d) in m/s (MODEL.md: the paper's sqrt(g/d) is not a speed).
+    /// The cutoff speed v0 in m/s: sqrt(g d) by default (MODEL.md: the paper's sqrt(g/d) is not
+    /// a speed).
     pub v0: Real,
 }
 

@@ -311,7 +311,7 @@ impl Bottom {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum Restitution {
-    /// e(v) = 1 − b v^alpha below v0 = sqrt(g d), e above (SI units).
+    /// e(v) = 1 − b v^alpha below v0 (sqrt(g d) unless given), e above (SI units).
     Paper {
         /// Coefficient B (SI).
         #[serde(default = "default_b")]
@@ -322,6 +322,9 @@ pub enum Restitution {
         /// Restitution above v0.
         #[serde(default = "default_e")]
         e: f64,
+        /// The cutoff speed v0 in m/s; None: sqrt(g d), MODEL.md's reading of the paper.
+        #[serde(default)]
+        v0_m_s: Option<f64>,
     },
     /// The same coefficient at every speed.
     Constant(f64),
@@ -394,6 +397,13 @@ fn default_mass() -> f64 {
     // A glass sphere (2500 kg/m³) of 300 µm: only energies in joules depend on this.
     3.534e-8
 }
+impl Restitution {
+    /// The paper's law's cutoff speed v0 in m/s for gravity `g` and disk diameter `d`.
+    pub fn cutoff(v0_m_s: Option<f64>, g: f64, d: f64) -> f64 {
+        v0_m_s.unwrap_or_else(|| (g * d).sqrt())
+    }
+}
+
 fn default_b() -> f64 {
     2.2
 }

@@ -53,6 +53,8 @@ pub const OFFSET_D: f64 = 1e6;
 pub const RESTITUTION_B: (f64, f64) = (0.0, 1e3);
 /// α of the paper's restitution law.
 pub const RESTITUTION_ALPHA: (f64, f64) = (0.0, 10.0);
+/// Range of the paper's law's cutoff speed v0 in m/s.
+pub const RESTITUTION_V0: (f64, f64) = (0.0, 1e3);
 /// Transient and sampled cycles (the freely cooling gas runs 1e9 "cycles" of 1 s).
 pub const MAX_CYCLES: f64 = 1e12;
 /// Frames per sampling period N_p (the paper: 50).
@@ -156,10 +158,13 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
         }
     }
     match scene.restitution {
-        Restitution::Paper { b, alpha, e } => {
+        Restitution::Paper { b, alpha, e, v0_m_s } => {
             put("restitution.b", b);
             put("restitution.alpha", alpha);
             put("restitution.e", e);
+            if let Some(v0) = v0_m_s {
+                put("restitution.v0_m_s", v0);
+            }
         }
         Restitution::Constant(e) => put("restitution", e),
     }
@@ -336,10 +341,22 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
         }
     }
     match scene.restitution {
-        Restitution::Paper { b, alpha, e } => {
+        Restitution::Paper { b, alpha, e, v0_m_s } => {
             v.within("restitution.b", b, RESTITUTION_B, "SI; the paper: 2.2");
             v.positive_within("restitution.alpha", alpha, RESTITUTION_ALPHA, "the paper: 0.75");
             v.unit_interval("restitution.e", e);
+            if let Some(v0) = v0_m_s {
+                v.positive_within("restitution.v0_m_s", v0, RESTITUTION_V0, "m/s; default sqrt(g d)");
+            }
+            // Below v0 the law must not turn negative (e(v) falls towards v0).
+            let v0 = Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+            let lowest = 1.0 - b * v0.powf(alpha);
+            if lowest.is_finite() && lowest < 0.0 {
+                v.issue(
+                    "restitution.b",
+                    &format!("gives e = 1 − b v0^alpha = {lowest:.3} < 0 just below v0 = {v0:.4} m/s"),
+                );
+            }
         }
         Restitution::Constant(e) => {
             v.unit_interval("restitution", e);
@@ -640,6 +657,17 @@ mod tests {
         let mut s = paper();
         s.restitution = Restitution::Constant(1.5);
         assert_eq!(first(&s).unwrap().path, "restitution");
+        // The paper's law may not turn negative below its cutoff: 1 − 30 · 0.0542^0.75 < 0.
+        let mut s = paper();
+        s.restitution = Restitution::Paper { b: 30.0, alpha: 0.75, e: 0.75, v0_m_s: None };
+        let issue = first(&s).unwrap();
+        assert_eq!(issue.path, "restitution.b");
+        assert!(issue.message.contains("< 0 just below v0 = 0.0542"), "{}", issue.message);
+        // With a lower cutoff the same B stays positive (1 − 30 · 0.005^0.75 = 0.66).
+        s.restitution = Restitution::Paper { b: 30.0, alpha: 0.75, e: 0.75, v0_m_s: Some(0.005) };
+        assert_eq!(validate(&s), vec![]);
+        s.restitution = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: Some(-1.0) };
+        assert_eq!(first(&s).unwrap().path, "restitution.v0_m_s");
         let mut s = paper();
         s.rotation = Rotation::Rough { delta: 1.0, walls: Default::default() };
         assert_eq!(first(&s).unwrap().path, "rotation.delta");

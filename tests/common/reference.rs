@@ -107,8 +107,9 @@ pub fn reference_for(scene: &Scene) -> Box<dyn ReferenceSim> {
 pub fn reference_at(scene: &Scene, time: Real, state: &[DiskState]) -> Box<dyn ReferenceSim> {
     let start = Start { time, state };
     match scene.restitution {
-        model::Restitution::Paper { b, alpha, e } => {
-            with_law(scene, start, PaperLaw::new(b, alpha, e, scene.gravity_m_s2, scene.disks.diameter_m))
+        model::Restitution::Paper { b, alpha, e, v0_m_s } => {
+            let v0 = model::Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+            with_law(scene, start, PaperLaw { b, alpha, e, v0 })
         }
         model::Restitution::Constant(e) => with_law(scene, start, ConstantLaw(e)),
     }
