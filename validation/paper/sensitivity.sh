@@ -5,7 +5,10 @@
 # (half the paper's sampling, to fit the scan into about 40 min on 2 cores). Runs go to
 # out/sensitivity/<variant>-seed-<s>/; a run whose summary.json exists is not repeated, so an
 # interrupted scan resumes (delete out/sensitivity to run it afresh). Then sensitivity.py writes
-# validation/paper/sensitivity.md.
+# validation/paper/sensitivity.md from every run in out/sensitivity.
+# Environment: VARIANTS, a regex of the variants to run (default all; e.g. the restitution scan:
+# VARIANTS='default|constant|law-'); REPORT, the table to write (default sensitivity.md);
+# LIMIT, a wall-time limit per run in s (default 0: none; a run cut by it ends `interrupted`).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet
@@ -21,6 +24,11 @@ g4-walls-smooth   huang-fig1            1,2,3  rotation.walls=Smooth
 g4-rotation-off   huang-fig1            1,2,3  rotation=Off
 g4-delta-disk     huang-fig1            1,2,3  rotation.delta=0.3333333333333333
 g4-constant-e     huang-fig1            1,2,3  restitution=Constant(0.75)
+g4-constant-0.9   huang-fig1            1,2,3  restitution=Constant(0.9)
+g4-law-b0.5       huang-fig1            1,2,3  restitution.b=1.1
+g4-law-b2         huang-fig1            1,2,3  restitution.b=4.4
+g4-law-v0-0.5     huang-fig1            1,2,3  restitution.v0_m_s=0.027124
+g4-law-v0-2       huang-fig1            1,2,3  restitution.v0_m_s=0.108499
 g4-tc-1e-6        huang-fig1            1,2,3  collapse.response=Tc(contact_fraction:1e-6)
 g4-resting-off    huang-fig1            1,2,3  resting.speed_m_s=0
 g4-resting-1e-3   huang-fig1            1,2,3  resting.speed_m_s=1e-3
@@ -40,6 +48,12 @@ g4-cells-4x1      huang-fig1            1,2,3  statistics.cell_width_d=4
 g4-cells-2x0.5    huang-fig1            1,2,3  statistics.cell_height_d=0.5
 g3-default        huang-fig2-flat       1,2,3
 g3-walls-smooth   huang-fig2-flat       1,2,3  rotation.walls=Smooth
+g3-constant-e     huang-fig2-flat       1,2,3  restitution=Constant(0.75)
+g3-constant-0.9   huang-fig2-flat       1,2,3  restitution=Constant(0.9)
+g3-law-b0.5       huang-fig2-flat       1,2,3  restitution.b=1.1
+g3-law-b2         huang-fig2-flat       1,2,3  restitution.b=4.4
+g3-law-v0-0.5     huang-fig2-flat       1,2,3  restitution.v0_m_s=0.027124
+g3-law-v0-2       huang-fig2-flat       1,2,3  restitution.v0_m_s=0.108499
 g3-periodic       huang-fig2-flat       1,2,3  container.sides=Periodic
 g3-depth-10       huang-fig2-flat       1,2,3  disks.count=2000
 g3-depth-15       huang-fig2-flat       1,2,3  disks.count=3000
@@ -50,6 +64,7 @@ TABLE
 jobs=()
 while read -r variant scene seeds sets; do
     [ -z "$variant" ] && continue
+    [[ "$variant" =~ ${VARIANTS:-.} ]] || continue
     for seed in ${seeds//,/ }; do
         [ -f "$out/$variant-seed-$seed/summary.json" ] && continue
         args="--set seed=$seed --set run.cycles=100"
@@ -59,7 +74,8 @@ while read -r variant scene seeds sets; do
 done <<< "$variants"
 echo "${#jobs[@]} runs to do"
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
-    'dir=$0; scene=$1; shift; target/release/vibrobed run "$scene" "$@" --out "'"$out"'/$dir" --force \
+    'dir=$0; scene=$1; shift; timeout "'"${LIMIT:-0}"'" target/release/vibrobed run "$scene" "$@" --out "'"$out"'/$dir" --force \
          > "'"$out"'/$dir.log" 2>&1 || echo "$dir failed (see '"$out"'/$dir.log)"'
-python3 validation/paper/sensitivity.py "$out" > validation/paper/sensitivity.md
-echo "wrote validation/paper/sensitivity.md"
+report="validation/paper/${REPORT:-sensitivity.md}"
+python3 validation/paper/sensitivity.py "$out" > "$report"
+echo "wrote $report"
