@@ -138,7 +138,7 @@ fn classes_that_complete() {
         class("Hexagonal(0.85) on a plate, Γ = 0.5", hexagonal(), true),
     ];
     classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-4 m/s"), narrow_box(w, "1e-4"), true)));
-    classes.extend([10, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
+    classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
     for e in [0.3, 0.5, 0.7, 0.9, 0.95] {
         classes.extend([gas(e, false), gas(e, true)]);
     }
@@ -169,7 +169,6 @@ fn classes_that_do_not_complete_yet() {
         ),
         false,
     ));
-    classes.push(class("box 20 d, resting 1e-3 m/s", narrow_box(20, "1e-3"), true));
     let failures = check(classes);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
