@@ -18,7 +18,7 @@ fn cross(a: Vec2, b: Vec2) -> Real {
 }
 
 fn law() -> PaperLaw {
-    PaperLaw::new(2.2, 0.75, 0.75, 9.81, D)
+    PaperLaw::new(2.2, 0.75, 0.75, None, 9.81, D)
 }
 
 /// Oblique collisions at speeds below and above v0 = sqrt(g d) = 0.054 m/s, with spin.

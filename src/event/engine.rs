@@ -26,7 +26,7 @@ use crate::predict::disk_disk::time_to_contact;
 use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
-use crate::predict::disk_rider::{Rider, time_to_contact_with_rider};
+use crate::predict::disk_rider::{Rider, contact_with_rider};
 use crate::predict::profile::{Feature, Profile, SquareWave};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -36,6 +36,12 @@ use std::collections::HashMap;
 #[inline]
 fn round_off(a: Vec2, b: Vec2) -> Real {
     ROUND_OFF_ULPS * Real::EPSILON * (a.abs().max() + b.abs().max())
+}
+
+/// A distance at the round-off of the positions `points` (16 ulps of their largest component).
+#[inline]
+fn positions_round_off(points: impl IntoIterator<Item = Vec2>) -> Real {
+    ROUND_OFF_ULPS * Real::EPSILON * points.into_iter().map(|p| p.abs().max()).fold(0.0, Real::max)
 }
 
 /// Disks in one cluster settled at once at most (the touching disks beyond are left to
@@ -821,7 +827,7 @@ where
             ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x }, other.position.y)
         };
         let carrier = self.drive.surface(t, offset);
-        time_to_contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon)
+        contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon).time
     }
 
     /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
@@ -1162,17 +1168,26 @@ where
     }
 
     /// Whether free disks `i` and `j` (brought to now, touching along `n`) close so nearly
-    /// tangentially that, left alone, they would overlap by less than the round-off of their
-    /// positions before they separate: to working precision they do not approach (a null
-    /// contact, exact while neither changes: their relative motion is straight).
-    fn grazes(&self, i: usize, j: usize, n: Vec2, a: Vec2, b: Vec2) -> bool {
+    /// tangentially that, left alone, they would overlap by less than `depth` (the round-off of
+    /// their positions) before they separate: to working precision they do not approach (a
+    /// null contact, exact while neither changes: their relative motion is straight).
+    fn grazes(&self, i: usize, j: usize, n: Vec2, a: Vec2, b: Vec2, depth: Real) -> bool {
         let approach = (a - b).dot(&n);
         if self.disks[i].riding() || self.disks[j].riding() || approach <= 0.0 {
             return false;
         }
-        let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
-        let depth = ROUND_OFF_ULPS * Real::EPSILON * p.abs().max().max(q.abs().max());
         grazing_depth(approach, b - a, 2.0 * self.setup.disk.radius) <= depth
+    }
+
+    /// Pair (i, j), touching at no approach to working precision, is not searched again at this
+    /// instant unless one of them changes (see `null_pairs`); both are predicted again, and the
+    /// non-event of disk `noted` counts as `receding`.
+    fn null_contact(&mut self, (i, j): (usize, usize), noted: usize) -> Result<(), Stop> {
+        self.note_null_pair(i, j);
+        self.note_receding(noted)?;
+        self.predict(i);
+        self.predict(j);
+        Ok(())
     }
 
     /// Whether disks `i` and `j` touch now to the round-off of their positions.
@@ -1180,7 +1195,7 @@ where
     fn touching(&self, i: usize, j: usize) -> bool {
         let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
         let gap = self.nearest_image(q - p).norm() - 2.0 * self.setup.disk.radius;
-        gap <= ROUND_OFF_ULPS * Real::EPSILON * p.abs().max().max(q.abs().max())
+        gap <= positions_round_off([p, q])
     }
 
     /// The episode completed by disk `i` now: it and its neighbours in an accumulating run too.
@@ -1232,17 +1247,14 @@ where
     fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
         let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
         let t = self.now;
-        let dr = self.nearest_image(self.position_of(&self.disks[j], t) - self.position_of(&self.disks[i], t));
+        let (p, q) = (self.position_of(&self.disks[i], t), self.position_of(&self.disks[j], t));
+        let dr = self.nearest_image(q - p);
         let distance = dr.norm();
         self.record_overlap(2.0 * self.setup.disk.radius - distance);
         let n = dr / distance;
         let velocities = [a.velocity, b.velocity];
-        if self.grazes(i, j, n, a.velocity, b.velocity) {
-            self.note_null_pair(i, j);
-            self.note_receding(i)?;
-            self.predict(i);
-            self.predict(j);
-            return Ok(());
+        if self.grazes(i, j, n, a.velocity, b.velocity, positions_round_off([p, q])) {
+            return self.null_contact((i, j), i);
         }
         if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
             let (motion, support) = if upper == i { (a, b) } else { (b, a) };
@@ -1437,11 +1449,7 @@ where
         };
         let after = outcome.apply(motion);
         if outcome.normal_speed <= round_off(motion.velocity, support) || after == motion {
-            self.note_null_pair(i, j);
-            self.note_receding(free)?;
-            self.predict(i);
-            self.predict(j);
-            return Ok(());
+            return self.null_contact((i, j), free);
         }
         self.set_motion(free, after);
         self.counters.disk_disk += 1;
@@ -1696,9 +1704,8 @@ where
         // Relative to the cluster's speeds, but not below the smallest normal double: speeds
         // in the subnormal range (a line of disks settled at rest) carry no precision to settle.
         let speed = (ROUND_OFF_ULPS * Real::EPSILON * scale).max(Real::MIN_POSITIVE);
-        let reach = members.iter().map(|&k| self.position_of(&self.disks[k], t).abs().max()).fold(0.0, Real::max);
-        let tolerance =
-            Tolerance { speed, depth: ROUND_OFF_ULPS * Real::EPSILON * reach, sigma: 2.0 * self.setup.disk.radius };
+        let depth = positions_round_off(members.iter().map(|&k| self.position_of(&self.disks[k], t)));
+        let tolerance = Tolerance { speed, depth, sigma: 2.0 * self.setup.disk.radius };
         let settled = settle(&mut bodies, &links, tolerance);
         if members.iter().all(|&k| bodies[place[&k].0].velocity() == self.velocity_of(&self.disks[k], t)) {
             return None;

@@ -152,9 +152,10 @@ fn approaching(bodies: &[Body], link: &Link, u: Real, tolerance: Tolerance) -> b
 }
 
 /// Settles `bodies` through `links` (in the order given, which should follow the cluster's
-/// growth so that a sweep carries an impact along it): afterwards no link approaches faster
-/// (see [`approaching`]) and a link with an impulse separates no faster than `tolerance.speed`. Gauss–Seidel
-/// sweeps find the links that carry impulses; a direct solve of those every few sweeps finishes.
+/// growth so that a sweep carries an impact along it): afterwards no link approaches (see
+/// [`approaching`]) and a link with an impulse separates no faster than `tolerance.speed`.
+/// Gauss–Seidel sweeps find the links that carry impulses; a direct solve of those every few
+/// sweeps finishes.
 pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Tolerance) -> Settled {
     let effective: Vec<Real> = links
         .iter()
@@ -174,10 +175,11 @@ pub fn settle(bodies: &mut [Body], links: &[Link], tolerance: Tolerance) -> Sett
         }
     };
     let within = |bodies: &[Body], impulses: &[Real]| {
-        links.iter().zip(impulses).zip(&effective).all(|((link, &impulse), &m)| {
-            let u = normal_speed(bodies, link);
-            m == 0.0 || (!approaching(bodies, link, u, tolerance) && (impulse == 0.0 || u <= tolerance.speed))
-        })
+        links
+            .iter()
+            .zip(impulses)
+            .zip(&effective)
+            .all(|((link, &impulse), &m)| m == 0.0 || link_within(bodies, link, impulse, tolerance))
     };
     for sweep in 1..=MAX_SWEEPS {
         for k in 0..links.len() {
@@ -253,7 +255,7 @@ fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tole
     let svd = delassus.svd(true, true);
     let cutoff = 1e3 * Real::EPSILON * svd.singular_values.max();
     for _ in 0..REFINEMENTS {
-        if active_within(bodies, links, &active, tolerance) {
+        if active_within(bodies, links, impulses, &active, tolerance) {
             return Direct::Solved;
         }
         let speeds = DVector::from_iterator(n, active.iter().map(|&k| -target_speed(bodies, &links[k], tolerance)));
@@ -278,7 +280,7 @@ fn solve_active(bodies: &mut [Body], links: &[Link], impulses: &mut [Real], tole
             return Direct::Blocked;
         }
     }
-    if active_within(bodies, links, &active, tolerance) { Direct::Solved } else { Direct::Stuck }
+    if active_within(bodies, links, impulses, &active, tolerance) { Direct::Solved } else { Direct::Stuck }
 }
 
 /// The normal speed of `link` that the impulses work on: none where it closes but does not
@@ -288,12 +290,16 @@ fn target_speed(bodies: &[Body], link: &Link, tolerance: Tolerance) -> Real {
     if u < 0.0 && !approaching(bodies, link, u, tolerance) { 0.0 } else { u }
 }
 
-/// Whether every active link neither approaches nor separates beyond the tolerance.
-fn active_within(bodies: &[Body], links: &[Link], active: &[usize], tolerance: Tolerance) -> bool {
-    active.iter().all(|&k| {
-        let u = normal_speed(bodies, &links[k]);
-        u <= tolerance.speed && !approaching(bodies, &links[k], u, tolerance)
-    })
+/// Whether `link` with `impulse` is settled: not approaching, and separating no faster than
+/// the tolerance where it carries an impulse.
+fn link_within(bodies: &[Body], link: &Link, impulse: Real, tolerance: Tolerance) -> bool {
+    let u = normal_speed(bodies, link);
+    !approaching(bodies, link, u, tolerance) && (impulse == 0.0 || u <= tolerance.speed)
+}
+
+/// Whether every active link (each carries an impulse) is settled.
+fn active_within(bodies: &[Body], links: &[Link], impulses: &[Real], active: &[usize], tolerance: Tolerance) -> bool {
+    active.iter().all(|&k| link_within(bodies, &links[k], impulses[k], tolerance))
 }
 
 /// Makes each contact with a fixed body at rest (a side wall) along an axis that still

@@ -43,8 +43,8 @@ pub trait EffectVisitor {
 pub fn dispatch<V: EffectVisitor>(scene: &Scene, visitor: V) -> V::Output {
     match scene.restitution {
         model::Restitution::Paper { b, alpha, e, v0_m_s } => {
-            let v0 = model::Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
-            with_law(scene, visitor, PaperLaw { b, alpha, e, v0 })
+            let law = PaperLaw::new(b, alpha, e, v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+            with_law(scene, visitor, law)
         }
         model::Restitution::Constant(e) => with_law(scene, visitor, ConstantLaw(e)),
     }

@@ -1,6 +1,7 @@
 //! Restitution laws e(v): the paper's velocity-dependent eq. 2 and a constant coefficient.
 
 use crate::math::Real;
+use crate::scene::model::Restitution;
 
 /// A restitution coefficient as a function of the impact speed (m/s, never negative).
 pub trait RestitutionLaw: Copy + Send + Sync + std::fmt::Debug + 'static {
@@ -24,9 +25,10 @@ pub struct PaperLaw {
 }
 
 impl PaperLaw {
-    /// The law with v0 = sqrt(g d), as MODEL.md reads the paper.
-    pub fn new(b: Real, alpha: Real, e: Real, gravity: Real, diameter: Real) -> Self {
-        PaperLaw { b, alpha, e, v0: (gravity * diameter).sqrt() }
+    /// The law with the cutoff `v0_m_s`, or with v0 = sqrt(g d) as MODEL.md reads the paper
+    /// (see [`Restitution::cutoff`]).
+    pub fn new(b: Real, alpha: Real, e: Real, v0_m_s: Option<Real>, gravity: Real, diameter: Real) -> Self {
+        PaperLaw { b, alpha, e, v0: Restitution::cutoff(v0_m_s, gravity, diameter) }
     }
 }
 
@@ -54,7 +56,7 @@ mod tests {
 
     #[test]
     fn paper_law_is_nearly_continuous_at_v0_and_one_at_rest() {
-        let law = PaperLaw::new(2.2, 0.75, 0.75, 9.81, 3.0e-4);
+        let law = PaperLaw::new(2.2, 0.75, 0.75, None, 9.81, 3.0e-4);
         assert!((law.v0 - 0.054249).abs() < 1e-6);
         assert_eq!(law.coefficient(0.0), 1.0);
         let below = law.coefficient(law.v0 * (1.0 - 1e-12));

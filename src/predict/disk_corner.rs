@@ -3,7 +3,7 @@
 //! time; the guaranteed root finder of `roots` solves it.
 
 use super::disk_plate::OscillatingSurface;
-use super::disk_rider::{Rider, time_to_contact_with_rider};
+use super::disk_rider::{Rider, contact_with_rider};
 use crate::math::{Real, Vec2};
 
 /// A convex corner: the top of the face at `x`, `surface.level` above the plate's mean height.
@@ -76,5 +76,5 @@ pub fn time_to_corner(
     let (p, v, phase) = state(begin);
     let shifted = OscillatingSurface { phase: phase.rem_euclid(std::f64::consts::TAU), ..*surface };
     let rider = Rider { x: corner.x, vx: 0.0 };
-    time_to_contact_with_rider(p, v, g, rider, &shifted, radius, horizon - begin).map(|tau| begin + tau)
+    contact_with_rider(p, v, g, rider, &shifted, radius, horizon - begin).time.map(|tau| begin + tau)
 }

@@ -19,28 +19,16 @@ pub struct Rider {
     pub vx: Real,
 }
 
-/// Earliest τ in [0, horizon] at which a free disk (centre `position`, velocity `velocity`,
-/// gravity `g`) and the rider come within `sigma` while approaching, or None.
+/// The earliest τ in [0, horizon] (`time`) at which a free disk (centre `position`, velocity
+/// `velocity`, gravity `g`) and the rider come within `sigma` while approaching, or None, with
+/// the search's cost (windows summed; `capped` if one hit the iteration cap, its time then a
+/// conservative re-check time).
 ///
 /// Gap h = |dr| − σ with dr = free − rider; its curvature is at least −|d²dr/dτ²| ≥
 /// −(g + A ω²), which is all the root finder needs to be unable to skip a root. The search runs
 /// in windows of doubling length, each with a bound on h''' for that window ([`jerk_bound`]),
 /// so that near a grazing touch its steps are not those of the global curvature bound alone.
-pub fn time_to_contact_with_rider(
-    position: Vec2,
-    velocity: Vec2,
-    g: Real,
-    rider: Rider,
-    surface: &OscillatingSurface,
-    sigma: Real,
-    horizon: Real,
-) -> Option<Real> {
-    search_contact_with_rider(position, velocity, g, rider, surface, sigma, horizon).time
-}
-
-/// [`time_to_contact_with_rider`] with the search's total cost (windows summed; `capped` if one
-/// hit the iteration cap, its time then a conservative re-check time).
-pub fn search_contact_with_rider(
+pub fn contact_with_rider(
     position: Vec2,
     velocity: Vec2,
     g: Real,
@@ -128,11 +116,11 @@ mod tests {
         let rider = Rider { x: 0.0, vx: 0.01 };
         let (position, velocity) =
             (Vec2::new(d, surface.level + surface.amplitude * (-1.2f64).sin()), Vec2::new(0.01, 0.0));
-        assert_eq!(time_to_contact_with_rider(position, velocity, g, rider, &surface, d, 0.02), None);
+        assert_eq!(contact_with_rider(position, velocity, g, rider, &surface, d, 0.02).time, None);
         // Closing sideways at 1e-3 m/s instead, from 1e-7 m apart: found.
         let closing = Vec2::new(-0.99e-2, 0.0);
         let apart = position + Vec2::new(1e-7, 0.0);
-        let tau = time_to_contact_with_rider(apart, closing, g, rider, &surface, d, 0.02).expect("closing");
+        let tau = contact_with_rider(apart, closing, g, rider, &surface, d, 0.02).time.expect("closing");
         assert!(tau > 0.0 && tau < 2e-4, "{tau}");
         // Without the sideways argument the guaranteed search cannot finish: its steps shrink
         // with the fourth-order gap (why the shortcut is taken).
@@ -186,7 +174,7 @@ mod tests {
             let velocity = Vec2::new((next() - 0.5) * 0.2, (next() - 0.7) * 0.3);
             let rider = Rider { x: 0.0, vx: (next() - 0.5) * 0.05 };
             let horizon = 0.02;
-            let predicted = time_to_contact_with_rider(position, velocity, g, rider, &surface, d, horizon);
+            let predicted = contact_with_rider(position, velocity, g, rider, &surface, d, horizon).time;
             let gap = |tau: Real| {
                 let s = surface.level + surface.amplitude * (omega * tau + surface.phase).sin();
                 let dx = position.x + velocity.x * tau - rider.x - rider.vx * tau;
@@ -224,7 +212,7 @@ mod tests {
         let position = Vec2::new((d * d - dy * dy).sqrt(), surface.level + surface.amplitude * sin + dy);
         let velocity = Vec2::new(-1e-11, surface.amplitude * omega * cos - 3.5e-5);
         let horizon = 0.05;
-        let search = search_contact_with_rider(position, velocity, g, rider, &surface, d, horizon);
+        let search = contact_with_rider(position, velocity, g, rider, &surface, d, horizon);
         assert_eq!(search.time, None);
         assert!(!search.capped && search.iterations < 100, "{search:?}");
         let gap = |tau: Real| {

@@ -108,8 +108,8 @@ pub fn reference_at(scene: &Scene, time: Real, state: &[DiskState]) -> Box<dyn R
     let start = Start { time, state };
     match scene.restitution {
         model::Restitution::Paper { b, alpha, e, v0_m_s } => {
-            let v0 = model::Restitution::cutoff(v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
-            with_law(scene, start, PaperLaw { b, alpha, e, v0 })
+            let law = PaperLaw::new(b, alpha, e, v0_m_s, scene.gravity_m_s2, scene.disks.diameter_m);
+            with_law(scene, start, law)
         }
         model::Restitution::Constant(e) => with_law(scene, start, ConstantLaw(e)),
     }
