@@ -685,16 +685,17 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
 // ---------------------------------------------------------------------------------------------
 // 14. A crawl ends the run instead of running forever.
 
-/// The paper's structured bottom with smooth walls (2500 disks, from rest) crawls after about
-/// 1.7 cycles: a chatter in a gap by the faces makes millions of events while simulated time
-/// barely moves, and before the pace watch the run went on for hours. It now stops `Crawling`
-/// within 8 windows of 2²⁰ events of the crawl, naming the disks, at the place they are.
+/// The paper's scene with `Constant(0)` (2500 disks, from rest) crawls after about 1.1 cycles:
+/// the layer, just off the plate, is a dense cluster whose collisions, perfectly plastic, make
+/// millions of events while simulated time barely moves (persistent contact among free disks is
+/// not modelled yet). It stops `Crawling` within 8 windows of 2²⁰ events of the crawl, naming
+/// the disks, at the place they are. (Until the strike from above kept resting disks resting,
+/// the structured bottom with smooth walls crawled so; it now runs.)
 #[test]
 fn a_crawl_is_reported_not_run_forever() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
     let overrides: Vec<String> =
-        ["rotation.walls=Smooth", "run.transient_cycles=0", "run.cycles=5"].iter().map(|s| s.to_string()).collect();
-    let mut scene = vibrobed::scene::load_scene(Some(std::path::Path::new(path)), &overrides).unwrap();
+        ["restitution=Constant(0.0)", "run.transient_cycles=0", "run.cycles=5"].iter().map(|s| s.to_string()).collect();
+    let mut scene = vibrobed::scene::load_scene(None, &overrides).unwrap();
     let budget = 40_000_000;
     scene.run.max_events = Some(budget);
     let report = vibrobed::event::simulate(&scene, &Default::default(), &mut vibrobed::observer::Silent);

@@ -104,3 +104,63 @@ fn a_disk_landing_on_a_resting_disk_rests_on_it() {
     assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
 }
+
+/// Collisions and frames as they come.
+#[derive(Default)]
+struct Record {
+    pairs: Vec<Real>,
+    frames: Vec<(Real, Vec<Vec2>, Vec<Vec2>)>,
+}
+
+impl Observer for Record {
+    fn collision(&mut self, event: &vibrobed::observer::CollisionEvent) {
+        if let vibrobed::observer::CollisionKind::Pair(..) = event.kind {
+            self.pairs.push(event.time);
+        }
+    }
+    fn frame(&mut self, frame: &vibrobed::observer::Frame<'_>) {
+        self.frames.push((frame.time, frame.positions.to_vec(), frame.velocities.to_vec()));
+    }
+}
+
+/// A disk resting on a fixed floor struck obliquely from above (e = 0.5, no rotation): the
+/// impulse presses it into the floor, so it stays resting and takes only the horizontal part;
+/// the floor takes the vertical part. Closed form with the effective mass 1/(1/m + n_x²/m):
+/// with n = (−0.4, −√0.84) from the striking disk to the struck one and approach u, both disks
+/// leave with horizontal speeds ±J n_x/m, J/m = (1 + e) u/(1 + n_x²), and the striking disk
+/// rises with −u0 + J |n_y|/m. Knocked off the floor instead (a free binary collision), the
+/// struck disk would move down into it and bounce.
+#[test]
+fn a_resting_disk_struck_from_above_stays_resting_and_slides() {
+    let (d, g, e) = (300e-6, 9.81, 0.5);
+    let (nx, ny) = (-0.4, -(1.0f64 - 0.16).sqrt());
+    let top = 2.0;
+    let sets = [
+        "restitution=Constant(0.5)".to_string(),
+        "rotation=Off".into(),
+        "drive=Fixed(period_s: 0.05)".into(),
+        format!("disks.placement=List([(x_d: 5.0, z_d: 0.5), (x_d: {}, z_d: {top})])", 5.0 - nx),
+        "container.width_d=10".into(),
+        "container.height_d=10".into(),
+        "run.transient_cycles=0".into(),
+        "run.cycles=0.3".into(),
+    ];
+    let scene = load_scene(None, &sets).expect("valid scene");
+    let mut record = Record::default();
+    let report = simulate(&scene, &Options::default(), &mut record);
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert_eq!(report.counters.pressed, 1, "{:?}", report.counters);
+    let fall = (top - 0.5 + ny) * d;
+    let strike = (2.0 * fall / g).sqrt();
+    assert!((record.pairs[0] - strike).abs() <= 1e-12, "struck at {} s, not {strike} s", record.pairs[0]);
+    let u0 = g * strike;
+    let approach = -ny * u0;
+    let kick = (1.0 + e) * approach / (1.0 + nx * nx);
+    let (time, positions, velocities) = record.frames.iter().find(|f| f.0 > strike).expect("a frame after the strike");
+    let struck = Vec2::new(kick * nx, 0.0);
+    let striker = Vec2::new(-kick * nx, -u0 - kick * ny - g * (time - strike));
+    assert!((velocities[0] - struck).norm() <= 1e-12, "struck disk: {:?}, expected {struck:?}", velocities[0]);
+    assert_eq!(positions[0].y, 0.5 * d, "the struck disk stays on the floor");
+    assert!((velocities[1] - striker).norm() <= 1e-12, "striking disk: {:?}, expected {striker:?}", velocities[1]);
+    assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+}

@@ -136,7 +136,20 @@ fn classes_that_complete() {
         class("upright column", file("validation/hard-cases/upright-column.ron", &["run.cycles=5"]), false),
         class("zig-zag column", zigzag_column(), false),
         class("Hexagonal(0.85) on a plate, Γ = 0.5", hexagonal(), true),
+        class("paper scene, Constant(0.75)", paper_short(&["restitution=Constant(0.75)"]), true),
+        class(
+            "structured bottom, Smooth walls",
+            file(
+                "scenarios/huang-fig2-structured.ron",
+                &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Smooth"],
+            ),
+            false,
+        ),
     ];
+    classes.extend(
+        [0.5, 0.9, 1.2]
+            .map(|g| class(format!("paper scene, Γ = {g}"), paper_short(&[&format!("drive.gamma={g}")]), true)),
+    );
     classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-4 m/s"), narrow_box(w, "1e-4"), true)));
     classes.extend([10, 20, 40].map(|w| class(format!("box {w} d, resting 1e-3 m/s"), narrow_box(w, "1e-3"), true)));
     for e in [0.3, 0.5, 0.7, 0.9, 0.95] {
@@ -146,29 +159,18 @@ fn classes_that_complete() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The classes of the corpus that still stop early (issue 11, part 2): pinned or stalled at one
-/// instant in the resting layer, running far slower than their pace near the plate at Γ ≤ 1.2,
-/// or crawling in the gaps of the structured bottom.
+/// The classes of the corpus that still stop early (issue 11, part 2): the strongly
+/// dissipative layers crawl just after they leave the plate, a dense free cluster whose
+/// collisions make millions of events while time barely moves (persistent contact among free
+/// disks is not modelled yet).
 #[test]
-#[ignore = "issue 11 part 2: these classes still stop pinned, stalled or crawling"]
+#[ignore = "issue 11 part 2: these classes still crawl"]
 fn classes_that_do_not_complete_yet() {
-    let mut classes: Vec<Class> = [0.0, 0.3, 0.5, 0.75]
+    let classes: Vec<Class> = [0.0, 0.3, 0.5]
         .map(|e| {
             class(format!("paper scene, Constant({e})"), paper_short(&[&format!("restitution=Constant({e})")]), true)
         })
         .into();
-    classes.extend(
-        [0.5, 0.9, 1.2]
-            .map(|g| class(format!("paper scene, Γ = {g}"), paper_short(&[&format!("drive.gamma={g}")]), true)),
-    );
-    classes.push(class(
-        "structured bottom, Smooth walls",
-        file(
-            "scenarios/huang-fig2-structured.ron",
-            &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Smooth"],
-        ),
-        false,
-    ));
     let failures = check(classes);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

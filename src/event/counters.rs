@@ -31,6 +31,9 @@ pub struct Counters {
     pub landing: u64,
     /// Slow landings on a resting disk from above: the disk comes to rest on it (a stack).
     pub stacking: u64,
+    /// Free disks striking a resting disk from above while the container pushes up: the
+    /// struck disk's stack stays resting and takes the horizontal part of the impulse.
+    pub pressed: u64,
     /// Resting disks stopped sliding (slower than the resting speed on landing or at a wall).
     pub halt: u64,
     /// Resting disks leaving the bottom as its acceleration falls below −g, or sliding off the

@@ -1282,6 +1282,9 @@ where
             if approach > 0.0 && approach < self.setup.resting_speed {
                 return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
             }
+            if approach > 0.0 && self.presses_into_support(towards) {
+                return self.strike_stack_from_above(free, (i, j), [motion, support], approach, towards, observer);
+            }
         }
         let tc = self.collapse.tc_applies(&[i, j], self.now);
         let outcome = if tc {
@@ -1466,6 +1469,72 @@ where
         self.predict(j);
         let velocities = [motion.velocity, support];
         self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
+    }
+
+    /// Whether a free disk striking a resting disk along `towards` (unit vector from the free
+    /// disk to the resting one) presses it into its support: it strikes from above while the
+    /// container pushes up (the support's contact is closed and compressive).
+    fn presses_into_support(&self, towards: Vec2) -> bool {
+        towards.y < 0.0 && self.drive.acceleration(self.now) > -self.setup.gravity
+    }
+
+    /// Free disk `free` strikes a resting disk (the pair `pair`) from above with normal speed
+    /// `approach` (at least the resting speed; `towards`: unit vector from the free disk's
+    /// centre to the resting one's), pressing it into its support. The impact law of contact
+    /// dynamics (Moreau): Newton's rule at each contact on its own approach — e of the law (1
+    /// under the TC rule) at the struck contact, 0 at the support's, which was closed — so the
+    /// stack stays resting: the container takes the vertical part of the impulse and the stack,
+    /// one rigid body of its disks' mass M sliding along x, the horizontal part; effective mass
+    /// 1/(1/m + n_x²/M), no tangential impulse, as in the other contacts with a resting disk.
+    /// Knocked off its support (a binary collision), the struck disk would fall back at once,
+    /// its stack released: a layer pressed onto the plate by disks above made ~10⁹ collisions
+    /// per simulated second with `Constant(0.75)`. The container's work (its vertical impulse
+    /// times its velocity) and the dissipation are booked.
+    fn strike_stack_from_above(
+        &mut self,
+        free: usize,
+        pair: (usize, usize),
+        [motion, support]: [Motion; 2],
+        approach: Real,
+        towards: Vec2,
+        observer: &mut dyn Observer,
+    ) -> Result<(), Stop> {
+        let (i, j) = pair;
+        let struck = if free == i { j } else { i };
+        let tc = self.collapse.tc_applies(&[i, j], self.now);
+        let e = if tc { 1.0 } else { self.law.coefficient(approach) };
+        let stack = self.stack_of(struck);
+        let m = self.setup.disk.mass;
+        let stack_mass = m * stack.len() as Real;
+        let impulse = (1.0 + e) * approach / (1.0 / m + towards.x * towards.x / stack_mass);
+        let slide = impulse * towards.x / stack_mass;
+        let container_velocity = self.drive.velocity(self.now);
+        let work = -impulse * towards.y * container_velocity;
+        let dissipated = 0.5 * (1.0 - e * e) * approach * approach / (1.0 / m + towards.x * towards.x / stack_mass);
+        for &k in &stack {
+            self.bring_to_now(k);
+            let vx = self.disks[k].velocity.x + slide;
+            self.slide(k, vx);
+        }
+        let after = Motion { velocity: motion.velocity - (impulse / m) * towards, spin: motion.spin };
+        self.set_motion(free, after);
+        self.counters.disk_disk += 1;
+        self.counters.pressed += 1;
+        self.ledger.dissipated_j += dissipated;
+        self.ledger.wall_work_j += work;
+        observer.collision(&CollisionEvent {
+            time: self.now,
+            kind: CollisionKind::Pair(i, j),
+            normal_speed: approach,
+            dissipated,
+            work,
+        });
+        self.predict(free);
+        for &k in &stack {
+            self.predict(k);
+        }
+        let velocities = [motion.velocity, support.velocity];
+        self.watch_collapse(&[i, j], Impact { speed: approach, velocities, regularised: tc })
     }
 
     /// Files disks `i` and `j` as a null pair now (see `null_pairs`).

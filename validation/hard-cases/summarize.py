@@ -35,10 +35,10 @@ for (label, seed), (cls, code) in sorted(codes.items()):
     tc = collapse.get("tc_collisions", 0) + collapse.get("cluster_impulses", 0)
     rows.append(dict(cls=cls, label=label, seed=seed, code=code, stop=kind(s["stopped"]),
                      wall=s["wall_time_s"], events=s["events"]["total"], cycles=cycles,
-                     tc=tc / col if col else 0.0, episodes=collapse.get("episodes", 0),
+                     tc=tc / col if col else 0.0, pressed=s["events"].get("pressed", 0) / col if col else 0.0, episodes=collapse.get("episodes", 0),
                      overlap=s["max_overlap_d"], ledger=s["energy"]["ledger_error_rel"]))
 with open(os.path.join(here, "runs.csv"), "w") as f:
-    keys = ["cls", "label", "seed", "code", "stop", "wall", "events", "cycles", "tc", "episodes", "overlap", "ledger"]
+    keys = ["cls", "label", "seed", "code", "stop", "wall", "events", "cycles", "tc", "pressed", "episodes", "overlap", "ledger"]
     w = csv.DictWriter(f, keys)
     w.writeheader()
     for r in rows:
@@ -46,14 +46,14 @@ with open(os.path.join(here, "runs.csv"), "w") as f:
 by = collections.OrderedDict()
 for r in rows:
     by.setdefault(r["label"], []).append(r)
-lines = ["| scene | runs: how they ended | wall s (max) | events per cycle (max) | regularised fraction (max) | episodes (max) | overlap d (max) | ledger (max) |",
-         "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+lines = ["| scene | runs: how they ended | wall s (max) | events per cycle (max) | regularised fraction (max) | pressed fraction (max) | episodes (max) | overlap d (max) | ledger (max) |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
 for label, rs in by.items():
     ends = collections.Counter(r["stop"] for r in rs)
     done = [r for r in rs if "wall" in r]
     mx = lambda k, fmt: (fmt % max(r[k] for r in done)) if done else "–"
     per_cycle = (f"{max(r['events'] / r['cycles'] for r in done if r['cycles'] > 0):.3g}" if done and any(r['cycles'] > 0 for r in done) else "–")
     lines.append(f"| {label} | {', '.join(f'{n}× {k}' for k, n in ends.items())} | {mx('wall', '%.1f')} | {per_cycle} | "
-                 f"{mx('tc', '%.2g')} | {mx('episodes', '%d')} | {mx('overlap', '%.1e')} | {mx('ledger', '%.1e')} |")
+                 f"{mx('tc', '%.2g')} | {mx('pressed', '%.2g')} | {mx('episodes', '%d')} | {mx('overlap', '%.1e')} | {mx('ledger', '%.1e')} |")
 open(os.path.join(here, "table.md"), "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))

@@ -8,10 +8,12 @@
 # validation/paper/sensitivity.md from every run in out/sensitivity.
 # Environment: VARIANTS, a regex of the variants to run (default all; e.g. the restitution scan:
 # VARIANTS='default|constant|law-'); REPORT, the table to write (default sensitivity.md);
-# LIMIT, a wall-time limit per run in s (default 0: none; a run cut by it ends `interrupted`).
+# LIMIT, a wall-time limit per run in s (default 0: none; a run cut by it ends `interrupted`);
+# BIN, the binary to run (default: target/release/vibrobed, built first).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-cargo build --release --quiet
+[ -n "${BIN:-}" ] || cargo build --release --quiet
+bin="${BIN:-target/release/vibrobed}"
 out=out/sensitivity
 mkdir -p "$out"
 
@@ -74,7 +76,7 @@ while read -r variant scene seeds sets; do
 done <<< "$variants"
 echo "${#jobs[@]} runs to do"
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
-    'dir=$0; scene=$1; shift; timeout "'"${LIMIT:-0}"'" target/release/vibrobed run "$scene" "$@" --out "'"$out"'/$dir" --force \
+    'dir=$0; scene=$1; shift; timeout "'"${LIMIT:-0}"'" "'"$bin"'" run "$scene" "$@" --out "'"$out"'/$dir" --force \
          > "'"$out"'/$dir.log" 2>&1 || echo "$dir failed (see '"$out"'/$dir.log)"'
 report="validation/paper/${REPORT:-sensitivity.md}"
 python3 validation/paper/sensitivity.py "$out" > "$report"
