@@ -792,7 +792,12 @@ where
                     // Both free: relative motion is linear, even under gravity.
                     let raw = other.position_at(t, g) - position;
                     let dr = if periodic { self.nearest_image(raw) } else { raw };
-                    time_to_contact(dr, other.velocity_at(t, g) - velocity, sigma)
+                    let dv = other.velocity_at(t, g) - velocity;
+                    let contact = time_to_contact(dr, dv, sigma);
+                    if contact.is_some() && self.meets_as_null(position, velocity, other, dr, dv) {
+                        continue;
+                    }
+                    contact
                 };
                 if let Some(tau) = contact {
                     let when = t + tau;
@@ -803,6 +808,24 @@ where
                 }
             }
         }
+    }
+
+    /// Whether a free disk (at `position`, `velocity` now) and the free disk `other`, apart by
+    /// `dr` and closing with relative velocity `dv`, would meet as a null contact whenever they
+    /// came up (see `collide_pair`): closing at the round-off of their speeds, or so nearly
+    /// tangentially that they would overlap by less than the round-off of their positions
+    /// (σ sin² bounds the grazing depth, sin = the normal part of `dv` over |dv|). Such a pair
+    /// is not searched until either changes: in a settled cluster moving as one it cost an
+    /// event per pair and change, found receding.
+    #[inline]
+    fn meets_as_null(&self, position: Vec2, velocity: Vec2, other: &Disk, dr: Vec2, dv: Vec2) -> bool {
+        let t = self.now;
+        let g = self.setup.gravity;
+        let b2 = dr.dot(&dv).powi(2);
+        let dr2 = dr.norm_squared();
+        let round = round_off(velocity, other.velocity_at(t, g));
+        let depth = positions_round_off([position, other.position_at(t, g)]);
+        b2 <= round * round * dr2 || 2.0 * self.setup.disk.radius * b2 <= depth * dr2 * dv.norm_squared()
     }
 
     /// Time until disk `i` (at `position`, `velocity` now) touches `other` when one of them
