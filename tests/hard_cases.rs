@@ -277,6 +277,7 @@ fn three_on_a_line_collapse_below_the_threshold() {
 
     let (report, log) = three_on_a_line(e, CollapseResponse::Stop);
     assert_sound(&report, 1_000, MAX_LEDGER_ERROR);
+    eprintln!("{} {:?} {:?}", report.stop.describe(), report.counters, report.collapse.episodes);
     let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
     assert!(episode.disks[0] < 3 && !episode.regularised, "{episode:?}");
     assert!((episode.x_d - 51.0).abs() < 2.0, "{episode:?}");
@@ -607,32 +608,28 @@ fn paper_model_at_gamma_twenty() {
 // ---------------------------------------------------------------------------------------------
 // 11. The corner.
 
-/// The paper's scene with 200 disks (seed 1, at rest) runs into the corner trap: a disk wedged
-/// between the plate and a side wall alternates wall and Bottom collisions at one instant
-/// (e_w = 1 reverses its surface velocity into the other surface, and e(v) → 1 as v → 0 keeps
-/// the normal speed). With `collapse.response: Stop` the run stops there with an
-/// inelastic-collapse report naming a disk touching a side wall (x = 0.5 d or 199.5 d) and the
-/// plate. Measured with this engine: disk 31 in the bottom-left corner at t = 0.67376 s (the
-/// same with and without resting contact), 188 281 events.
+/// The paper's scene with 200 disks (seed 1, at rest) used to run into the corner trap: a disk
+/// wedged between the plate and a side wall alternated wall and Bottom collisions at one
+/// instant (e_w = 1 reversed its surface velocity into the other surface, and e(v) → 1 as
+/// v → 0 kept the normal speed); with `collapse.response: Stop` the run stopped there at
+/// t = 0.67376 s (disk 31, bottom-left corner). A disk touching a second surface now gets no
+/// tangential impulse from the one it hits (counted as `corner`): even with `Stop` the run
+/// completes its 30 cycles with no collapse episode. Measured: 434 969 events, 5 corner
+/// collisions.
 #[test]
-fn corner_trap_stops_with_a_collapse_report() {
+fn corner_trap_is_gone() {
     let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
     scene.name = "paper corner, Stop".into();
     scene.disks.velocities = InitialVelocities::Rest;
     scene.collapse.response = CollapseResponse::Stop;
     let budget = 2_000_000;
     let (report, _) = run(scene, budget);
-    assert_sound(&report, budget, MAX_LEDGER_ERROR);
-    let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
-    assert!(episode.time_s < 1.5, "{episode:?}");
-    let wall_distance = episode.x_d.min(200.0 - episode.x_d);
-    assert!((wall_distance - 0.5).abs() < 1e-6, "not at a side wall: {episode:?}");
-    let omega = 40.0 * std::f64::consts::PI;
-    let plate_d = 4.0 * G / (omega * omega) * (omega * episode.time_s).sin() / D;
-    assert!((episode.z_d - plate_d - 0.5).abs() < 1e-3, "not on the plate ({plate_d} d): {episode:?}");
+    assert_completed(&report, budget);
+    assert_eq!(report.collapse.episodes, 0, "{:?}", report.collapse);
+    assert!(report.counters.corner > 0, "{:?}", report.counters);
 }
 
-/// The same run with the default TC response (t_c = 1e-9 s) gets through the corner trap and
+/// The same run with the default TC response (once the way through the corner trap) also
 /// completes its 30 cycles (1.5 s) with the overlap and ledger bounds.
 // Regression: this case once completed with a 0.33 d overlap. A free disk's contact with a
 // disk riding the plate was searched only up to the free disk's next cell crossing, and after

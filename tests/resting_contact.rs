@@ -164,3 +164,32 @@ fn a_resting_disk_struck_from_above_stays_resting_and_slides() {
     assert!((velocities[1] - striker).norm() <= 1e-12, "striking disk: {:?}, expected {striker:?}", velocities[1]);
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
 }
+
+/// A disk flying diagonally into the top-left corner (no gravity, e = 0.5, rough disks with
+/// `Reverse` walls) meets the wall and the lid at one instant. Touching the other surface at
+/// each, it gets no tangential impulse there (a corner): it leaves with (e u, −e u) and no
+/// spin. With the tangential reversal, each surface would send it back into the other at once
+/// (at Γ = 20, a disk pressed into the lid so alternated with the side wall at 5e-13 s
+/// intervals until the run stopped `pinned`).
+#[test]
+fn a_disk_in_a_corner_gets_no_tangential_impulse() {
+    let (e, u) = (0.5, 0.05);
+    let sets = [
+        "restitution=Constant(0.5)".to_string(),
+        "gravity_m_s2=0".into(),
+        "drive=Fixed(period_s: 0.05)".into(),
+        format!("disks.placement=List([(x_d: 2.5, z_d: 7.5, vx_m_s: {}, vz_m_s: {u})])", -u),
+        "container.width_d=10".into(),
+        "container.height_d=10".into(),
+        "run.transient_cycles=0".into(),
+        "run.cycles=1".into(),
+    ];
+    let scene = load_scene(None, &sets).expect("valid scene");
+    let report = simulate(&scene, &Options::default(), &mut Record::default());
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert_eq!(report.counters.corner, 2, "{:?}", report.counters);
+    assert_eq!(report.counters.side_wall + report.counters.lid, 2, "{:?}", report.counters);
+    let (_, velocity, spin) = report.final_state[0];
+    assert!((velocity - Vec2::new(e * u, -e * u)).norm() <= 1e-15, "{velocity:?}");
+    assert_eq!(spin, 0.0);
+}

@@ -34,6 +34,9 @@ pub struct Counters {
     /// Free disks striking a resting disk from above while the container pushes up: the
     /// struck disk's stack stays resting and takes the horizontal part of the impulse.
     pub pressed: u64,
+    /// Collisions with a surface of a disk touching another surface too (a corner), given no
+    /// tangential impulse.
+    pub corner: u64,
     /// Resting disks stopped sliding (slower than the resting speed on landing or at a wall).
     pub halt: u64,
     /// Resting disks leaving the bottom as its acceleration falls below −g, or sliding off the

@@ -1678,6 +1678,12 @@ where
             outcome
         } else if tc {
             disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
+        } else if self.tangential.wall_restitution().is_some() && self.surfaces_touched(i).len() > 1 {
+            // In a corner (touching another surface too) the tangential reversal of one surface
+            // sends the disk back into the other at once: a lossless trap, so no tangential
+            // impulse there.
+            self.counters.corner += 1;
+            disk_surface(&self.law, &Frictionless, &self.setup.disk, n, wall_velocity, a)
         } else {
             disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
         };
