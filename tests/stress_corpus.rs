@@ -49,6 +49,13 @@ fn narrow_box(width: u32, resting: &str) -> Scene {
     paper_short(&[&width, &count, &resting])
 }
 
+/// The paper's structured bottom from rest, two cycles, with side walls `walls`.
+fn structured(walls: &str) -> Class {
+    let walls_set = format!("rotation.walls={walls}");
+    let scene = file("scenarios/huang-fig2-structured.ron", &["run.transient_cycles=0", "run.cycles=2", &walls_set]);
+    class(format!("structured bottom, {walls} walls"), scene, false)
+}
+
 /// The zig-zag column of 30 disks in a channel 1.5 d wide on a plate at Γ = 2, with TC.
 fn zigzag_column() -> Scene {
     file("scenarios/collapse-column.ron", &["collapse.response=Tc(contact_fraction: 1e-9)", "run.cycles=5"])
@@ -125,26 +132,12 @@ fn classes_that_complete() {
         class("paper scene, its law", paper_short(&[]), true),
         class("paper scene, Constant(0.9)", paper_short(&["restitution=Constant(0.9)"]), true),
         class("paper scene, Γ = 20", paper_short(&["drive.gamma=20"]), true),
-        class(
-            "structured bottom, Reverse walls",
-            file(
-                "scenarios/huang-fig2-structured.ron",
-                &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Reverse"],
-            ),
-            false,
-        ),
+        structured("Reverse"),
         class("upright column", file("validation/hard-cases/upright-column.ron", &["run.cycles=5"]), false),
         class("zig-zag column", zigzag_column(), false),
         class("Hexagonal(0.85) on a plate, Γ = 0.5", hexagonal(), true),
         class("paper scene, Constant(0.75)", paper_short(&["restitution=Constant(0.75)"]), true),
-        class(
-            "structured bottom, Smooth walls",
-            file(
-                "scenarios/huang-fig2-structured.ron",
-                &["run.transient_cycles=0", "run.cycles=2", "rotation.walls=Smooth"],
-            ),
-            false,
-        ),
+        structured("Smooth"),
     ];
     classes.extend(
         [0.5, 0.9, 1.2]

@@ -790,11 +790,14 @@ where
                     self.contact_with_rider(i, position, velocity, other, plan)
                 } else {
                     // Both free: relative motion is linear, even under gravity.
-                    let raw = other.position_at(t, g) - position;
+                    let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
+                    let raw = other_position - position;
                     let dr = if periodic { self.nearest_image(raw) } else { raw };
-                    let dv = other.velocity_at(t, g) - velocity;
+                    let dv = other_velocity - velocity;
                     let contact = time_to_contact(dr, dv, sigma);
-                    if contact.is_some() && self.meets_as_null(position, velocity, other, dr, dv) {
+                    if contact.is_some()
+                        && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
+                    {
                         continue;
                     }
                     contact
@@ -810,21 +813,19 @@ where
         }
     }
 
-    /// Whether a free disk (at `position`, `velocity` now) and the free disk `other`, apart by
-    /// `dr` and closing with relative velocity `dv`, would meet as a null contact whenever they
+    /// Whether two free disks (at `positions`, with `velocities` now), apart by `dr` and
+    /// closing with relative velocity `dv`, would meet as a null contact whenever they
     /// came up (see `collide_pair`): closing at the round-off of their speeds, or so nearly
     /// tangentially that they would overlap by less than the round-off of their positions
     /// (σ sin² bounds the grazing depth, sin = the normal part of `dv` over |dv|). Such a pair
     /// is not searched until either changes: in a settled cluster moving as one it cost an
     /// event per pair and change, found receding.
     #[inline]
-    fn meets_as_null(&self, position: Vec2, velocity: Vec2, other: &Disk, dr: Vec2, dv: Vec2) -> bool {
-        let t = self.now;
-        let g = self.setup.gravity;
+    fn meets_as_null(&self, positions: [Vec2; 2], velocities: [Vec2; 2], dr: Vec2, dv: Vec2) -> bool {
         let b2 = dr.dot(&dv).powi(2);
         let dr2 = dr.norm_squared();
-        let round = round_off(velocity, other.velocity_at(t, g));
-        let depth = positions_round_off([position, other.position_at(t, g)]);
+        let round = round_off(velocities[0], velocities[1]);
+        let depth = positions_round_off(positions);
         b2 <= round * round * dr2 || 2.0 * self.setup.disk.radius * b2 <= depth * dr2 * dv.norm_squared()
     }
 
@@ -1529,11 +1530,11 @@ where
         let stack = self.stack_of(struck);
         let m = self.setup.disk.mass;
         let stack_mass = m * stack.len() as Real;
-        let impulse = (1.0 + e) * approach / (1.0 / m + towards.x * towards.x / stack_mass);
+        let inverse_mass = 1.0 / m + towards.x * towards.x / stack_mass;
+        let impulse = (1.0 + e) * approach / inverse_mass;
         let slide = impulse * towards.x / stack_mass;
-        let container_velocity = self.drive.velocity(self.now);
-        let work = -impulse * towards.y * container_velocity;
-        let dissipated = 0.5 * (1.0 - e * e) * approach * approach / (1.0 / m + towards.x * towards.x / stack_mass);
+        let work = -impulse * towards.y * self.drive.velocity(self.now);
+        let dissipated = 0.5 * (1.0 - e * e) * approach * approach / inverse_mass;
         for &k in &stack {
             self.bring_to_now(k);
             let vx = self.disks[k].velocity.x + slide;
