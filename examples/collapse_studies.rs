@@ -145,6 +145,7 @@ fn response_name(r: CollapseResponse) -> String {
     match r {
         CollapseResponse::Stop => "TC off (Stop)".into(),
         CollapseResponse::Tc { contact_fraction } => format!("TC contact fraction {contact_fraction:.0e}"),
+        CollapseResponse::Hertz { young_pa, poisson } => format!("TC Hertz time, E = {young_pa:.2e} Pa, ν = {poisson}"),
     }
 }
 

@@ -304,6 +304,67 @@ fn three_on_a_line_collapse_below_the_threshold() {
     assert_eq!(report.counters.side_wall, 0);
 }
 
+/// The 1D iteration of `line_of_three` (positions in d, speeds in u, times in d/u) with the
+/// TC rule of a Hertz contact time: a collision while either disk is still in contact from
+/// its previous one, t_c = `prefactor` · (normal speed)^(-1/5) long, is elastic. Returns the
+/// collisions (whether each was elastic) and the final velocities.
+fn line_of_three_hertz(x: [f64; 3], v: [f64; 3], e: f64, prefactor: f64) -> (Vec<bool>, [f64; 3]) {
+    let (mut x, mut v, mut t) = (x, v, 0.0);
+    let (mut until, mut elastic) = ([f64::NEG_INFINITY; 3], Vec::new());
+    loop {
+        let tau = |i: usize| {
+            let closing = v[i] - v[i + 1];
+            if closing > 0.0 { ((x[i + 1] - x[i] - 1.0) / closing).max(0.0) } else { f64::INFINITY }
+        };
+        let (t0, t1) = (tau(0), tau(1));
+        let (i, tau) = if t0 <= t1 { (0, t0) } else { (1, t1) };
+        if tau.is_infinite() {
+            return (elastic, v);
+        }
+        t += tau;
+        for k in 0..3 {
+            x[k] += v[k] * tau;
+        }
+        let speed = v[i] - v[i + 1];
+        let tc = t < until[i] || t < until[i + 1];
+        let change = 0.5 * (1.0 + if tc { 1.0 } else { e }) * speed;
+        v[i] -= change;
+        v[i + 1] += change;
+        for k in [i, i + 1] {
+            until[k] = until[k].max(t + prefactor * speed.powf(-0.2));
+        }
+        elastic.push(tc);
+    }
+}
+
+/// The same collapsing start with the TC model's Hertz contact time of glass (E = 63 GPa,
+/// ν = 0.23; a few microseconds, while the first collisions are 6e-4 s apart): the sequence
+/// follows the 1D iteration with the same rule, collision by collision, until the collisions
+/// come within the contact of the previous ones and are elastic; the disks then separate, with
+/// the iteration's velocities, and the run completes. With the free-time TC rule (the
+/// default) the same start ends in a settling instead.
+#[test]
+fn three_on_a_line_below_the_threshold_with_the_hertz_contact_time() {
+    let (e, u, mass, young, poisson): (Real, Real, Real, Real, Real) = (0.05, 0.1, 1e-8, 6.3e10, 0.23);
+    let hertz = vibrobed::event::collapse::HertzTime::of(D, mass, young, poisson);
+    // The prefactor in units of d/u · u^(1/5).
+    let prefactor = hertz.disk * u.powf(-0.2) * u / D;
+    let (elastic, v) = line_of_three_hertz([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, prefactor);
+    let inelastic = elastic.iter().filter(|&&tc| !tc).count();
+    assert!(elastic.len() < 40 && inelastic >= 2 && inelastic < elastic.len(), "the iteration: {elastic:?}");
+    let (report, log) = three_on_a_line(e, CollapseResponse::Hertz { young_pa: young, poisson });
+    assert_completed(&report, 1_000);
+    eprintln!("{} {:?} {:?}", report.stop.describe(), report.counters, report.collapse);
+    assert_eq!(log.pairs(), elastic.len(), "collisions");
+    assert_eq!(report.collapse.tc_collisions as usize, elastic.len() - inelastic, "elastic collisions");
+    assert_eq!(report.collapse.clusters, 0, "no settling");
+    for (k, (s, v)) in report.final_state.iter().zip(v).enumerate() {
+        assert!((s.1.x - v * u).abs() <= 1e-12 * u && s.1.y == 0.0, "disk {k}: {:?} vs {}", s.1, v * u);
+    }
+    // Apart, not moving together: the contact time ended the collapse.
+    assert!(v[0] < v[1] && v[1] < v[2], "{v:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // 5. Dense elastic packing.
 

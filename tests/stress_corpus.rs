@@ -4,9 +4,9 @@
 //! most 1e-11 d and the energy ledger closes to 1e-11; the paper scene's variants also make at
 //! most 5 times the events per cycle of the paper scene with its own law.
 //!
-//! The classes that do not meet them yet are in `classes_that_do_not_complete_yet`, ignored so
-//! that CI stays green while they are worked on; `cargo test --release --test stress_corpus --
-//! --ignored --nocapture` shows where each stands. The full corpus (3–5 seeds, 20 cycles) is
+//! The strongly dissipative layers meet them with the Hertz contact time; with the default
+//! response they do not (`dissipative_layers_with_the_default_response`, ignored: `cargo test
+//! --release --test stress_corpus -- --ignored --nocapture` shows where each stands). The full corpus (3–5 seeds, 20 cycles) is
 //! `validation/hard-cases/stress.sh`.
 
 mod common;
@@ -24,6 +24,8 @@ const LEDGER: f64 = 1e-11;
 const EVENTS_PER_CYCLE: f64 = 5.0;
 /// No class needs anywhere near this many events in its short form.
 const BUDGET: u64 = 20_000_000;
+/// The TC model with the Hertz contact time of glass.
+const GLASS: &str = "collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)";
 
 /// A class: its label and scene (seed 1, short).
 struct Class {
@@ -152,13 +154,26 @@ fn classes_that_complete() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The classes of the corpus that still stop early (issue 11, part 2): the strongly
-/// dissipative layers crawl just after they leave the plate, a dense free cluster whose
-/// collisions make millions of events while time barely moves (persistent contact among free
-/// disks is not modelled yet).
+/// The strongly dissipative layers, `Constant(e ≤ 0.5)`, with the TC model's Hertz contact time
+/// of glass: they complete (with the default response they crawl, below).
 #[test]
-#[ignore = "issue 11 part 2: these classes still crawl"]
-fn classes_that_do_not_complete_yet() {
+fn dissipative_layers_complete_with_the_hertz_contact_time() {
+    let classes: Vec<Class> = [0.0, 0.3, 0.5]
+        .map(|e| {
+            let restitution = format!("restitution=Constant({e})");
+            class(format!("paper scene, Constant({e}), Hertz"), paper_short(&[&restitution, GLASS]), true)
+        })
+        .into();
+    let failures = check(classes);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The same layers with the default response, whose TC rule acts on collapse in progress only:
+/// they crawl just after they leave the plate, a dense free cluster whose collisions make
+/// millions of events while time barely moves. Kept to show where the collapse-only rule ends.
+#[test]
+#[ignore = "the free-time TC rule alone does not regularise a dense dissipative layer: these crawl"]
+fn dissipative_layers_with_the_default_response() {
     let classes: Vec<Class> = [0.0, 0.3, 0.5]
         .map(|e| {
             class(format!("paper scene, Constant({e})"), paper_short(&[&format!("restitution=Constant({e})")]), true)

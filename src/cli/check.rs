@@ -5,6 +5,7 @@
 //! allocates nothing the scene sizes beyond what validation does (the Random placement).
 
 use super::{CliError, SceneArgs, say};
+use crate::event::collapse::HertzTime;
 use crate::scene::model::{CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene};
 use crate::scene::{Derived, Estimate};
 
@@ -111,6 +112,14 @@ pub fn summary(scene: &Scene) -> String {
         CollapseResponse::Stop => "stop at the first episode".to_string(),
         CollapseResponse::Tc { contact_fraction } => {
             format!("TC model, t_c = {contact_fraction:e} of each disk's free time")
+        }
+        CollapseResponse::Hertz { young_pa, poisson } => {
+            let hertz = HertzTime::of(scene.disks.diameter_m, scene.disks.mass_kg, young_pa, poisson);
+            let v0 = (scene.gravity_m_s2 * scene.disks.diameter_m).sqrt();
+            format!(
+                "TC model, Hertz contact time (E = {young_pa:e} Pa, ν = {poisson}): t_c = {:.3e} s between disks at sqrt(g d) = {v0:.4} m/s, ∝ u^(-1/5)",
+                hertz.at(v0, true)
+            )
         }
     };
     line("collapse", response);

@@ -28,13 +28,54 @@ const CONTAINER: u32 = u32::MAX;
 /// The scene's collapse rules.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CollapseRules {
-    /// TC contact duration as a fraction of the disk's free time: a collision of a disk in an
-    /// accumulating run of [`ACCUMULATING`] or more that comes less than this fraction of its
-    /// free time after its previous one (or at the same instant) is elastic and smooth. 0 turns
-    /// the TC model off.
-    pub contact_fraction: Real,
+    /// How long a TC contact lasts: a collision of a disk that comes within the contact of its
+    /// previous one (but not at the same instant) is elastic and smooth.
+    pub contact: ContactDuration,
     /// Stop the run at the first episode (otherwise record it and go on).
     pub stop: bool,
+}
+
+/// The TC model's contact duration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum ContactDuration {
+    /// No TC rule.
+    Off,
+    /// This fraction of the disk's free time, for a disk in an accumulating run of
+    /// [`ACCUMULATING`] or more only (collapse in progress).
+    FreeTime(Real),
+    /// The Hertz contact time at each collision's normal speed u, t_c = prefactor · u^(-1/5),
+    /// for every collision (with another disk, or a surface of the container).
+    Hertz(HertzTime),
+}
+
+/// Prefactors of the Hertz contact time t_c = prefactor · u^(-1/5) (s · (m/s)^(1/5)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct HertzTime {
+    /// Between two disks.
+    pub disk: Real,
+    /// Between a disk and a surface of the container (same material, immovable and flat).
+    pub surface: Real,
+}
+
+/// ∫₀¹ (1 − x^(5/2))^(-1/2) dx = (2/5) B(2/5, 1/2): the Hertz impact's duration in units of
+/// the time its approach speed takes to cover the greatest compression (Johnson, Contact
+/// Mechanics, §11.4).
+const HERTZ_INTEGRAL: Real = 1.471_637_592_162_352_3;
+
+impl HertzTime {
+    /// Hertz impacts of spheres of diameter `diameter` (m) and mass `mass` (kg) of a material
+    /// of Young's modulus `young` (Pa) and Poisson ratio `poisson`: with the effective mass m*,
+    /// radius R* and modulus E* = E / (2 (1 − ν²)), t_c = 2 I (15 m* / (16 E* √R*))^(2/5) u^(-1/5).
+    pub fn of(diameter: Real, mass: Real, young: Real, poisson: Real) -> Self {
+        let modulus = young / (2.0 * (1.0 - poisson * poisson));
+        let prefactor = |m: Real, r: Real| 2.0 * HERTZ_INTEGRAL * (15.0 * m / (16.0 * modulus * r.sqrt())).powf(0.4);
+        HertzTime { disk: prefactor(0.5 * mass, 0.25 * diameter), surface: prefactor(mass, 0.5 * diameter) }
+    }
+
+    /// The contact time of an impact at normal speed `speed` (> 0), with another disk or not.
+    pub fn at(&self, speed: Real, with_disk: bool) -> Real {
+        (if with_disk { self.disk } else { self.surface }) * speed.powf(-0.2)
+    }
 }
 
 /// One collapse episode as summary.json reports it.
@@ -77,6 +118,8 @@ struct Burst {
     filed: bool,
     /// Its free time: the longest interval of its current run (the one the run started from).
     free_time: Real,
+    /// When its latest Hertz contact ends (with [`ContactDuration::Hertz`]; 0 otherwise).
+    contact_until: Real,
 }
 
 /// A collision as the collapse watch sees it.
@@ -153,6 +196,7 @@ impl CollapseLog {
             partner: CONTAINER,
             filed: false,
             free_time: 0.0,
+            contact_until: 0.0,
         };
         CollapseLog {
             rules,
@@ -173,13 +217,19 @@ impl CollapseLog {
         &self.rules
     }
 
-    /// Whether disk `i`, in an accumulating run of [`ACCUMULATING`] collisions or more, collided
-    /// less than its TC contact duration before `now`.
+    /// Whether disk `i` is still in the TC contact of its previous collision at `now`, but not
+    /// at its instant (that is `persists`'s, or the hard-disk law's).
     #[inline]
     fn in_contact(&self, i: usize, now: Real) -> bool {
         let burst = &self.bursts[i];
-        let (since, fraction) = (now - burst.last, self.rules.contact_fraction);
-        fraction > 0.0 && burst.run >= ACCUMULATING && since > 0.0 && since < fraction * burst.free_time
+        match self.rules.contact {
+            ContactDuration::Off => false,
+            ContactDuration::FreeTime(fraction) => {
+                let since = now - burst.last;
+                burst.run >= ACCUMULATING && since > 0.0 && since < fraction * burst.free_time
+            }
+            ContactDuration::Hertz(_) => now > burst.last && now < burst.contact_until,
+        }
     }
 
     /// Whether a collision of `disks` at `now` is one of a collapse that has reached one
@@ -234,6 +284,12 @@ impl CollapseLog {
         }
         burst.speeds = [impact.speed, burst.speeds[0]];
         burst.free_time = if accumulating { burst.free_time.max(interval) } else { interval };
+        if let ContactDuration::Hertz(hertz) = self.rules.contact
+            && impact.speed > 0.0
+        {
+            let until = now + hertz.at(impact.speed, side.partner.is_some());
+            burst.contact_until = burst.contact_until.max(until);
+        }
         if burst.run < ACCUMULATING || burst.filed {
             return None;
         }
@@ -272,7 +328,7 @@ mod tests {
     use super::*;
 
     fn log(contact_fraction: Real) -> CollapseLog {
-        CollapseLog::new(CollapseRules { contact_fraction, stop: false }, 1)
+        CollapseLog::new(CollapseRules { contact: ContactDuration::FreeTime(contact_fraction), stop: false }, 1)
     }
 
     /// Disk 0 against the container.
@@ -354,7 +410,7 @@ mod tests {
         assert!(log.persists(&[0], t) && !log.persists(&[0], t + 1e-12));
         assert_eq!(log.tc_collisions, 1);
         let mut off = log.clone();
-        off.rules.contact_fraction = 0.0;
+        off.rules.contact = ContactDuration::Off;
         assert!(!off.tc_applies(&[0], t + 0.5e-3 * 0.5), "TC off");
         assert!(off.persists(&[0], t), "clusters are still settled with TC off");
         off.rules.stop = true;
@@ -364,5 +420,68 @@ mod tests {
         assert_eq!(recorded.run, 9);
         // Remaining: (Δ_k + Δ_{k-1}) ρ / (1 − ρ) with ρ = 1/4: the geometric tail Δ_k.
         assert!((recorded.accumulation - (t + interval)).abs() < 1e-15, "{recorded:?}");
+    }
+
+    /// The duration of a Hertz impact integrated directly: μ x'' = −k x^(3/2) with
+    /// k = (4/3) E* √R*, from x = 0 at speed `u` until x = 0 again (RK4, interpolated).
+    fn hertz_impact(mass: Real, radius: Real, modulus: Real, u: Real) -> Real {
+        let k = 4.0 / 3.0 * modulus * radius.sqrt();
+        let force = |x: Real| if x > 0.0 { -k * x.powf(1.5) / mass } else { 0.0 };
+        // Time scale of the impact, for the step.
+        let scale = (mass * mass / (radius * modulus * modulus * u)).powf(0.2);
+        let dt = scale * 1e-5;
+        let (mut t, mut x, mut v) = (0.0, 0.0, u);
+        loop {
+            let (k1x, k1v) = (v, force(x));
+            let (k2x, k2v) = (v + 0.5 * dt * k1v, force(x + 0.5 * dt * k1x));
+            let (k3x, k3v) = (v + 0.5 * dt * k2v, force(x + 0.5 * dt * k2x));
+            let (k4x, k4v) = (v + dt * k3v, force(x + dt * k3x));
+            let next = x + dt / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
+            if next <= 0.0 && t > 0.0 {
+                return t + dt * x / (x - next);
+            }
+            v += dt / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+            (x, t) = (next, t + dt);
+        }
+    }
+
+    #[test]
+    fn the_hertz_time_is_the_duration_of_the_hertz_impact() {
+        // Glass spheres of 300 µm (E = 63 GPa, ν = 0.23), the scene's default mass.
+        let (d, m, e, nu) = (3e-4, 3.534e-8, 63e9, 0.23);
+        let hertz = HertzTime::of(d, m, e, nu);
+        let modulus = e / (2.0 * (1.0 - nu * nu));
+        for u in [1e-4, 0.0542, 1.0] {
+            let pair = hertz_impact(0.5 * m, 0.25 * d, modulus, u);
+            let wall = hertz_impact(m, 0.5 * d, modulus, u);
+            assert!((hertz.at(u, true) / pair - 1.0).abs() < 1e-6, "disks at {u}: {} vs {pair}", hertz.at(u, true));
+            assert!((hertz.at(u, false) / wall - 1.0).abs() < 1e-6, "wall at {u}: {} vs {wall}", hertz.at(u, false));
+        }
+        // A few microseconds at sqrt(g d): the contact is short against the free flights.
+        let t = hertz.at(0.0542, true);
+        assert!((1e-6..3e-6).contains(&t), "{t}");
+    }
+
+    #[test]
+    fn a_collision_within_the_hertz_contact_of_the_previous_one_is_elastic() {
+        let hertz = HertzTime { disk: 2e-6, surface: 1e-6 };
+        let mut log = CollapseLog::new(CollapseRules { contact: ContactDuration::Hertz(hertz), stop: false }, 2);
+        let pair = |disk, partner| Side { disk, partner: Some(partner), touching_previous: false };
+        // Disks 0 and 1 collide at u = 1 at t = 1: both in contact for 2e-6 s.
+        log.record(pair(0, 1), 1.0, at(1.0));
+        log.record(pair(1, 0), 1.0, at(1.0));
+        assert!(!log.tc_applies(&[0], 1.0), "not at the instant of the previous collision");
+        assert!(log.tc_applies(&[0], 1.0 + 1.9e-6) && log.tc_applies(&[1, 0], 1.0 + 1.9e-6));
+        assert!(!log.tc_applies(&[0], 1.0 + 2.1e-6));
+        assert_eq!(log.tc_collisions, 2);
+        // A slower impact lasts longer (u^(-1/5)): 32^(1/5) = 2; a wall's contact is its own.
+        log.record(ALONE, 2.0, at(1.0 / 32.0));
+        assert!(log.tc_applies(&[0], 2.0 + 1.9e-6) && !log.tc_applies(&[0], 2.0 + 2.1e-6));
+        // The contact lasts as long as its longest part: a fast collision within it does not
+        // shorten it.
+        log.record(ALONE, 2.0 + 1e-6, at(1e6));
+        assert!(log.tc_applies(&[0], 2.0 + 1.9e-6));
+        // In no run at all: the rule is not limited to collapse in progress.
+        assert_eq!(log.run(1), 0);
     }
 }

@@ -201,6 +201,10 @@ pub enum Stop {
     },
 }
 
+/// What a stalled or crawling run's report suggests (README, "Inelastic collapse and the TC model").
+const HERTZ_HINT: &str = " (a strongly dissipative layer runs with the contact time of its material: \
+                          collapse.response = Hertz(young_pa, poisson))";
+
 impl Stop {
     /// The `stopped` string of summary.json.
     pub fn describe(&self) -> String {
@@ -210,7 +214,7 @@ impl Stop {
             Stop::Stalled { time, events, span, disk } => format!(
                 "stalled at t = {time:.9} s: {events} events advanced simulated time by only {span:.3e} s \
                  (last event: disk {disk}); an inelastic collapse or a chatter that neither the TC model \
-                 nor resting contact resolved"
+                 nor resting contact resolved{HERTZ_HINT}"
             ),
             Stop::Pinned { disk, time, events } => format!(
                 "disk {disk} pinned at t = {time:.9} s: {events} predicted contacts in a row at one instant had \
@@ -233,7 +237,7 @@ impl Stop {
                 format!(
                     "crawling at t = {time:.9} s: {events} events advanced simulated time {slowdown:.0} times slower \
                      than the run's own pace; most of them by disks {} near x = {x_d:.2} d, z = {z_d:.2} d: a \
-                     chatter that neither the TC model nor resting contact resolved",
+                     chatter that neither the TC model nor resting contact resolved{HERTZ_HINT}",
                     named.join(", ")
                 )
             }

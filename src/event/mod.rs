@@ -21,7 +21,7 @@ use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
-use collapse::{CollapseLog, CollapseRules};
+use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};
 use counters::{Counters, Ledger};
 use engine::{Engine, EngineState, Setup, Stop};
 use std::marker::PhantomData;
@@ -188,9 +188,12 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
             stall_span: 1e-9 * period,
             full_checks: self.options.full_checks,
             collapse: CollapseRules {
-                contact_fraction: match scene.collapse.response {
-                    model::CollapseResponse::Stop => 0.0,
-                    model::CollapseResponse::Tc { contact_fraction } => contact_fraction,
+                contact: match scene.collapse.response {
+                    model::CollapseResponse::Stop => ContactDuration::Off,
+                    model::CollapseResponse::Tc { contact_fraction } => ContactDuration::FreeTime(contact_fraction),
+                    model::CollapseResponse::Hertz { young_pa, poisson } => {
+                        ContactDuration::Hertz(HertzTime::of(d, scene.disks.mass_kg, young_pa, poisson))
+                    }
                 },
                 stop: scene.collapse.response == model::CollapseResponse::Stop,
             },

@@ -1,7 +1,7 @@
 //! summary.json: what a run did, in a form other tools rely on (README lists the keys).
 
 use crate::event::Report;
-use crate::event::collapse::{CollapseLog, Episode};
+use crate::event::collapse::{CollapseLog, ContactDuration, Episode, HertzTime};
 use crate::event::counters::{Counters, Ledger};
 use crate::math::{Real, Vec2};
 use crate::stats::Statistics;
@@ -20,10 +20,13 @@ pub struct CollapseSummary {
     pub first: Option<Episode>,
     /// The latest episode, if any.
     pub latest: Option<Episode>,
-    /// The response in force: "stop" or "tc".
+    /// The response in force: "stop", "tc" or "hertz".
     pub response: &'static str,
-    /// TC contact duration as a fraction of a disk's free time (0 when the response is "stop").
+    /// TC contact duration as a fraction of a disk's free time (0 unless the response is "tc").
     pub tc_contact_fraction: f64,
+    /// The Hertz contact time's prefactors (t_c = prefactor · u^(-1/5), in s (m/s)^(1/5),
+    /// between disks and with a surface) when the response is "hertz".
+    pub tc_hertz_prefactor: Option<HertzTime>,
     /// Collisions made elastic and smooth by the TC rule.
     pub tc_collisions: u64,
     /// Clusters of touching disks settled at once by the plastic simultaneous impact, once a
@@ -44,8 +47,19 @@ impl From<&CollapseLog> for CollapseSummary {
             episodes: log.episodes,
             first: log.first.clone(),
             latest: log.latest.clone(),
-            response: if log.rules().stop { "stop" } else { "tc" },
-            tc_contact_fraction: log.rules().contact_fraction,
+            response: match log.rules().contact {
+                _ if log.rules().stop => "stop",
+                ContactDuration::Hertz(_) => "hertz",
+                ContactDuration::FreeTime(_) | ContactDuration::Off => "tc",
+            },
+            tc_contact_fraction: match log.rules().contact {
+                ContactDuration::FreeTime(fraction) => fraction,
+                _ => 0.0,
+            },
+            tc_hertz_prefactor: match log.rules().contact {
+                ContactDuration::Hertz(hertz) => Some(hertz),
+                _ => None,
+            },
             tc_collisions: log.tc_collisions,
             clusters: log.clusters,
             cluster_disks: log.cluster_disks,

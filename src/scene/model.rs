@@ -146,6 +146,18 @@ pub enum CollapseResponse {
         /// The contact duration as a fraction of the disk's free time.
         contact_fraction: f64,
     },
+    /// The TC model with the Hertz contact time of the disks' material (spheres of the scene's
+    /// diameter and mass; the container of the same material) at each collision's normal
+    /// speed, for every collision: one that comes while either disk is still in contact from
+    /// its previous one (not at the same instant) is elastic and leaves the tangential motion
+    /// alone. Collapse is still detected and reported, and clusters whose collapse reaches one
+    /// instant are settled at once, as with `Tc`.
+    Hertz {
+        /// Young's modulus in Pa (glass: 6.3e10).
+        young_pa: f64,
+        /// Poisson's ratio (glass: 0.23).
+        poisson: f64,
+    },
 }
 
 impl Default for CollapseResponse {

@@ -74,6 +74,10 @@ pub const MACH_MIN_COUNT: (f64, f64) = (0.0, 1e6);
 /// TC contact duration as a fraction of a disk's free time (a tenth at most: the rule is for
 /// collisions that the hard-disk dynamics cannot tell apart, not for ordinary ones).
 pub const CONTACT_FRACTION: (f64, f64) = (0.0, 0.1);
+/// Young's modulus of the disks' material in Pa (gels to diamond, with room on both sides).
+pub const YOUNG_PA: (f64, f64) = (1e3, 1e13);
+/// Poisson's ratio of the disks' material.
+pub const POISSON: (f64, f64) = (-0.99, 0.5);
 /// Longest scene name in bytes (it names the output directory).
 pub const MAX_NAME_BYTES: usize = 200;
 
@@ -181,8 +185,13 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
     put("statistics.cell_width_d", s.cell_width_d);
     put("statistics.cell_height_d", s.cell_height_d);
     put("statistics.mach_min_count", s.mach_min_count);
-    if let CollapseResponse::Tc { contact_fraction } = scene.collapse.response {
-        put("collapse.response.contact_fraction", contact_fraction);
+    match scene.collapse.response {
+        CollapseResponse::Tc { contact_fraction } => put("collapse.response.contact_fraction", contact_fraction),
+        CollapseResponse::Hertz { young_pa, poisson } => {
+            put("collapse.response.young_pa", young_pa);
+            put("collapse.response.poisson", poisson);
+        }
+        CollapseResponse::Stop => {}
     }
     out
 }
@@ -282,8 +291,15 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
         }
     }
     v.within("resting.speed_m_s", scene.resting.speed_m_s, RESTING_SPEED_M_S, "m/s; 0 turns resting contact off");
-    if let CollapseResponse::Tc { contact_fraction } = scene.collapse.response {
-        v.within("collapse.response.contact_fraction", contact_fraction, CONTACT_FRACTION, "of a disk's free time");
+    match scene.collapse.response {
+        CollapseResponse::Tc { contact_fraction } => {
+            v.within("collapse.response.contact_fraction", contact_fraction, CONTACT_FRACTION, "of a disk's free time");
+        }
+        CollapseResponse::Hertz { young_pa, poisson } => {
+            v.within("collapse.response.young_pa", young_pa, YOUNG_PA, "Pa");
+            v.within("collapse.response.poisson", poisson, POISSON, "dimensionless");
+        }
+        CollapseResponse::Stop => {}
     }
     let c = &scene.container;
     let width_ok = v.within("container.width_d", c.width_d, CONTAINER_D, "d");

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The stress corpus of issue 11, run with the release binary: every hard scene class, seeds 1-3
 # (SEEDS="1 2 3 4 5" for the five the issue asks), 20 cycles (or the scene's length), each run
-# limited to LIMIT=60 s of wall time (timeout's SIGTERM makes the run checkpoint and stop
+# limited to LIMIT=60 s of wall time (LIMIT_HERTZ=300 s for the dissipative layers with the
+# Hertz contact time; timeout's SIGTERM makes the run checkpoint and stop
 # `interrupted`, which the table reports as the time limit). Writes
 # runs.csv (one row per run) and table.md (per class: how the runs ended, wall time, events per
 # cycle, the TC-regularised fraction of collisions, collapse episodes, deepest overlap, ledger).
@@ -32,6 +33,13 @@ one() {
 
 for e in 0.0 0.3 0.5 0.75 0.9; do one "paper, Constant(e)" "paper-e$e" "${SHORT[@]}" --set "restitution=Constant($e)"; done
 one "paper, its law" "paper-law" "${SHORT[@]}"
+# The same with the TC model's Hertz contact time of glass (README, "Inelastic collapse and the
+# TC model"); the strongly dissipative layers take longer than the limit of the others.
+GLASS='collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)'
+for e in 0.0 0.3 0.5; do
+  LIMIT=${LIMIT_HERTZ:-300} one "paper, Constant(e), Hertz" "paper-e$e-hertz" "${SHORT[@]}" --set "restitution=Constant($e)" --set "$GLASS"
+done
+one "paper, its law, Hertz" "paper-law-hertz" "${SHORT[@]}" --set "$GLASS"
 for g in 0.5 0.9 1.2 20; do one "paper, Γ" "paper-gamma$g" "${SHORT[@]}" --set "drive.gamma=$g"; done
 for walls in Reverse Smooth; do
   one "structured bottom" "structured-$walls" "$REPO/scenarios/huang-fig2-structured.ron" "${SHORT[@]}" --set "rotation.walls=$walls"
@@ -54,6 +62,10 @@ for e in 0.3 0.5 0.7 0.9 0.95; do
     one "cooling gas, $sides" "gas-$sides-e$e" "$REPO/scenarios/collapse-cooling-gas.ron" --set run.cycles=1 \
       --set run.max_events=50000000 --set "restitution=Constant($e)" --set 'collapse.response=Tc(contact_fraction: 1e-9)' "${extra[@]}"
   done
+done
+for e in 0.3 0.5; do
+  one "cooling gas, Walls, Hertz" "gas-Walls-e$e-hertz" "$REPO/scenarios/collapse-cooling-gas.ron" --set run.cycles=1 \
+    --set run.max_events=50000000 --set "restitution=Constant($e)" --set "$GLASS" --set container.sides=Walls --set bottom=Flat
 done
 
 python3 "$HERE/summarize.py" "$OUT" "$HERE"
