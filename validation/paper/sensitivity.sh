@@ -9,7 +9,7 @@
 # Environment: VARIANTS, a regex of the variants to run (default all; e.g. the restitution scan:
 # VARIANTS='default|constant|law-'); REPORT, the table to write (default sensitivity.md);
 # LIMIT, a wall-time limit per run in s (default 0: none; a run cut by it ends `interrupted`);
-# BIN, the binary to run (default: target/release/vibrobed, built first).
+# BIN, the binary to run (default: target/release/vibrobed, built first); WORKERS, runs at once (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 [ -n "${BIN:-}" ] || cargo build --release --quiet
@@ -32,6 +32,8 @@ g4-law-b2         huang-fig1            1,2,3  restitution.b=4.4
 g4-law-v0-0.5     huang-fig1            1,2,3  restitution.v0_m_s=0.027124
 g4-law-v0-2       huang-fig1            1,2,3  restitution.v0_m_s=0.108499
 g4-tc-1e-6        huang-fig1            1,2,3  collapse.response=Tc(contact_fraction:1e-6)
+g4-hertz-glass    huang-fig1            1,2,3  collapse.response=Hertz(young_pa:6.3e10,poisson:0.23)
+g4-constant-0.5-hertz huang-fig1        1,2,3  restitution=Constant(0.5) collapse.response=Hertz(young_pa:6.3e10,poisson:0.23)
 g4-resting-off    huang-fig1            1,2,3  resting.speed_m_s=0
 g4-resting-1e-3   huang-fig1            1,2,3  resting.speed_m_s=1e-3
 g4-depth-10       huang-fig1            1,2,3  disks.count=2000
@@ -52,6 +54,7 @@ g3-default        huang-fig2-flat       1,2,3
 g3-walls-smooth   huang-fig2-flat       1,2,3  rotation.walls=Smooth
 g3-constant-e     huang-fig2-flat       1,2,3  restitution=Constant(0.75)
 g3-constant-0.9   huang-fig2-flat       1,2,3  restitution=Constant(0.9)
+g3-hertz-glass    huang-fig2-flat       1,2,3  collapse.response=Hertz(young_pa:6.3e10,poisson:0.23)
 g3-law-b0.5       huang-fig2-flat       1,2,3  restitution.b=1.1
 g3-law-b2         huang-fig2-flat       1,2,3  restitution.b=4.4
 g3-law-v0-0.5     huang-fig2-flat       1,2,3  restitution.v0_m_s=0.027124
@@ -75,7 +78,7 @@ while read -r variant scene seeds sets; do
     done
 done <<< "$variants"
 echo "${#jobs[@]} runs to do"
-printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
+printf '%s\n' "${jobs[@]}" | xargs -P "${WORKERS:-2}" -L 1 sh -c \
     'dir=$0; scene=$1; shift; timeout "'"${LIMIT:-0}"'" "'"$bin"'" run "$scene" "$@" --out "'"$out"'/$dir" --force \
          > "'"$out"'/$dir.log" 2>&1 || echo "$dir failed (see '"$out"'/$dir.log)"'
 report="validation/paper/${REPORT:-sensitivity.md}"
