@@ -330,6 +330,23 @@ struct Cluster {
     floored: Vec<usize>,
 }
 
+/// The spacing of the grid on which resting disks keep their horizontal references: the ulp
+/// of twice the width, a power of two at least the ulp of any x in the container, so that
+/// every multiple of it there is exact and so is every sum of two. A stack of resting disks
+/// moves as one (one displacement for all); rounded in each disk's own binade of x, that
+/// displacement moved disks at x either side of 2⁻⁵ m by different amounts, over and over
+/// (the paper scene at Γ = 0.9: a stack's disks 5.8e-11 d into each other after 20 cycles).
+fn x_spacing(width: Real) -> Real {
+    let binade = Real::from_bits((2.0 * width).to_bits() & 0x7ff0_0000_0000_0000);
+    binade * Real::EPSILON
+}
+
+/// `x` rounded to the nearest multiple of `spacing` (a power of two: exact but for the rounding).
+#[inline]
+fn on_x_grid(x: Real, spacing: Real) -> Real {
+    (x / spacing).round() * spacing
+}
+
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
 pub struct Engine<R, T, D, C> {
     law: R,
@@ -340,6 +357,9 @@ pub struct Engine<R, T, D, C> {
     plans: Vec<Plan>,
     grid: Grid,
     calendar: C,
+    /// The spacing of the grid on which resting disks' horizontal references are kept (see
+    /// [`x_spacing`]).
+    x_spacing: Real,
     /// Rows whose disks can reach the bottom, and the first row whose disks can reach the lid
     /// (none of either when z is periodic).
     bottom_rows: usize,
@@ -441,6 +461,7 @@ where
             plans: Vec::with_capacity(n),
             grid,
             calendar: C::with_keys(n + 2),
+            x_spacing: x_spacing(setup.width),
             bottom_rows,
             lid_row,
             wall_columns,
@@ -2057,11 +2078,14 @@ where
         disk.stamp = disk.stamp.wrapping_add(1);
     }
 
-    /// Moves resting disk `k`'s horizontal reference to now, before its motion changes.
+    /// Moves resting disk `k`'s horizontal reference to now, before its motion changes, on the
+    /// grid of [`x_spacing`]: a stack moved by one displacement moves each of its disks by
+    /// exactly that displacement.
     fn rebase(&mut self, k: usize) {
-        let t = self.now;
+        let (t, spacing) = (self.now, self.x_spacing);
         let disk = &mut self.disks[k];
-        disk.position.x += disk.velocity.x * (t - disk.time);
+        let displacement = on_x_grid(disk.velocity.x * (t - disk.time), spacing);
+        disk.position.x = on_x_grid(disk.position.x + displacement, spacing);
         disk.time = t;
     }
 
@@ -2175,5 +2199,33 @@ where
             }
         }
         self.record_overlap(deepest);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn displacements_on_the_x_grid_keep_a_stack_rigid_across_a_binade() {
+        // Two disks of a stack one diameter apart either side of x = 2⁻⁵ m, in a 0.06 m box,
+        // moved 100 000 times by the same small displacements.
+        let spacing = x_spacing(0.06);
+        assert_eq!(spacing, 2f64.powi(-4 - 52));
+        let (x, d) = (0.0312, 3e-4);
+        let (mut a, mut b) = (on_x_grid(x, spacing), on_x_grid(x + d, spacing));
+        let (mut plain_a, mut plain_b) = (x, x + d);
+        let (gap, plain_gap) = (b - a, plain_b - plain_a);
+        for k in 0..100_000 {
+            let step = 1e-10 * (0.618 * Real::from(k)).sin().abs();
+            let snapped = on_x_grid(step, spacing);
+            (a, b) = (on_x_grid(a + snapped, spacing), on_x_grid(b + snapped, spacing));
+            (plain_a, plain_b) = (plain_a + step, plain_b + step);
+        }
+        assert!(a > 2f64.powi(-5) - d && a < 2f64.powi(-5) && b > 2f64.powi(-5), "{a} {b}");
+        assert_eq!(b - a, gap, "on the grid the stack stays rigid");
+        // Rounded in each disk's own binade, the same displacements move them apart: the drift
+        // the grid removes.
+        assert!(((plain_b - plain_a) - plain_gap).abs() > 1e-17, "{}", (plain_b - plain_a) - plain_gap);
     }
 }
