@@ -33,7 +33,10 @@ for (label, seed), (cls, code) in sorted(codes.items()):
     # when a cluster was settled at once.
     collapse = s.get("collapse") or {}
     tc = collapse.get("tc_collisions", 0) + collapse.get("cluster_impulses", 0)
-    rows.append(dict(cls=cls, label=label, seed=seed, code=code, stop=kind(s["stopped"]),
+    # Cut by the time limit (exit 124), then run to its end by resume-cut.sh.
+    stop = kind(s["stopped"])
+    stop = "completed after resume" if code == 124 and stop == "completed" else stop
+    rows.append(dict(cls=cls, label=label, seed=seed, code=code, stop=stop,
                      wall=s["wall_time_s"], events=s["events"]["total"], cycles=cycles,
                      tc=tc / col if col else 0.0, pressed=s["events"].get("pressed", 0) / col if col else 0.0, episodes=collapse.get("episodes", 0),
                      overlap=s["max_overlap_d"], ledger=s["energy"]["ledger_error_rel"]))
