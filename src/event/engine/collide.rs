@@ -1,0 +1,344 @@
+//! The events: a cell crossing, and the dispatch of a predicted contact to the collision of a
+//! pair, with a surface, a takeoff or a top's end.
+
+use super::predict::{Contact, Plan};
+use super::{Engine, Stop, positions_round_off, round_off};
+use crate::event::calendar::Calendar;
+use crate::event::collapse::Impact;
+use crate::event::surfaces::SurfacePredictor;
+use crate::math::{Real, Vec2};
+use crate::observer::{CollisionEvent, CollisionKind, Observer};
+use crate::physics::collide::{disk_disk, disk_surface};
+use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
+use crate::physics::tangential::{Frictionless, Tangential};
+use crate::predict::cell_crossing::Face;
+
+impl<R, T, D, C> Engine<R, T, D, C>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    /// Moves disk `i` into the neighbouring cell its plan names and updates its plan: a still
+    /// valid contact is kept, and only the newly adjacent cells and the boundaries are scanned.
+    pub(super) fn cross(&mut self, i: usize) -> Result<(), Stop> {
+        self.counters.cell_crossing += 1;
+        let disk = self.disks[i];
+        let plan = self.plans[i];
+        let (column, row) = self.grid.coordinates(disk.cell as usize);
+        let (dc, dr) = match plan.face {
+            Face::Left => (-1, 0),
+            Face::Right => (1, 0),
+            Face::Bottom => (0, -1),
+            Face::Top => (0, 1),
+        };
+        let (nc, nr) = (column as isize + dc, row as isize + dr);
+        let (Some(wrapped_column), Some(wrapped_row)) = (
+            self.grid.wrap(nc, self.grid.columns, self.setup.periodic.0),
+            self.grid.wrap(nr, self.grid.rows, self.setup.periodic.1),
+        ) else {
+            return Err(Stop::Escaped { disk: i, time: self.now });
+        };
+        // Through a periodic face: the stored state moves by one period (the motion is the same).
+        let shift = Vec2::new(
+            (wrapped_column as isize - nc) as Real / self.grid.columns as Real,
+            (wrapped_row as isize - nr) as Real / self.grid.rows as Real,
+        );
+        self.disks[i].position += shift.component_mul(&self.period);
+        let (nc, nr) = (wrapped_column as isize, wrapped_row as isize);
+        if let Some(moved) = self.grid.remove(disk.cell as usize, disk.slot) {
+            self.disks[moved as usize].slot = disk.slot;
+        }
+        let cell = self.grid.index(nc as usize, nr as usize);
+        self.disks[i].slot = self.grid.insert(cell, i as u32).ok_or(Stop::Crowded { disk: i, time: self.now })?;
+        self.disks[i].cell = cell as u32;
+        if let Contact::Disk { partner, stamp } = plan.contact
+            && self.disks[partner as usize].stamp != stamp
+        {
+            self.predict(i);
+            return Ok(());
+        }
+        let t = self.now;
+        let disk = self.disks[i];
+        let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
+        let (crossing, face) = self.crossing(&disk, position, velocity);
+        let mut plan = Plan { crossing_time: t + crossing, face, ..plan };
+        // The strip that became adjacent: one step further in the direction of the crossing.
+        let strip = |k: isize, step: isize| if step == 0 { (k - 1, k + 1) } else { (k + step, k + step) };
+        let (columns, rows) = (strip(nc, dc), strip(nr, dr));
+        self.scan_partners(i, position, velocity, columns, rows, &mut plan);
+        self.boundaries(i, position, velocity, &mut plan);
+        self.schedule(i, plan);
+        Ok(())
+    }
+
+    /// Handles disk `i`'s predicted contact, or remakes its plan if the prediction is stale.
+    pub(super) fn contact(&mut self, i: usize, contact: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
+        match contact {
+            Contact::Nothing => {
+                self.counters.replan += 1;
+                self.predict(i);
+                Ok(())
+            }
+            Contact::Disk { partner, stamp } => {
+                let j = partner as usize;
+                if self.disks[j].stamp == stamp {
+                    self.collide_pair(i, j, observer)
+                } else {
+                    self.counters.stale += 1;
+                    self.predict(i);
+                    Ok(())
+                }
+            }
+            Contact::Takeoff => {
+                self.take_off(i);
+                observer.takeoff(i, self.now);
+                Ok(())
+            }
+            Contact::Edge => {
+                if self.reach_edge(i) {
+                    observer.takeoff(i, self.now);
+                }
+                Ok(())
+            }
+            surface => self.collide_surface(i, surface, observer),
+        }
+    }
+
+    /// Disk `i`, resting on a bump's top, reaches its end (the corner). Fast enough to leave the
+    /// corner (|v_x|² > r (g + A ω²), so that it cannot touch it again before it collides:
+    /// `disk_corner`), it flies off freely; slower, it would roll over the corner, which hard
+    /// disks cannot do, and it stops there instead (with the disks resting on it), like a stack
+    /// too slow at a wall: a regularisation, like static friction. Returns whether it left.
+    fn reach_edge(&mut self, i: usize) -> bool {
+        let motion = self.bring_to_now(i);
+        self.rebase(i);
+        let faces = &self.structure.as_ref().expect("edges belong to a structured bottom").profile.faces;
+        let x = self.disks[i].position.x;
+        let k = faces.partition_point(|f| f.0 < x);
+        let edge = [k.saturating_sub(1), k.min(faces.len() - 1)]
+            .into_iter()
+            .map(|k| faces[k].0)
+            .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
+            .expect("a top with an end has a face");
+        self.disks[i].position.x = edge;
+        let vx = motion.velocity.x;
+        let reach = self.setup.disk.radius * (self.setup.gravity + self.drive.max_acceleration());
+        if vx * vx > reach * (1.0 + 1e-6) {
+            self.set_motion(i, motion);
+            self.counters.takeoff += 1;
+            self.predict(i);
+            return true;
+        }
+        let stack = self.stack_of(i);
+        for &j in &stack {
+            self.bring_to_now(j);
+            let vx = self.disks[j].velocity.x;
+            self.ledger.dissipated_j += 0.5 * self.setup.disk.mass * vx * vx;
+            self.slide(j, 0.0);
+        }
+        self.counters.halt += 1;
+        for &j in &stack {
+            self.predict(j);
+        }
+        false
+    }
+
+    /// A disk resting on the bottom leaves it and flies freely from its riding state.
+    fn take_off(&mut self, i: usize) {
+        let motion = self.bring_to_now(i);
+        self.set_motion(i, motion);
+        self.counters.takeoff += 1;
+        self.predict(i);
+    }
+
+    fn collide_pair(&mut self, i: usize, j: usize, observer: &mut dyn Observer) -> Result<(), Stop> {
+        let (a, b) = (self.bring_to_now(i), self.bring_to_now(j));
+        let t = self.now;
+        let (p, q) = (self.position_of(&self.disks[i], t), self.position_of(&self.disks[j], t));
+        let dr = self.nearest_image(q - p);
+        let distance = dr.norm();
+        self.record_overlap(2.0 * self.setup.disk.radius - distance);
+        let n = dr / distance;
+        let velocities = [a.velocity, b.velocity];
+        if self.grazes(i, j, n, a.velocity, b.velocity, positions_round_off([p, q])) {
+            return self.null_contact((i, j), i);
+        }
+        if let Some((upper, lower)) = self.lands_on(i, j, dr, a, b) {
+            let (motion, support) = if upper == i { (a, b) } else { (b, a) };
+            let speed = self.come_to_rest_on(upper, lower, motion, support, observer);
+            self.predict(i);
+            self.predict(j);
+            return self.watch_collapse(&[i, j], Impact { speed, velocities, regularised: false });
+        }
+        if self.settles(&[i, j], (a.velocity - b.velocity).dot(&n), [a.velocity, b.velocity])
+            && let Some(settled) = self.settle_cluster(&[i, j], CollisionKind::Pair(i, j), observer)
+        {
+            return settled;
+        }
+        if self.disks[i].riding() && self.disks[j].riding() {
+            let approach = (a.velocity - b.velocity).dot(&n);
+            let (first, second) = (self.stack_of(i), self.stack_of(j));
+            let closing = approach > round_off(a.velocity, b.velocity);
+            if closing && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
+                self.collide_stacks(first, second, approach, (i, j), observer);
+                return self.watch_collapse(&[i, j], Impact { speed: approach, velocities, regularised: false });
+            }
+        } else if self.disks[i].riding() || self.disks[j].riding() {
+            let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
+            let approach = (motion.velocity - support.velocity).dot(&towards);
+            if approach > 0.0 && approach < self.setup.resting_speed {
+                return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
+            }
+            if approach > 0.0 && self.presses_into_support(towards) {
+                return self.strike_stack_from_above(free, (i, j), [motion, support], approach, towards, observer);
+            }
+        }
+        let tc = self.collapse.tc_applies(&[i, j], self.now);
+        let outcome = if tc {
+            disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, a, b)
+        } else {
+            disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
+        };
+        let (after_a, after_b) = outcome.apply(a, b);
+        // Receding (round-off at grazing incidence), or approaching at the round-off of the
+        // velocities (an impulse that rounds away, or one that only flips their last bits):
+        // either way the pair would be found touching and approaching again at once, forever.
+        // To working precision its normal speed is zero; it is not searched again at this
+        // instant unless one of them changes.
+        if outcome.normal_speed <= round_off(a.velocity, b.velocity) || (after_a, after_b) == (a, b) {
+            self.note_null_pair(i, j);
+            self.note_receding(i)?;
+        } else {
+            let (a, b) = (after_a, after_b);
+            self.set_motion(i, a);
+            self.set_motion(j, b);
+            self.counters.disk_disk += 1;
+            self.ledger.dissipated_j += outcome.dissipated;
+            observer.collision(&CollisionEvent {
+                time: self.now,
+                kind: CollisionKind::Pair(i, j),
+                normal_speed: outcome.normal_speed,
+                dissipated: outcome.dissipated,
+                work: 0.0,
+            });
+        }
+        self.predict(i);
+        self.predict(j);
+        if outcome.normal_speed > 0.0 {
+            self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
+        } else {
+            Ok(())
+        }
+    }
+
+    fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
+        let a = self.bring_to_now(i);
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let p = self.position_of(&self.disks[i], t);
+        let plate = self.drive.height(t);
+        let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
+        let face = |k: u32| self.structure.as_ref().map_or((0.0, false), |s| s.profile.faces[k as usize]);
+        let (n, gap, kind) = match surface {
+            Contact::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r, CollisionKind::LeftWall(i)),
+            Contact::RightWall => (Vec2::new(1.0, 0.0), self.setup.width - p.x - r, CollisionKind::RightWall(i)),
+            Contact::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate, CollisionKind::Bottom(i)),
+            Contact::Lid => (Vec2::new(0.0, 1.0), plate + self.setup.height - p.y - r, CollisionKind::Lid(i)),
+            // The structured bottom reports as the bottom; its counters tell the pieces apart.
+            Contact::Top => (Vec2::new(0.0, -1.0), p.y - r - plate - height, CollisionKind::Bottom(i)),
+            Contact::Face(k) => match face(k) {
+                (x, true) => (Vec2::new(1.0, 0.0), x - p.x - r, CollisionKind::Bottom(i)),
+                (x, false) => (Vec2::new(-1.0, 0.0), p.x - x - r, CollisionKind::Bottom(i)),
+            },
+            Contact::Corner(k) => {
+                let dr = Vec2::new(face(k).0, plate + height) - p;
+                let distance = dr.norm();
+                (dr / distance, distance - r, CollisionKind::Bottom(i))
+            }
+            Contact::Nothing | Contact::Disk { .. } | Contact::Takeoff | Contact::Edge => {
+                unreachable!("not a surface contact")
+            }
+        };
+        self.record_overlap(-gap);
+        let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
+        let approach = (a.velocity - wall_velocity).dot(&n);
+        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
+        let lands = matches!(surface, Contact::Bottom | Contact::Top)
+            && approach.abs() < self.setup.resting_speed
+            && self.drive.acceleration(t) > -self.setup.gravity;
+        if !lands
+            && self.settles(&[i], approach, [a.velocity, wall_velocity])
+            && let Some(settled) = self.settle_cluster(&[i], kind, observer)
+        {
+            return settled;
+        }
+        if self.disks[i].riding()
+            && matches!(surface, Contact::LeftWall | Contact::RightWall | Contact::Face(_) | Contact::Corner(_))
+        {
+            let stack = self.stack_of(i);
+            let slow = approach.abs() < self.setup.resting_speed;
+            if slow || (stack.len() > 1 && approach > 0.0) {
+                self.bounce_stack(&stack, approach, slow, kind, observer);
+                return Ok(());
+            }
+        }
+        let tc = !lands && self.collapse.tc_applies(&[i], t);
+        let outcome = if lands {
+            // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
+            let mut outcome = disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a);
+            let sliding = a.velocity.x + outcome.dv.x;
+            if sliding.abs() < self.setup.resting_speed {
+                // Slower than the resting speed along the bottom too: it stops sliding.
+                outcome.dv.x -= sliding;
+                outcome.dissipated += 0.5 * self.setup.disk.mass * sliding * sliding;
+                self.counters.halt += 1;
+            }
+            outcome
+        } else if tc {
+            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
+        } else if self.tangential.wall_restitution().is_some() && self.surfaces_touched(i).len() > 1 {
+            // In a corner (touching another surface too) the tangential reversal of one surface
+            // sends the disk back into the other at once: a lossless trap, so no tangential
+            // impulse there.
+            self.counters.corner += 1;
+            disk_surface(&self.law, &Frictionless, &self.setup.disk, n, wall_velocity, a)
+        } else {
+            disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
+        };
+        let applied = lands || outcome.normal_speed > 0.0;
+        if !applied {
+            self.note_receding(i)?;
+        } else {
+            self.set_motion(i, outcome.apply(a));
+            if lands {
+                self.rest_on_bottom(i, if surface == Contact::Top { height } else { 0.0 });
+            }
+            match surface {
+                Contact::Bottom => self.counters.plate += 1,
+                Contact::Lid => self.counters.lid += 1,
+                Contact::Top => self.counters.structure_top += 1,
+                Contact::Face(_) => self.counters.structure_face += 1,
+                Contact::Corner(_) => self.counters.structure_corner += 1,
+                _ => self.counters.side_wall += 1,
+            }
+            self.ledger.dissipated_j += outcome.dissipated;
+            self.ledger.wall_work_j += outcome.work;
+            observer.collision(&CollisionEvent {
+                time: t,
+                kind,
+                normal_speed: outcome.normal_speed,
+                dissipated: outcome.dissipated,
+                work: outcome.work,
+            });
+        }
+        self.predict(i);
+        if applied {
+            let velocities = [a.velocity, wall_velocity];
+            self.watch_collapse(&[i], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
+        } else {
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,501 @@
+//! The event-driven main loop: lazy per-disk times, one calendar entry per disk, cell crossings
+//! as events, validity stamps on disk–disk predictions, and exact-time frames.
+//!
+//! A disk's stored state (position, velocity, spin at its own time `time`) changes only when it
+//! collides; between collisions its trajectory is the exact parabola of free flight, so cell
+//! crossings and frames read it without disturbing it.
+//!
+//! The engine is split by job: this file holds its state, construction and checkpoint, the
+//! main loop and the kinematics every room reads; `disk` the disk record and free flight,
+//! `predict` the plans, `collide` the events, `stacks` resting contact and stacks, `cluster`
+//! clusters settled at once, `watch` the receding, pinned, collapse and null-pair watch,
+//! `diagnostics` frames and overlap checks, and `stop` why a run ends.
+
+mod cluster;
+mod collide;
+mod diagnostics;
+mod disk;
+mod predict;
+mod stacks;
+mod stop;
+mod watch;
+
+pub use stop::Stop;
+
+use super::calendar::Calendar;
+use super::cells::{Grid, GridMembers};
+use super::collapse::{CollapseLog, CollapseRules, ROUND_OFF_ULPS};
+use super::counters::{Counters, Ledger};
+use super::instant::InstantList;
+use super::pace::Pace;
+use super::surfaces::SurfacePredictor;
+use crate::initial::InitialDisk;
+use crate::math::{Real, Vec2};
+use crate::observer::Observer;
+use crate::physics::collide::Motion;
+use crate::physics::energy::DiskProperties;
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::predict::cell_crossing::Face;
+use crate::predict::profile::SquareWave;
+use disk::{Disk, FREE, x_spacing};
+use predict::{Contact, Plan, Structure};
+use serde::{Deserialize, Serialize};
+
+/// A normal speed at the round-off of the two velocities it is the difference of (their
+/// largest components bound their magnitudes to within √2, which is all a round-off needs).
+#[inline]
+fn round_off(a: Vec2, b: Vec2) -> Real {
+    ROUND_OFF_ULPS * Real::EPSILON * (a.abs().max() + b.abs().max())
+}
+
+/// A distance at the round-off of the positions `points` (16 ulps of their largest component).
+#[inline]
+fn positions_round_off(points: impl IntoIterator<Item = Vec2>) -> Real {
+    ROUND_OFF_ULPS * Real::EPSILON * points.into_iter().map(|p| p.abs().max()).fold(0.0, Real::max)
+}
+
+/// The container and run parameters the engine needs, all SI.
+#[derive(Debug, Clone, Copy)]
+pub struct Setup {
+    /// Disk properties.
+    pub disk: DiskProperties,
+    /// Gravity g ≥ 0 (m/s²), pointing down.
+    pub gravity: Real,
+    /// Inner width of the container.
+    pub width: Real,
+    /// Inner height of the container (bottom to lid).
+    pub height: Real,
+    /// Largest excursion of the container from its mean position (the drive's amplitude).
+    pub amplitude: Real,
+    /// Simulated time at which the run ends.
+    pub end_time: Real,
+    /// Times of the frames: the first, the spacing and the count.
+    pub frames: (Real, Real, u64),
+    /// Longest time a plan may look ahead: a disk whose plan finds nothing sooner is re-planned
+    /// then, so a search cut short by its horizon is always resumed (one drive cycle).
+    pub replan_interval: Real,
+    /// Stop after this many events.
+    pub max_events: Option<u64>,
+    /// Events in a stall-detection window.
+    pub stall_window: u64,
+    /// A window covering less simulated time than this counts as a stall, in s.
+    pub stall_span: Real,
+    /// Check all pairs for overlap after every event (slow; for debugging).
+    pub full_checks: bool,
+    /// Collapse detection and the TC rule.
+    pub collapse: CollapseRules,
+    /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
+    pub resting_speed: Real,
+    /// Whether x (no side walls) and z (no bottom, no lid, no gravity) are periodic.
+    pub periodic: (bool, bool),
+    /// The structured bottom, in m (None: a flat bottom).
+    pub structure: Option<SquareWave>,
+}
+
+/// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
+pub struct Engine<R, T, D, C> {
+    law: R,
+    tangential: T,
+    drive: D,
+    setup: Setup,
+    disks: Vec<Disk>,
+    plans: Vec<Plan>,
+    grid: Grid,
+    calendar: C,
+    /// The spacing of the grid on which resting disks' horizontal references are kept (see
+    /// [`x_spacing`]).
+    x_spacing: Real,
+    /// Rows whose disks can reach the bottom, and the first row whose disks can reach the lid
+    /// (none of either when z is periodic).
+    bottom_rows: usize,
+    lid_row: usize,
+    /// Columns whose disks can reach the left and right walls (none when x is periodic).
+    wall_columns: (usize, usize),
+    /// The box's periods, and half of them (+∞ on an axis that is not periodic, which makes
+    /// the nearest image a no-op there without a branch).
+    period: Vec2,
+    half_period: Vec2,
+    now: Real,
+    frames_taken: u64,
+    /// The disk of the most recent disk event (named when a stall is reported).
+    last_disk: usize,
+    /// The latest run of non-approaching contacts: disk, time, count.
+    receding_streak: (usize, Real, u32),
+    /// Pairs (i, stamp of i, j, stamp of j; i < j) found touching now with an approach too
+    /// slow for their impulse to change either stored motion (see `collide_pair`).
+    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    /// Feet of the stacks that met slower than the resting speed now, each with its group
+    /// (named after one of its feet): a group slides on as one (`collide_stacks`).
+    merged: InstantList<(u32, u32)>,
+    /// Counts by event kind.
+    pub counters: Counters,
+    /// The energy ledger (closed by `finish`).
+    pub ledger: Ledger,
+    /// Deepest overlap seen, in metres (0 if none).
+    pub max_overlap: Real,
+    /// Collapse episodes and TC collisions.
+    pub collapse: CollapseLog,
+    /// The structured bottom (None: flat).
+    structure: Option<Structure>,
+    /// Start of the current stall-detection window: events then, and the time.
+    window_start: (u64, Real),
+    /// Whether time advances at the run's own pace.
+    pace: Pace,
+}
+
+/// Everything of an engine that changes as it runs, exactly: with the scene (which gives the
+/// rest) it continues the run bit for bit (a checkpoint).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct EngineState {
+    disks: Vec<Disk>,
+    plans: Vec<Plan>,
+    grid: GridMembers,
+    /// The calendar's time of every key.
+    calendar: Vec<Real>,
+    now: Real,
+    frames_taken: u64,
+    last_disk: usize,
+    receding_streak: (usize, Real, u32),
+    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    merged: InstantList<(u32, u32)>,
+    counters: Counters,
+    ledger: Ledger,
+    max_overlap: Real,
+    collapse: CollapseLog,
+    window_start: (u64, Real),
+    pace: Pace,
+}
+
+impl EngineState {
+    /// Simulated time of the state, in s.
+    pub fn time(&self) -> Real {
+        self.now
+    }
+}
+
+impl<R, T, D, C> Engine<R, T, D, C>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    /// An engine at t = 0 with the given disks, every prediction made.
+    pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
+        let d = 2.0 * setup.disk.radius;
+        let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d, setup.periodic);
+        // A structured bottom raises the band of rows that can reach the bottom by its height.
+        let raised = setup.structure.map_or(0.0, |s| s.height);
+        let reach_bottom = setup.amplitude + setup.disk.radius + raised;
+        let mut bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
+        let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
+        let mut lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
+        if setup.periodic.1 {
+            (bottom_rows, lid_row) = (0, usize::MAX);
+        }
+        let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
+        let half = |periodic: bool, length: Real| if periodic { 0.5 * length } else { Real::INFINITY };
+        let n = initial.len();
+        let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
+        let mut engine = Engine {
+            law,
+            tangential,
+            drive,
+            setup,
+            disks: Vec::with_capacity(n),
+            plans: Vec::with_capacity(n),
+            grid,
+            calendar: C::with_keys(n + 2),
+            x_spacing: x_spacing(setup.width),
+            bottom_rows,
+            lid_row,
+            wall_columns,
+            period: Vec2::new(setup.width, setup.height),
+            half_period: Vec2::new(half(setup.periodic.0, setup.width), half(setup.periodic.1, setup.height)),
+            now: 0.0,
+            frames_taken: 0,
+            last_disk: 0,
+            receding_streak: (usize::MAX, Real::NAN, 0),
+            null_pairs: InstantList::default(),
+            merged: InstantList::default(),
+            counters: Counters::default(),
+            ledger: Ledger::default(),
+            max_overlap: 0.0,
+            collapse: CollapseLog::new(setup.collapse, n),
+            structure,
+            window_start: (0, 0.0),
+            pace: Pace::new(n),
+        };
+        for (i, start) in initial.iter().enumerate() {
+            let (column, row) = engine.grid.locate(start.position.x, start.position.y);
+            let cell = engine.grid.index(column, row);
+            let slot = engine.grid.insert(cell, i as u32).expect("validated initial disks do not overlap");
+            engine.disks.push(Disk {
+                position: start.position,
+                velocity: start.velocity,
+                spin: start.spin,
+                time: 0.0,
+                booked: 0.0,
+                stamp: 0,
+                cell: cell as u32,
+                slot,
+                support: FREE,
+            });
+            engine.plans.push(Plan {
+                contact_time: Real::INFINITY,
+                contact: Contact::Nothing,
+                crossing_time: Real::INFINITY,
+                face: Face::Top,
+            });
+        }
+        for i in 0..n {
+            engine.predict(i);
+        }
+        engine.ledger.initial_j = engine.energy_at(0.0);
+        let (first_frame, _, count) = setup.frames;
+        if count > 0 {
+            engine.calendar.set(n, first_frame);
+        }
+        engine.calendar.set(n + 1, setup.end_time);
+        engine
+    }
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.disks.len()
+    }
+
+    /// Whether there are no disks.
+    pub fn is_empty(&self) -> bool {
+        self.disks.is_empty()
+    }
+
+    /// The current simulated time.
+    pub fn now(&self) -> Real {
+        self.now
+    }
+
+    /// The engine's changing state, exactly (for a checkpoint).
+    pub fn save(&self) -> EngineState {
+        EngineState {
+            disks: self.disks.clone(),
+            plans: self.plans.clone(),
+            grid: self.grid.save(),
+            calendar: (0..self.disks.len() + 2).map(|key| self.calendar.time_of(key)).collect(),
+            now: self.now,
+            frames_taken: self.frames_taken,
+            last_disk: self.last_disk,
+            receding_streak: self.receding_streak,
+            null_pairs: self.null_pairs.clone(),
+            merged: self.merged.clone(),
+            counters: self.counters,
+            ledger: self.ledger,
+            max_overlap: self.max_overlap,
+            collapse: self.collapse.clone(),
+            window_start: self.window_start,
+            pace: self.pace.clone(),
+        }
+    }
+
+    /// Puts back a state saved by [`Engine::save`] from an engine of the same scene.
+    pub fn restore(&mut self, state: EngineState) -> Result<(), String> {
+        let n = self.disks.len();
+        if state.disks.len() != n || state.plans.len() != n || state.calendar.len() != n + 2 {
+            return Err(format!("the scene has {n} disks, the checkpoint {}", state.disks.len()));
+        }
+        self.grid.restore(state.grid)?;
+        for (key, &time) in state.calendar.iter().enumerate() {
+            self.calendar.set(key, time);
+        }
+        self.disks = state.disks;
+        self.plans = state.plans;
+        self.now = state.now;
+        self.frames_taken = state.frames_taken;
+        self.last_disk = state.last_disk;
+        self.receding_streak = state.receding_streak;
+        self.null_pairs = state.null_pairs;
+        self.merged = state.merged;
+        self.counters = state.counters;
+        self.ledger = state.ledger;
+        self.max_overlap = state.max_overlap;
+        self.collapse = state.collapse;
+        self.window_start = state.window_start;
+        self.pace = state.pace;
+        Ok(())
+    }
+
+    /// Runs until the end time, the event budget or a stall; `tick` is called every 65 536
+    /// events with the current time (for progress display).
+    pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> Stop {
+        self.run_until(observer, tick, Real::INFINITY, &|| false).expect("a run without a pause ends")
+    }
+
+    /// Runs as [`Engine::run`] but pauses (returns None) before the first event at or after
+    /// `pause_at` other than the end, or when `interrupted()` says so (asked every 4096
+    /// events): a paused engine continues exactly where it stopped, saved or not.
+    pub fn run_until(
+        &mut self,
+        observer: &mut dyn Observer,
+        tick: &mut dyn FnMut(Real),
+        pause_at: Real,
+        interrupted: &dyn Fn() -> bool,
+    ) -> Option<Stop> {
+        let n = self.disks.len();
+        loop {
+            let (key, time) = self.calendar.first();
+            debug_assert!(time >= self.now, "time went backwards: {time} < {}", self.now);
+            if time >= pause_at && key != n + 1 {
+                return None;
+            }
+            self.now = time;
+            if key == n + 1 {
+                return Some(Stop::Completed);
+            }
+            self.counters.total += 1;
+            if key == n {
+                self.take_frame(observer);
+            } else {
+                self.last_disk = key;
+                self.pace.hit(key);
+                let plan = self.plans[key];
+                if plan.crossing_time < plan.contact_time {
+                    if let Err(stop) = self.cross(key) {
+                        return Some(stop);
+                    }
+                } else if let Err(stop) = self.contact(key, plan.contact, observer) {
+                    return Some(stop);
+                }
+            }
+            if self.setup.full_checks {
+                self.check_all_pairs();
+            }
+            let total = self.counters.total;
+            if Some(total) == self.setup.max_events {
+                return Some(Stop::EventBudget(total));
+            }
+            if total - self.window_start.0 >= self.setup.stall_window {
+                let span = self.now - self.window_start.1;
+                if span < self.setup.stall_span {
+                    return Some(Stop::Stalled {
+                        time: self.now,
+                        events: total - self.window_start.0,
+                        span,
+                        disk: self.last_disk,
+                    });
+                }
+                if let Some(crawl) = self.pace.judge(total - self.window_start.0, span) {
+                    let d = 2.0 * self.setup.disk.radius;
+                    let first = crawl.disks.first().map_or(self.last_disk, |&(i, _)| i);
+                    let at = self.position_of(&self.disks[first], self.now) / d;
+                    return Some(Stop::Crawling {
+                        time: self.now,
+                        events: u64::from(super::pace::SLOW_WINDOWS) * (total - self.window_start.0),
+                        slowdown: crawl.slowdown,
+                        disks: crawl.disks,
+                        x_d: at.x,
+                        z_d: at.y,
+                    });
+                }
+                self.window_start = (total, self.now);
+            }
+            if total & 0xFFF == 0 {
+                if total & 0xFFFF == 0 {
+                    tick(self.now);
+                }
+                if interrupted() {
+                    return None;
+                }
+            }
+        }
+    }
+
+    /// Position of `disk` at `t`: free flight, or resting (carried by the bottom).
+    #[inline]
+    fn position_of(&self, disk: &Disk, t: Real) -> Vec2 {
+        if disk.riding() {
+            Vec2::new(disk.position.x + disk.velocity.x * (t - disk.time), self.drive.height(t) + disk.position.y)
+        } else {
+            disk.position_at(t, self.setup.gravity)
+        }
+    }
+
+    /// Velocity of `disk` at `t`: free flight, or resting (carried by the bottom).
+    #[inline]
+    fn velocity_of(&self, disk: &Disk, t: Real) -> Vec2 {
+        if disk.riding() {
+            Vec2::new(disk.velocity.x, self.drive.velocity(t))
+        } else {
+            disk.velocity_at(t, self.setup.gravity)
+        }
+    }
+
+    /// The nearest periodic image of a separation shorter than one period (the separation
+    /// itself on a walled axis).
+    #[inline]
+    fn nearest_image(&self, dr: Vec2) -> Vec2 {
+        let fold = |x: Real, period: Real, half: Real| {
+            x - period * Real::from(u8::from(x > half)) + period * Real::from(u8::from(x < -half))
+        };
+        Vec2::new(fold(dr.x, self.period.x, self.half_period.x), fold(dr.y, self.period.y, self.half_period.y))
+    }
+
+    /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).
+    pub fn state_at(&self, t: Real) -> Vec<(Vec2, Vec2, Real)> {
+        self.disks.iter().map(|disk| (self.position_of(disk, t), self.velocity_of(disk, t), disk.spin)).collect()
+    }
+
+    /// Total kinetic plus potential energy at `t`.
+    pub fn energy_at(&self, t: Real) -> Real {
+        let g = self.setup.gravity;
+        self.disks
+            .iter()
+            .map(|disk| self.setup.disk.energy(self.position_of(disk, t).y, self.velocity_of(disk, t), disk.spin, g))
+            .sum()
+    }
+
+    /// Closes the energy ledger at the current time.
+    pub fn finish(&mut self) {
+        let t = self.now;
+        let riding_work: Real =
+            self.disks.iter().filter(|disk| disk.riding()).map(|disk| self.riding_work(disk, t)).sum();
+        self.ledger.wall_work_j += riding_work;
+        for disk in self.disks.iter_mut().filter(|disk| disk.riding()) {
+            disk.booked = t;
+        }
+        let final_energy = self.energy_at(t);
+        self.ledger.close(final_energy);
+    }
+
+    /// Work done by the bottom (through its supports) on a resting disk from its booked time
+    /// to `t`: the change of its vertical kinetic and potential energy (its horizontal
+    /// motion is untouched).
+    fn riding_work(&self, disk: &Disk, t: Real) -> Real {
+        let (m, g, offset) = (self.setup.disk.mass, self.setup.gravity, disk.position.y);
+        let vertical = |time: Real| {
+            let speed = self.drive.velocity(time);
+            0.5 * m * speed * speed + m * g * (self.drive.height(time) + offset)
+        };
+        vertical(t) - vertical(disk.booked)
+    }
+
+    /// Brings disk `i` to the current time and returns its motion now: a free disk's stored
+    /// state becomes its state now; a resting disk's riding work is booked to now, its height
+    /// above the bottom and its horizontal reference kept (see [`Engine::slide`]).
+    #[inline]
+    fn bring_to_now(&mut self, i: usize) -> Motion {
+        let t = self.now;
+        let velocity = self.velocity_of(&self.disks[i], t);
+        if self.disks[i].riding() {
+            self.ledger.wall_work_j += self.riding_work(&self.disks[i], t);
+            self.disks[i].booked = t;
+        } else {
+            let position = self.position_of(&self.disks[i], t);
+            let disk = &mut self.disks[i];
+            disk.position = position;
+            disk.velocity = velocity;
+            disk.time = t;
+        }
+        Motion { velocity, spin: self.disks[i].spin }
+    }
+}

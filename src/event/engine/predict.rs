@@ -1,0 +1,407 @@
+//! Plans: each disk's next contact (with disks, walls, bottom, lid and the structured bottom)
+//! and next cell crossing, and the calendar entry they make.
+
+use super::disk::{BOTTOM, Disk};
+use super::{Engine, positions_round_off, round_off};
+use crate::event::calendar::Calendar;
+use crate::event::cells::Grid;
+use crate::event::surfaces::SurfacePredictor;
+use crate::math::{Real, Vec2};
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+use crate::predict::cell_crossing::{Face, time_to_exit};
+use crate::predict::disk_corner::{CornerPoint, time_to_corner};
+use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
+use crate::predict::disk_line::time_to_vertical_wall;
+use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
+use crate::predict::disk_rider::{Rider, contact_with_rider};
+use crate::predict::profile::{Feature, Profile, SquareWave};
+use serde::{Deserialize, Serialize};
+
+/// What a disk's earliest predicted contact is with.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub(super) enum Contact {
+    Nothing,
+    Disk {
+        partner: u32,
+        stamp: u32,
+    },
+    /// A disk resting on the bottom leaves it (the bottom's acceleration falls below −g).
+    Takeoff,
+    LeftWall,
+    RightWall,
+    /// The plate: the flat bottom, or a gap floor of a structured bottom.
+    Bottom,
+    Lid,
+    /// A bump's top (structured bottom).
+    Top,
+    /// A vertical face of the structured bottom (index in `Profile::faces`).
+    Face(u32),
+    /// The convex corner on top of a face (index in `Profile::faces`).
+    Corner(u32),
+    /// A disk resting on a bump's top reaches its end.
+    Edge,
+}
+
+/// A disk's next contact and next cell crossing; the calendar holds the earlier of the two.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub(super) struct Plan {
+    pub(super) contact_time: Real,
+    pub(super) contact: Contact,
+    pub(super) crossing_time: Real,
+    pub(super) face: Face,
+}
+
+/// The structured bottom as the engine uses it: the profile, and for each grid column the
+/// features a disk whose centre is in that column can touch.
+pub(super) struct Structure {
+    pub(super) profile: Profile,
+    features: Vec<Feature>,
+    /// `features[columns[c].0 as usize..columns[c].1 as usize]` for column c.
+    columns: Vec<(u32, u32)>,
+}
+
+impl Structure {
+    pub(super) fn new(shape: SquareWave, grid: &Grid, width: Real, radius: Real) -> Structure {
+        let profile = Profile::new(shape, width);
+        let mut features = Vec::new();
+        let mut columns = Vec::with_capacity(grid.columns);
+        for column in 0..grid.columns {
+            let (xs, _) = grid.bounds(grid.index(column, 0));
+            let start = features.len() as u32;
+            features.extend(profile.features_in(xs.0, xs.1, radius));
+            columns.push((start, features.len() as u32));
+        }
+        Structure { profile, features, columns }
+    }
+
+    #[inline]
+    pub(super) fn near(&self, column: usize) -> &[Feature] {
+        let (a, b) = self.columns[column];
+        &self.features[a as usize..b as usize]
+    }
+}
+
+impl<R, T, D, C> Engine<R, T, D, C>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    /// Remakes disk `i`'s whole plan at the current time.
+    pub(super) fn predict(&mut self, i: usize) {
+        let t = self.now;
+        let disk = self.disks[i];
+        let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
+        let (crossing, face) = self.crossing(&disk, position, velocity);
+        let mut plan =
+            Plan { contact_time: Real::INFINITY, contact: Contact::Nothing, crossing_time: t + crossing, face };
+        let (column, row) = self.grid.coordinates(disk.cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        self.scan_partners(i, position, velocity, (c - 1, c + 1), (r - 1, r + 1), &mut plan);
+        self.boundaries(i, position, velocity, &mut plan);
+        self.schedule(i, plan);
+    }
+
+    /// Stores disk `i`'s plan and puts its earlier event in the calendar; a plan that sees
+    /// nothing within the re-planning interval gets a re-planning event instead.
+    #[inline]
+    pub(super) fn schedule(&mut self, i: usize, mut plan: Plan) {
+        let replan = self.now + self.setup.replan_interval;
+        if plan.contact_time.min(plan.crossing_time) > replan {
+            plan.contact_time = replan;
+            plan.contact = Contact::Nothing;
+        }
+        self.plans[i] = plan;
+        self.calendar.set(i, plan.contact_time.min(plan.crossing_time));
+    }
+
+    /// Time until the disk's centre (now at `position`) leaves its cell, and through which face.
+    #[inline]
+    pub(super) fn crossing(&self, disk: &Disk, position: Vec2, velocity: Vec2) -> (Real, Face) {
+        let (xs, zs) = self.grid.bounds(disk.cell as usize);
+        if !disk.riding() {
+            return time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs);
+        }
+        // Riding: horizontally linear; vertically the bottom carries the centre through a face.
+        let mut exit = time_to_exit(position.x, position.y, velocity.x, 0.0, 0.0, xs, zs);
+        let carrier = self.drive.surface(self.now, disk.position.y);
+        let horizon = exit.0.min(self.setup.replan_interval);
+        let face_at = |z| VerticalMotion { z, vz: 0.0, g: 0.0 };
+        if let Some(up) = time_to_surface_from_above(&carrier, &face_at(zs.1), 0.0, horizon)
+            && up < exit.0
+        {
+            exit = (up, Face::Top);
+        }
+        if let Some(down) = time_to_surface_from_below(&carrier, &face_at(zs.0), 0.0, horizon)
+            && down < exit.0
+        {
+            exit = (down, Face::Bottom);
+        }
+        exit
+    }
+
+    /// Lowers `plan`'s contact to the earliest disk–disk contact with disks in the block.
+    #[inline]
+    pub(super) fn scan_partners(
+        &self,
+        i: usize,
+        position: Vec2,
+        velocity: Vec2,
+        columns: (isize, isize),
+        rows: (isize, isize),
+        plan: &mut Plan,
+    ) {
+        let t = self.now;
+        let g = self.setup.gravity;
+        let sigma = 2.0 * self.setup.disk.radius;
+        let riding = self.disks[i].riding();
+        // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
+        let periodic = self.setup.periodic.0 || self.setup.periodic.1;
+        let (cells, count) = self.grid.block(columns, rows);
+        for &cell in &cells[..count] {
+            for &j in self.grid.members(cell) {
+                let j = j as usize;
+                if j == i {
+                    continue;
+                }
+                let other = &self.disks[j];
+                let contact = if riding || other.riding() {
+                    self.contact_with_rider(i, position, velocity, other, plan)
+                } else {
+                    // Both free: relative motion is linear, even under gravity.
+                    let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
+                    let raw = other_position - position;
+                    let dr = if periodic { self.nearest_image(raw) } else { raw };
+                    let dv = other_velocity - velocity;
+                    let contact = time_to_contact(dr, dv, sigma);
+                    if contact.is_some()
+                        && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
+                    {
+                        continue;
+                    }
+                    contact
+                };
+                if let Some(tau) = contact {
+                    let when = t + tau;
+                    if when < plan.contact_time && !(when == t && self.is_null_pair(i, j)) {
+                        plan.contact_time = when;
+                        plan.contact = Contact::Disk { partner: j as u32, stamp: other.stamp };
+                    }
+                }
+            }
+        }
+    }
+
+    /// Whether two free disks (at `positions`, with `velocities` now), apart by `dr` and
+    /// closing with relative velocity `dv`, would meet as a null contact whenever they
+    /// came up (see `collide_pair`): closing at the round-off of their speeds, or so nearly
+    /// tangentially that they would overlap by less than the round-off of their positions
+    /// (σ sin² bounds the grazing depth, sin = the normal part of `dv` over |dv|). Such a pair
+    /// is not searched until either changes: in a settled cluster moving as one it cost an
+    /// event per pair and change, found receding.
+    #[inline]
+    fn meets_as_null(&self, positions: [Vec2; 2], velocities: [Vec2; 2], dr: Vec2, dv: Vec2) -> bool {
+        let b2 = dr.dot(&dv).powi(2);
+        let dr2 = dr.norm_squared();
+        let round = round_off(velocities[0], velocities[1]);
+        let depth = positions_round_off(positions);
+        b2 <= round * round * dr2 || 2.0 * self.setup.disk.radius * b2 <= depth * dr2 * dv.norm_squared()
+    }
+
+    /// Time until disk `i` (at `position`, `velocity` now) touches `other` when one of them
+    /// rides the bottom; kept out of line so that the common free–free scan stays tight.
+    #[inline(never)]
+    fn contact_with_rider(&self, i: usize, position: Vec2, velocity: Vec2, other: &Disk, plan: &Plan) -> Option<Real> {
+        let t = self.now;
+        let sigma = 2.0 * self.setup.disk.radius;
+        let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
+        let dr = self.nearest_image(other_position - position);
+        let riding = self.disks[i].riding();
+        if riding == other.riding() {
+            // Both carried by the bottom: relative motion is horizontal and linear.
+            return time_to_contact(dr, other_velocity - velocity, sigma);
+        }
+        // Not cut at the crossing: after a crossing only the new cells are scanned, so a contact
+        // with a disk in a cell that stays adjacent must be found now.
+        let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
+        let ((free_p, free_v), rider, offset) = if riding {
+            ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x }, self.disks[i].position.y)
+        } else {
+            ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x }, other.position.y)
+        };
+        let carrier = self.drive.surface(t, offset);
+        contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon).time
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
+    /// disk's cell can reach before its next crossing (and within the re-planning interval).
+    #[inline]
+    pub(super) fn boundaries(&self, i: usize, position: Vec2, velocity: Vec2, plan: &mut Plan) {
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let consider = |tau: Option<Real>, contact: Contact, plan: &mut Plan| {
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
+            }
+        };
+        if column == self.wall_columns.0 {
+            consider(time_to_vertical_wall(position.x, velocity.x, r, 0.0, true), Contact::LeftWall, plan);
+        }
+        if column == self.wall_columns.1 {
+            consider(
+                time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false),
+                Contact::RightWall,
+                plan,
+            );
+        }
+        if self.disks[i].riding() {
+            // A disk resting on another leaves when its support does.
+            if self.disks[i].support == BOTTOM {
+                consider(Some(self.takeoff_after(t) - t), Contact::Takeoff, plan);
+            }
+            if let Some(structure) = &self.structure
+                && row < self.bottom_rows
+            {
+                self.rider_meets_structure(i, structure.near(column), &structure.profile, position, velocity, plan);
+            }
+            return;
+        }
+        let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
+        // Cut at the crossing: boundaries are searched again after every crossing.
+        let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
+        if row < self.bottom_rows {
+            match &self.structure {
+                None => consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan),
+                Some(structure) => self.meets_structure(structure.near(column), position, velocity, horizon, plan),
+            }
+        }
+        if row >= self.lid_row {
+            consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
+        }
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact of a free disk (at `position`, `velocity`
+    /// now) with the structured bottom's `features` within `horizon`: each flat stretch searched
+    /// like the plate while the centre is over it, each face while the centre is between its
+    /// floor and top, each corner by the guaranteed root finder.
+    #[inline(never)]
+    fn meets_structure(&self, features: &[Feature], position: Vec2, velocity: Vec2, horizon: Real, plan: &mut Plan) {
+        let t = self.now;
+        let (r, g) = (self.setup.disk.radius, self.setup.gravity);
+        let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
+        for &feature in features {
+            let (tau, contact) = match feature {
+                Feature::Stretch { left, right, level } => {
+                    let Some((start, end)) = time_over_stretch(position.x, velocity.x, left, right, horizon) else {
+                        continue;
+                    };
+                    let motion = VerticalMotion {
+                        z: position.y + (velocity.y - 0.5 * g * start) * start,
+                        vz: velocity.y - g * start,
+                        g,
+                    };
+                    let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
+                    (tau, if level == 0.0 { Contact::Bottom } else { Contact::Top })
+                }
+                Feature::Face { index, x, bump_on_right } => {
+                    let face = FaceSpan { x, height, from_left: bump_on_right };
+                    let tau = time_to_face(position, velocity, g, face, &self.drive.surface(t, 0.0), r);
+                    (tau.filter(|&tau| tau <= horizon), Contact::Face(index))
+                }
+                Feature::Corner { index, x } => {
+                    let bump_on_right = self.structure.as_ref().is_some_and(|s| s.profile.faces[index as usize].1);
+                    let corner = CornerPoint { x, bump_on_right };
+                    let surface = self.drive.surface(t, height);
+                    (time_to_corner(position, velocity, g, corner, &surface, r, horizon), Contact::Corner(index))
+                }
+            };
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
+            }
+        }
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact of resting disk `i` (carried by the
+    /// bottom: relative to the profile it moves horizontally, in a straight line) with the
+    /// structure: a face (its centre between floor and top), a corner (its centre above the
+    /// tops), or, for a disk resting on a top, the top's end.
+    #[inline(never)]
+    fn rider_meets_structure(
+        &self,
+        i: usize,
+        features: &[Feature],
+        profile: &Profile,
+        position: Vec2,
+        velocity: Vec2,
+        plan: &mut Plan,
+    ) {
+        let t = self.now;
+        let r = self.setup.disk.radius;
+        let (offset, height) = (self.disks[i].position.y, profile.shape.height);
+        let mut consider = |tau: Option<Real>, contact: Contact| {
+            if let Some(tau) = tau
+                && t + tau < plan.contact_time
+            {
+                plan.contact_time = t + tau;
+                plan.contact = contact;
+            }
+        };
+        for &feature in features {
+            match feature {
+                Feature::Face { index, x, bump_on_right } if offset <= height => {
+                    let on_side = if bump_on_right { position.x < x } else { position.x > x };
+                    if on_side {
+                        consider(
+                            time_to_vertical_wall(position.x, velocity.x, r, x, !bump_on_right),
+                            Contact::Face(index),
+                        );
+                    }
+                }
+                // Only a disk whose centre is less than r above the tops can meet a corner
+                // (one resting on a top touches its corner only tangentially, at its end).
+                Feature::Corner { index, x } if offset > height && offset < height + r * (1.0 - 1e-9) => {
+                    let dr = Vec2::new(x - position.x, height - offset);
+                    consider(time_to_contact(dr, Vec2::new(-velocity.x, 0.0), r), Contact::Corner(index));
+                }
+                _ => {}
+            }
+        }
+        if self.disks[i].support == BOTTOM && offset > height {
+            // Resting on a top: it reaches the top's end.
+            let (left, right, _) = profile.stretch_at(position.x);
+            let edge = if velocity.x > 0.0 && right < profile.width {
+                Some((right - position.x).max(0.0) / velocity.x)
+            } else if velocity.x < 0.0 && left > 0.0 {
+                Some((left - position.x).min(0.0) / velocity.x)
+            } else {
+                None
+            };
+            consider(edge, Contact::Edge);
+        }
+    }
+
+    /// The takeoff time after `t`, moved on by a few ulps if needed so that the bottom's
+    /// acceleration is strictly below −g there: at the exact root the gap to a disk leaving
+    /// it has a triple zero, which the root finder would report as a touch at once.
+    fn takeoff_after(&self, t: Real) -> Real {
+        let g = self.setup.gravity;
+        let mut takeoff = self.drive.takeoff_after(t, g);
+        for _ in 0..64 {
+            if !takeoff.is_finite() || self.drive.acceleration(takeoff) < -g {
+                break;
+            }
+            takeoff = takeoff.next_up();
+        }
+        takeoff
+    }
+}

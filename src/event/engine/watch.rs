@@ -1,0 +1,130 @@
+//! The watch on contacts that do not resolve: receding and pinned contacts, collapse episodes,
+//! and null pairs (touching at no approach to working precision).
+
+use super::{Engine, Stop, positions_round_off};
+use crate::event::calendar::Calendar;
+use crate::event::collapse::{Episode, Impact, Recorded, Side};
+use crate::event::settle::grazing_depth;
+use crate::event::surfaces::SurfacePredictor;
+use crate::math::{Real, Vec2};
+use crate::physics::restitution::RestitutionLaw;
+use crate::physics::tangential::Tangential;
+
+/// Non-approaching contacts of one disk in a row at one instant that count as pinned.
+const PINNED_STREAK: u32 = 1000;
+
+impl<R, T, D, C> Engine<R, T, D, C>
+where
+    R: RestitutionLaw,
+    T: Tangential,
+    D: SurfacePredictor,
+    C: Calendar,
+{
+    /// Counts a predicted contact of disk `i` found not approaching when it came up. Many in a
+    /// row at one instant mean the disk is pinned: touching with zero normal speed while pushed
+    /// in (a disk resting on another), which impulses cannot resolve; the run stops then.
+    pub(super) fn note_receding(&mut self, i: usize) -> Result<(), Stop> {
+        self.counters.receding += 1;
+        let (disk, time, count) = self.receding_streak;
+        self.receding_streak = if disk == i && time == self.now { (i, time, count + 1) } else { (i, self.now, 1) };
+        if self.receding_streak.2 >= PINNED_STREAK {
+            return Err(Stop::Pinned { disk: i, time: self.now, events: PINNED_STREAK });
+        }
+        Ok(())
+    }
+
+    /// Books `impact`, a collision of the given disks (one: with the container), for collapse
+    /// detection; an episode is filed, and stops the run if the scene says so.
+    pub(super) fn watch_collapse(&mut self, disks: &[usize], impact: Impact) -> Result<(), Stop> {
+        let now = self.now;
+        for (k, &i) in disks.iter().enumerate() {
+            let partner = (disks.len() == 2).then(|| disks[1 - k]);
+            let touching_previous = self
+                .collapse
+                .previous_partner(i)
+                .is_some_and(|previous| Some(previous) != partner && self.touching(i, previous));
+            let side = Side { disk: i, partner, touching_previous };
+            if let Some(recorded) = self.collapse.record(side, now, impact) {
+                let episode = self.episode(i, recorded, impact.regularised);
+                self.collapse.file(episode.clone());
+                if self.collapse.rules().stop {
+                    return Err(Stop::Collapse(episode));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether free disks `i` and `j` (brought to now, touching along `n`) close so nearly
+    /// tangentially that, left alone, they would overlap by less than `depth` (the round-off of
+    /// their positions) before they separate: to working precision they do not approach (a
+    /// null contact, exact while neither changes: their relative motion is straight).
+    pub(super) fn grazes(&self, i: usize, j: usize, n: Vec2, a: Vec2, b: Vec2, depth: Real) -> bool {
+        let approach = (a - b).dot(&n);
+        if self.disks[i].riding() || self.disks[j].riding() || approach <= 0.0 {
+            return false;
+        }
+        grazing_depth(approach, b - a, 2.0 * self.setup.disk.radius) <= depth
+    }
+
+    /// Pair (i, j), touching at no approach to working precision, is not searched again at this
+    /// instant unless one of them changes (see `null_pairs`); both are predicted again, and the
+    /// non-event of disk `noted` counts as `receding`.
+    pub(super) fn null_contact(&mut self, (i, j): (usize, usize), noted: usize) -> Result<(), Stop> {
+        self.note_null_pair(i, j);
+        self.note_receding(noted)?;
+        self.predict(i);
+        self.predict(j);
+        Ok(())
+    }
+
+    /// Whether disks `i` and `j` touch now to the round-off of their positions.
+    #[inline(never)]
+    pub(super) fn touching(&self, i: usize, j: usize) -> bool {
+        let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
+        let gap = self.nearest_image(q - p).norm() - 2.0 * self.setup.disk.radius;
+        gap <= positions_round_off([p, q])
+    }
+
+    /// The episode completed by disk `i` now: it and its neighbours in an accumulating run too.
+    fn episode(&self, i: usize, recorded: Recorded, regularised: bool) -> Episode {
+        let d = 2.0 * self.setup.disk.radius;
+        let position = self.position_of(&self.disks[i], self.now);
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let mut disks = vec![i];
+        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+        for &cell in &cells[..count] {
+            for &j in self.grid.members(cell) {
+                if j as usize != i && self.collapse.run(j as usize) > 0 {
+                    disks.push(j as usize);
+                }
+            }
+        }
+        Episode {
+            time_s: self.now,
+            disks,
+            x_d: position.x / d,
+            z_d: position.y / d,
+            collisions: recorded.run,
+            accumulation_s: recorded.accumulation,
+            regularised,
+        }
+    }
+
+    /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
+    pub(super) fn note_null_pair(&mut self, i: usize, j: usize) {
+        let (i, j) = (i.min(j), i.max(j));
+        let entry = (i as u32, self.disks[i].stamp, j as u32, self.disks[j].stamp);
+        self.null_pairs.at(self.now).push(entry);
+    }
+
+    /// Whether disks `i` and `j`, unchanged since, were filed as a null pair now.
+    #[inline(never)]
+    pub(super) fn is_null_pair(&self, i: usize, j: usize) -> bool {
+        let (i, j) = (i.min(j), i.max(j));
+        self.null_pairs.get(self.now).iter().any(|&(a, sa, b, sb)| {
+            (a as usize, b as usize) == (i, j) && sa == self.disks[i].stamp && sb == self.disks[j].stamp
+        })
+    }
+}
