@@ -193,7 +193,8 @@ pub(crate) fn random_sites(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::load::{PAPER_SCENE, ron_options};
+    use crate::scene::load::PAPER_SCENE;
+    use crate::scene::source::ron_options;
 
     fn scene(count: usize, w: Real, h: Real, placement: Placement) -> Scene {
         let mut s: Scene = ron_options().from_str(PAPER_SCENE).unwrap();

@@ -10,13 +10,13 @@ pub mod engine;
 pub mod instant;
 pub mod pace;
 pub mod settle;
-pub mod surfaces;
 
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};
@@ -26,7 +26,6 @@ use counters::{Counters, Ledger};
 use engine::{Engine, EngineState, Setup, Stop};
 use std::marker::PhantomData;
 use std::time::Instant;
-use surfaces::SurfacePredictor;
 
 /// Run options that are not part of the physics.
 #[derive(Clone, Copy, Default)]

@@ -5,15 +5,14 @@
 //! Also here: what a run of either scheme must honour to be comparable with the other, the
 //! disk properties and the schedule (end time and exact frame times).
 //!
-//! The drive bound is the event engine's [`SurfacePredictor`] (implemented for both drives;
-//! the time-driven scheme uses it to find plate and lid contacts within a step). It belongs
-//! with the drives; it lives in `event/` for historical reasons.
+//! The drive bound is [`SurfacePredictor`] (implemented for both drives): the event engine
+//! predicts plate and lid contacts with it, the time-driven scheme finds them within a step.
 
 use super::drive::{FixedDrive, SineDrive};
 use super::energy::DiskProperties;
 use super::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
+use super::surfaces::SurfacePredictor;
 use super::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
-use crate::event::surfaces::SurfacePredictor;
 use crate::math::Real;
 use crate::scene::Derived;
 use crate::scene::model::{self, Scene, WallTangential};

@@ -86,7 +86,8 @@ impl Derived {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::load::{PAPER_SCENE, ron_options};
+    use crate::scene::load::PAPER_SCENE;
+    use crate::scene::source::ron_options;
 
     #[test]
     fn paper_values() {

@@ -7,6 +7,7 @@ pub mod error;
 pub mod load;
 pub mod model;
 pub mod overrides;
+pub mod source;
 pub mod validate;
 
 pub use budget::{Estimate, Limits};

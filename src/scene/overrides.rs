@@ -11,8 +11,8 @@
 //! `--set drive=Fixed(period_s: 0.05)`.
 
 use super::error::SceneError;
-use super::load::{SourceMap, display_path, join, ron_options};
 use super::model::Scene;
+use super::source::{SourceMap, display_path, join, ron_options};
 use serde_json::Value;
 
 /// One applied override: the argument as given and the canonical path it changed (variants

@@ -649,8 +649,9 @@ impl Checker {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::load::{PAPER_SCENE, ron_options};
+    use crate::scene::load::PAPER_SCENE;
     use crate::scene::model::DiskStart;
+    use crate::scene::source::ron_options;
 
     fn paper() -> Scene {
         ron_options().from_str(PAPER_SCENE).unwrap()

@@ -93,12 +93,12 @@ mod scheme;
 pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
 use crate::event::counters::Ledger;
-use crate::event::surfaces::SurfacePredictor;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};

@@ -5,7 +5,6 @@
 use super::cells::CellList;
 use super::{StepCollisions, StepStop};
 use crate::event::counters::Ledger;
-use crate::event::surfaces::SurfacePredictor;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Frame, Observer};
@@ -13,6 +12,7 @@ use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::RestitutionLaw;
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;

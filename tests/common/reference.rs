@@ -18,7 +18,6 @@
 //! show up as a difference. Runs that stop advancing time (the corner collapse described in
 //! `tests/oracle.rs`) are stopped and flagged instead of looping for ever.
 
-use vibrobed::event::surfaces::SurfacePredictor;
 use vibrobed::initial::initial_disks;
 use vibrobed::math::{Real, Vec2};
 use vibrobed::observer::CollisionKind;
@@ -26,6 +25,7 @@ use vibrobed::physics::collide::{Motion, disk_disk, disk_surface};
 use vibrobed::physics::drive::{FixedDrive, SineDrive};
 use vibrobed::physics::energy::DiskProperties;
 use vibrobed::physics::restitution::{ConstantLaw, PaperLaw, RestitutionLaw};
+use vibrobed::physics::surfaces::SurfacePredictor;
 use vibrobed::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmoothWalls, Tangential};
 use vibrobed::predict::disk_disk::time_to_contact;
 use vibrobed::predict::disk_line::time_to_vertical_wall;

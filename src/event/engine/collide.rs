@@ -5,11 +5,11 @@ use super::predict::{Contact, Plan};
 use super::{Engine, Stop, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
-use crate::event::surfaces::SurfacePredictor;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Observer};
 use crate::physics::collide::{disk_disk, disk_surface};
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::{Frictionless, Tangential};
 use crate::predict::cell_crossing::Face;
 

@@ -3,10 +3,10 @@
 
 use super::Engine;
 use crate::event::calendar::Calendar;
-use crate::event::surfaces::SurfacePredictor;
 use crate::math::{Real, Vec2};
 use crate::observer::{Frame, Observer};
 use crate::physics::restitution::RestitutionLaw;
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 
 impl<R, T, D, C> Engine<R, T, D, C>

@@ -5,11 +5,11 @@ use super::disk::{BOTTOM, FREE, on_x_grid};
 use super::{Engine, Stop, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
-use crate::event::surfaces::SurfacePredictor;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Observer};
 use crate::physics::collide::{Motion, disk_surface};
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::{Frictionless, Tangential};
 
 impl<R, T, D, C> Engine<R, T, D, C>

@@ -5,9 +5,9 @@ use super::{Engine, Stop, positions_round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::{Episode, Impact, Recorded, Side};
 use crate::event::settle::grazing_depth;
-use crate::event::surfaces::SurfacePredictor;
 use crate::math::{Real, Vec2};
 use crate::physics::restitution::RestitutionLaw;
+use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 
 /// Non-approaching contacts of one disk in a row at one instant that count as pinned.
