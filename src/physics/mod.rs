@@ -2,6 +2,7 @@
 //! restitution laws, the collision operators, the plate's motion and its contact prediction, and the one dispatch that
 //! turns a scene's effects into concrete types for either scheme (`effects`).
 
+pub mod boundary;
 pub mod collide;
 pub mod drive;
 pub mod effects;

@@ -8,6 +8,7 @@ use crate::event::counters::Ledger;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Frame, Observer};
+use crate::physics::boundary::{Container, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
@@ -43,21 +44,12 @@ pub(crate) struct Setup {
     pub structure: Option<SquareWave>,
 }
 
-/// What a contact found in a step is with. Disks are numbered in `u32`.
+/// What a contact found in a step is with (its derived order breaks ties between contacts
+/// at one time). Disks are numbered in `u32`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum With {
     Disk(u32),
-    LeftWall,
-    RightWall,
-    /// The plate (a gap floor of a structured bottom).
-    Bottom,
-    Lid,
-    /// A bump's top.
-    Top,
-    /// A face of the structured bottom (index in `Profile::faces`).
-    Face(u32),
-    /// The corner on top of a face.
-    Corner(u32),
+    Surface(Surface),
 }
 
 /// A contact predicted within the current step: disk `first` meets `with` at `tau` after the
@@ -111,6 +103,7 @@ pub(crate) struct Stepper<R, T, D> {
     /// Whether the disk has collided in the current step.
     used: Vec<bool>,
     cells: CellList,
+    periods: Periods,
     contacts: Vec<Contact>,
     /// The structured bottom (None: flat).
     profile: Option<Profile>,
@@ -146,6 +139,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             clock: vec![0.0; n],
             used: vec![false; n],
             cells: CellList::new(setup.width, setup.height, setup.periodic),
+            periods: Periods::new(setup.width, setup.height, setup.periodic),
             contacts: Vec::new(),
             profile: setup.structure.map(|shape| Profile::new(shape, setup.width)),
             plate_speed: (setup.amplitude * drive.max_acceleration()).sqrt(),
@@ -300,7 +294,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             }
             match contact.with {
                 With::Disk(j) => self.collide_pair(first, j as usize, contact.tau, observer),
-                surface => self.collide_surface(first, surface, contact.tau, observer),
+                With::Surface(surface) => self.collide_surface(first, surface, contact.tau, observer),
             }
         }
         contacts.clear();
@@ -343,7 +337,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                     if j <= i {
                         continue;
                     }
-                    let dr = self.nearest_image(self.position[j as usize] - pi);
+                    let dr = self.periods.nearest_image(self.position[j as usize] - pi);
                     let depth = sigma - dr.norm();
                     if depth > 0.0 {
                         deepest = deepest.max(depth);
@@ -385,8 +379,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         if !self.setup.periodic.0 {
             let (left, right) = (r - p.x, p.x + r - self.setup.width);
             depth = depth.max(left).max(right);
-            push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::LeftWall);
-            push(time_to_vertical_wall(p.x, v.x, r, self.setup.width, false), right, With::RightWall);
+            push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::Surface(Surface::LeftWall));
+            push(time_to_vertical_wall(p.x, v.x, r, self.setup.width, false), right, With::Surface(Surface::RightWall));
         }
         if !self.setup.periodic.1 {
             let t = self.now;
@@ -401,7 +395,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                 None => {
                     depth = depth.max(-floor_gap);
                     if floor_gap <= reach {
-                        push(self.drive.time_to_bottom(t, motion, r, 0.0, h), -floor_gap, With::Bottom);
+                        push(
+                            self.drive.time_to_bottom(t, motion, r, 0.0, h),
+                            -floor_gap,
+                            With::Surface(Surface::Bottom),
+                        );
                     }
                 }
                 Some(profile) => {
@@ -417,7 +415,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                 }
             }
             if lid_gap <= reach {
-                push(self.drive.time_to_lid(t, motion, r, self.setup.height, h), -lid_gap, With::Lid);
+                push(self.drive.time_to_lid(t, motion, r, self.setup.height, h), -lid_gap, With::Surface(Surface::Lid));
             }
         }
         depth
@@ -438,19 +436,22 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         match feature {
             Feature::Stretch { left, right, level } => {
                 let Some((start, end)) = time_over_stretch(p.x, v.x, left, right, h) else {
-                    return (None, With::Bottom);
+                    return (None, With::Surface(Surface::Bottom));
                 };
                 let motion = VerticalMotion { z: p.y + (v.y - 0.5 * g * start) * start, vz: v.y - g * start, g };
                 let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
-                (tau, if level == 0.0 { With::Bottom } else { With::Top })
+                (tau, if level == 0.0 { With::Surface(Surface::Bottom) } else { With::Surface(Surface::Top) })
             }
             Feature::Face { index, x, bump_on_right } => {
                 let face = FaceSpan { x, height, from_left: bump_on_right };
-                (time_to_face(p, v, g, face, &self.drive.surface(t, 0.0), r), With::Face(index))
+                (time_to_face(p, v, g, face, &self.drive.surface(t, 0.0), r), With::Surface(Surface::Face(index)))
             }
             Feature::Corner { index, x } => {
                 let corner = CornerPoint { x, bump_on_right: profile.faces[index as usize].1 };
-                (time_to_corner(p, v, g, corner, &self.drive.surface(t, height), r, h), With::Corner(index))
+                (
+                    time_to_corner(p, v, g, corner, &self.drive.surface(t, height), r, h),
+                    With::Surface(Surface::Corner(index)),
+                )
             }
         }
     }
@@ -475,31 +476,15 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         Motion { velocity: v, spin: self.spin[i] }
     }
 
-    /// The nearest periodic image of a separation (itself on a walled axis).
+    /// The container's walls, for the boundary layer's contact geometry.
     #[inline]
-    fn nearest_image(&self, mut dr: Vec2) -> Vec2 {
-        if self.setup.periodic.0 {
-            let w = self.setup.width;
-            if dr.x > 0.5 * w {
-                dr.x -= w;
-            } else if dr.x < -0.5 * w {
-                dr.x += w;
-            }
-        }
-        if self.setup.periodic.1 {
-            let height = self.setup.height;
-            if dr.y > 0.5 * height {
-                dr.y -= height;
-            } else if dr.y < -0.5 * height {
-                dr.y += height;
-            }
-        }
-        dr
+    fn container(&self) -> Container<'_> {
+        Container { width: self.setup.width, height: self.setup.height, profile: self.profile.as_ref() }
     }
 
     fn collide_pair(&mut self, i: usize, j: usize, tau: Real, observer: &mut dyn Observer) {
         let (a, b) = (self.bring_to(i, tau), self.bring_to(j, tau));
-        let dr = self.nearest_image(self.position[j] - self.position[i]);
+        let dr = self.periods.nearest_image(self.position[j] - self.position[i]);
         let n = dr / dr.norm();
         let outcome = disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b);
         if outcome.normal_speed <= 0.0 {
@@ -520,23 +505,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         });
     }
 
-    fn collide_surface(&mut self, i: usize, surface: With, tau: Real, observer: &mut dyn Observer) {
+    fn collide_surface(&mut self, i: usize, surface: Surface, tau: Real, observer: &mut dyn Observer) {
         let a = self.bring_to(i, tau);
         let t = self.now + tau;
-        let face = |k: u32| self.profile.as_ref().map_or((0.0, false), |p| p.faces[k as usize]);
-        let (n, kind) = match surface {
-            With::LeftWall => (Vec2::new(-1.0, 0.0), CollisionKind::LeftWall(i)),
-            With::RightWall => (Vec2::new(1.0, 0.0), CollisionKind::RightWall(i)),
-            With::Bottom | With::Top => (Vec2::new(0.0, -1.0), CollisionKind::Bottom(i)),
-            With::Lid => (Vec2::new(0.0, 1.0), CollisionKind::Lid(i)),
-            With::Face(k) => (Vec2::new(if face(k).1 { 1.0 } else { -1.0 }, 0.0), CollisionKind::Bottom(i)),
-            With::Corner(k) => {
-                let height = self.profile.as_ref().map_or(0.0, |p| p.shape.height);
-                let dr = Vec2::new(face(k).0, self.drive.height(t) + height) - self.position[i];
-                (dr / dr.norm(), CollisionKind::Bottom(i))
-            }
-            With::Disk(_) => unreachable!("not a surface"),
-        };
+        let n = self.container().touch(surface, self.position[i], self.setup.disk.radius, self.drive.height(t)).normal;
+        let kind = surface.collision_kind(i);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let outcome = disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a);
         if outcome.normal_speed <= 0.0 {
@@ -545,10 +518,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         }
         self.set_motion(i, outcome.apply(a));
         match surface {
-            With::Bottom => self.collisions.plate += 1,
-            With::Lid => self.collisions.lid += 1,
-            With::Top | With::Face(_) | With::Corner(_) => self.collisions.structure += 1,
-            _ => self.collisions.side_wall += 1,
+            Surface::Bottom => self.collisions.plate += 1,
+            Surface::Lid => self.collisions.lid += 1,
+            Surface::Top | Surface::Face(_) | Surface::Corner(_) => self.collisions.structure += 1,
+            Surface::LeftWall | Surface::RightWall => self.collisions.side_wall += 1,
         }
         self.ledger.dissipated_j += outcome.dissipated;
         self.ledger.wall_work_j += outcome.work;

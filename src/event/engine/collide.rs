@@ -7,6 +7,7 @@ use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Observer};
+use crate::physics::boundary::{Surface, Touch};
 use crate::physics::collide::{disk_disk, disk_surface};
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
 use crate::physics::surfaces::SurfacePredictor;
@@ -45,7 +46,7 @@ where
             (wrapped_column as isize - nc) as Real / self.grid.columns as Real,
             (wrapped_row as isize - nr) as Real / self.grid.rows as Real,
         );
-        self.disks[i].position += shift.component_mul(&self.period);
+        self.disks[i].position += shift.component_mul(&self.periods.period);
         let (nc, nr) = (wrapped_column as isize, wrapped_row as isize);
         if let Some(moved) = self.grid.remove(disk.cell as usize, disk.slot) {
             self.disks[moved as usize].slot = disk.slot;
@@ -102,7 +103,7 @@ where
                 }
                 Ok(())
             }
-            surface => self.collide_surface(i, surface, observer),
+            Contact::Surface(surface) => self.collide_surface(i, surface, observer),
         }
     }
 
@@ -233,39 +234,19 @@ where
         }
     }
 
-    fn collide_surface(&mut self, i: usize, surface: Contact, observer: &mut dyn Observer) -> Result<(), Stop> {
+    fn collide_surface(&mut self, i: usize, surface: Surface, observer: &mut dyn Observer) -> Result<(), Stop> {
         let a = self.bring_to_now(i);
         let t = self.now;
-        let r = self.setup.disk.radius;
         let p = self.position_of(&self.disks[i], t);
         let plate = self.drive.height(t);
         let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
-        let face = |k: u32| self.structure.as_ref().map_or((0.0, false), |s| s.profile.faces[k as usize]);
-        let (n, gap, kind) = match surface {
-            Contact::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r, CollisionKind::LeftWall(i)),
-            Contact::RightWall => (Vec2::new(1.0, 0.0), self.setup.width - p.x - r, CollisionKind::RightWall(i)),
-            Contact::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate, CollisionKind::Bottom(i)),
-            Contact::Lid => (Vec2::new(0.0, 1.0), plate + self.setup.height - p.y - r, CollisionKind::Lid(i)),
-            // The structured bottom reports as the bottom; its counters tell the pieces apart.
-            Contact::Top => (Vec2::new(0.0, -1.0), p.y - r - plate - height, CollisionKind::Bottom(i)),
-            Contact::Face(k) => match face(k) {
-                (x, true) => (Vec2::new(1.0, 0.0), x - p.x - r, CollisionKind::Bottom(i)),
-                (x, false) => (Vec2::new(-1.0, 0.0), p.x - x - r, CollisionKind::Bottom(i)),
-            },
-            Contact::Corner(k) => {
-                let dr = Vec2::new(face(k).0, plate + height) - p;
-                let distance = dr.norm();
-                (dr / distance, distance - r, CollisionKind::Bottom(i))
-            }
-            Contact::Nothing | Contact::Disk { .. } | Contact::Takeoff | Contact::Edge => {
-                unreachable!("not a surface contact")
-            }
-        };
+        let Touch { normal: n, gap } = self.container().touch(surface, p, self.setup.disk.radius, plate);
+        let kind = surface.collision_kind(i);
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
-        let lands = matches!(surface, Contact::Bottom | Contact::Top)
+        let lands = matches!(surface, Surface::Bottom | Surface::Top)
             && approach.abs() < self.setup.resting_speed
             && self.drive.acceleration(t) > -self.setup.gravity;
         if !lands
@@ -274,9 +255,7 @@ where
         {
             return settled;
         }
-        if self.disks[i].riding()
-            && matches!(surface, Contact::LeftWall | Contact::RightWall | Contact::Face(_) | Contact::Corner(_))
-        {
+        if self.disks[i].riding() && surface.is_sideways() {
             let stack = self.stack_of(i);
             let slow = approach.abs() < self.setup.resting_speed;
             if slow || (stack.len() > 1 && approach > 0.0) {
@@ -313,15 +292,15 @@ where
         } else {
             self.set_motion(i, outcome.apply(a));
             if lands {
-                self.rest_on_bottom(i, if surface == Contact::Top { height } else { 0.0 });
+                self.rest_on_bottom(i, if surface == Surface::Top { height } else { 0.0 });
             }
             match surface {
-                Contact::Bottom => self.counters.plate += 1,
-                Contact::Lid => self.counters.lid += 1,
-                Contact::Top => self.counters.structure_top += 1,
-                Contact::Face(_) => self.counters.structure_face += 1,
-                Contact::Corner(_) => self.counters.structure_corner += 1,
-                _ => self.counters.side_wall += 1,
+                Surface::Bottom => self.counters.plate += 1,
+                Surface::Lid => self.counters.lid += 1,
+                Surface::Top => self.counters.structure_top += 1,
+                Surface::Face(_) => self.counters.structure_face += 1,
+                Surface::Corner(_) => self.counters.structure_corner += 1,
+                Surface::LeftWall | Surface::RightWall => self.counters.side_wall += 1,
             }
             self.ledger.dissipated_j += outcome.dissipated;
             self.ledger.wall_work_j += outcome.work;

@@ -31,6 +31,7 @@ use super::pace::Pace;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
+use crate::physics::boundary::{Container, Periods};
 use crate::physics::collide::Motion;
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::RestitutionLaw;
@@ -112,10 +113,8 @@ pub struct Engine<R, T, D, C> {
     lid_row: usize,
     /// Columns whose disks can reach the left and right walls (none when x is periodic).
     wall_columns: (usize, usize),
-    /// The box's periods, and half of them (+∞ on an axis that is not periodic, which makes
-    /// the nearest image a no-op there without a branch).
-    period: Vec2,
-    half_period: Vec2,
+    /// The box's periods (the nearest image is a no-op on an axis that is not periodic).
+    periods: Periods,
     now: Real,
     frames_taken: u64,
     /// The disk of the most recent disk event (named when a stall is reported).
@@ -195,7 +194,6 @@ where
             (bottom_rows, lid_row) = (0, usize::MAX);
         }
         let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
-        let half = |periodic: bool, length: Real| if periodic { 0.5 * length } else { Real::INFINITY };
         let n = initial.len();
         let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
         let mut engine = Engine {
@@ -211,8 +209,7 @@ where
             bottom_rows,
             lid_row,
             wall_columns,
-            period: Vec2::new(setup.width, setup.height),
-            half_period: Vec2::new(half(setup.periodic.0, setup.width), half(setup.periodic.1, setup.height)),
+            periods: Periods::new(setup.width, setup.height, setup.periodic),
             now: 0.0,
             frames_taken: 0,
             last_disk: 0,
@@ -410,6 +407,16 @@ where
         }
     }
 
+    /// The container's walls, for the boundary layer's contact geometry.
+    #[inline]
+    fn container(&self) -> Container<'_> {
+        Container {
+            width: self.setup.width,
+            height: self.setup.height,
+            profile: self.structure.as_ref().map(|s| &s.profile),
+        }
+    }
+
     /// Position of `disk` at `t`: free flight, or resting (carried by the bottom).
     #[inline]
     fn position_of(&self, disk: &Disk, t: Real) -> Vec2 {
@@ -434,10 +441,7 @@ where
     /// itself on a walled axis).
     #[inline]
     fn nearest_image(&self, dr: Vec2) -> Vec2 {
-        let fold = |x: Real, period: Real, half: Real| {
-            x - period * Real::from(u8::from(x > half)) + period * Real::from(u8::from(x < -half))
-        };
-        Vec2::new(fold(dr.x, self.period.x, self.half_period.x), fold(dr.y, self.period.y, self.half_period.y))
+        self.periods.nearest_image(dr)
     }
 
     /// Positions, velocities and spins of every disk at `t` (≥ every disk's own time).

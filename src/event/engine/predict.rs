@@ -6,6 +6,7 @@ use super::{Engine, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::cells::Grid;
 use crate::math::{Real, Vec2};
+use crate::physics::boundary::Surface;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
@@ -29,17 +30,8 @@ pub(super) enum Contact {
     },
     /// A disk resting on the bottom leaves it (the bottom's acceleration falls below −g).
     Takeoff,
-    LeftWall,
-    RightWall,
-    /// The plate: the flat bottom, or a gap floor of a structured bottom.
-    Bottom,
-    Lid,
-    /// A bump's top (structured bottom).
-    Top,
-    /// A vertical face of the structured bottom (index in `Profile::faces`).
-    Face(u32),
-    /// The convex corner on top of a face (index in `Profile::faces`).
-    Corner(u32),
+    /// A wall, the plate, the lid or a piece of the structured bottom.
+    Surface(Surface),
     /// A disk resting on a bump's top reaches its end.
     Edge,
 }
@@ -252,12 +244,16 @@ where
             }
         };
         if column == self.wall_columns.0 {
-            consider(time_to_vertical_wall(position.x, velocity.x, r, 0.0, true), Contact::LeftWall, plan);
+            consider(
+                time_to_vertical_wall(position.x, velocity.x, r, 0.0, true),
+                Contact::Surface(Surface::LeftWall),
+                plan,
+            );
         }
         if column == self.wall_columns.1 {
             consider(
                 time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false),
-                Contact::RightWall,
+                Contact::Surface(Surface::RightWall),
                 plan,
             );
         }
@@ -278,12 +274,20 @@ where
         let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
         if row < self.bottom_rows {
             match &self.structure {
-                None => consider(self.drive.time_to_bottom(t, vertical, r, 0.0, horizon), Contact::Bottom, plan),
+                None => consider(
+                    self.drive.time_to_bottom(t, vertical, r, 0.0, horizon),
+                    Contact::Surface(Surface::Bottom),
+                    plan,
+                ),
                 Some(structure) => self.meets_structure(structure.near(column), position, velocity, horizon, plan),
             }
         }
         if row >= self.lid_row {
-            consider(self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon), Contact::Lid, plan);
+            consider(
+                self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon),
+                Contact::Surface(Surface::Lid),
+                plan,
+            );
         }
     }
 
@@ -308,18 +312,21 @@ where
                         g,
                     };
                     let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
-                    (tau, if level == 0.0 { Contact::Bottom } else { Contact::Top })
+                    (tau, if level == 0.0 { Contact::Surface(Surface::Bottom) } else { Contact::Surface(Surface::Top) })
                 }
                 Feature::Face { index, x, bump_on_right } => {
                     let face = FaceSpan { x, height, from_left: bump_on_right };
                     let tau = time_to_face(position, velocity, g, face, &self.drive.surface(t, 0.0), r);
-                    (tau.filter(|&tau| tau <= horizon), Contact::Face(index))
+                    (tau.filter(|&tau| tau <= horizon), Contact::Surface(Surface::Face(index)))
                 }
                 Feature::Corner { index, x } => {
                     let bump_on_right = self.structure.as_ref().is_some_and(|s| s.profile.faces[index as usize].1);
                     let corner = CornerPoint { x, bump_on_right };
                     let surface = self.drive.surface(t, height);
-                    (time_to_corner(position, velocity, g, corner, &surface, r, horizon), Contact::Corner(index))
+                    (
+                        time_to_corner(position, velocity, g, corner, &surface, r, horizon),
+                        Contact::Surface(Surface::Corner(index)),
+                    )
                 }
             };
             if let Some(tau) = tau
@@ -363,7 +370,7 @@ where
                     if on_side {
                         consider(
                             time_to_vertical_wall(position.x, velocity.x, r, x, !bump_on_right),
-                            Contact::Face(index),
+                            Contact::Surface(Surface::Face(index)),
                         );
                     }
                 }
@@ -371,7 +378,10 @@ where
                 // (one resting on a top touches its corner only tangentially, at its end).
                 Feature::Corner { index, x } if offset > height && offset < height + r * (1.0 - 1e-9) => {
                     let dr = Vec2::new(x - position.x, height - offset);
-                    consider(time_to_contact(dr, Vec2::new(-velocity.x, 0.0), r), Contact::Corner(index));
+                    consider(
+                        time_to_contact(dr, Vec2::new(-velocity.x, 0.0), r),
+                        Contact::Surface(Surface::Corner(index)),
+                    );
                 }
                 _ => {}
             }

@@ -1,0 +1,123 @@
+//! The container's surfaces as both schemes meet them: which surface a contact is with, where
+//! it is (the unit normal towards it and the gap) and how its collision is reported.
+//! The event engine and the time-driven scheme predict with `predict/` and collide through here.
+
+use crate::math::{Real, Vec2};
+use crate::observer::CollisionKind;
+use crate::predict::profile::Profile;
+use serde::{Deserialize, Serialize};
+
+/// A surface of the container a disk can touch. The order (derived) breaks ties between
+/// contacts found at one time in the time-driven scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Surface {
+    /// The side wall at x = 0.
+    LeftWall,
+    /// The side wall at x = width.
+    RightWall,
+    /// The plate: the flat bottom, or a gap floor of a structured bottom.
+    Bottom,
+    /// The lid, at the container's height above the plate's mean level.
+    Lid,
+    /// A bump's top (structured bottom).
+    Top,
+    /// A vertical face of the structured bottom (index in `Profile::faces`).
+    Face(u32),
+    /// The convex corner on top of a face (index in `Profile::faces`).
+    Corner(u32),
+}
+
+/// The container's walls at one instant: its width and height, and the structured bottom if
+/// there is one; the plate's height is given with each query.
+#[derive(Debug, Clone, Copy)]
+pub struct Container<'a> {
+    /// Inner width, in m.
+    pub width: Real,
+    /// Height from the plate's mean level to the lid, in m.
+    pub height: Real,
+    /// The structured bottom (None: flat).
+    pub profile: Option<&'a Profile>,
+}
+
+/// Where a disk touches a surface: the unit normal from its centre towards the surface and
+/// the gap (negative when it overlaps).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Touch {
+    /// Unit normal, from the disk's centre towards the surface.
+    pub normal: Vec2,
+    /// Distance from the disk's rim to the surface, in m.
+    pub gap: Real,
+}
+
+impl Container<'_> {
+    /// The contact of a disk of radius `r` centred at `p` with `surface`, the plate's mean
+    /// level being at `plate`.
+    pub fn touch(&self, surface: Surface, p: Vec2, r: Real, plate: Real) -> Touch {
+        let height = self.profile.map_or(0.0, |profile| profile.shape.height);
+        let face = |k: u32| self.profile.map_or((0.0, false), |profile| profile.faces[k as usize]);
+        let (normal, gap) = match surface {
+            Surface::LeftWall => (Vec2::new(-1.0, 0.0), p.x - r),
+            Surface::RightWall => (Vec2::new(1.0, 0.0), self.width - p.x - r),
+            Surface::Bottom => (Vec2::new(0.0, -1.0), p.y - r - plate),
+            Surface::Lid => (Vec2::new(0.0, 1.0), plate + self.height - p.y - r),
+            Surface::Top => (Vec2::new(0.0, -1.0), p.y - r - plate - height),
+            Surface::Face(k) => match face(k) {
+                (x, true) => (Vec2::new(1.0, 0.0), x - p.x - r),
+                (x, false) => (Vec2::new(-1.0, 0.0), p.x - x - r),
+            },
+            Surface::Corner(k) => {
+                let dr = Vec2::new(face(k).0, plate + height) - p;
+                let distance = dr.norm();
+                (dr / distance, distance - r)
+            }
+        };
+        Touch { normal, gap }
+    }
+}
+
+impl Surface {
+    /// How disk `i`'s collision with this surface is reported to observers: the structured
+    /// bottom reports as the bottom (the counters tell its pieces apart).
+    pub fn collision_kind(self, i: usize) -> CollisionKind {
+        match self {
+            Surface::LeftWall => CollisionKind::LeftWall(i),
+            Surface::RightWall => CollisionKind::RightWall(i),
+            Surface::Lid => CollisionKind::Lid(i),
+            Surface::Bottom | Surface::Top | Surface::Face(_) | Surface::Corner(_) => CollisionKind::Bottom(i),
+        }
+    }
+
+    /// A side wall or a vertical piece of the structured bottom (a face or its corner): the
+    /// surfaces that push a disk sideways.
+    pub fn is_sideways(self) -> bool {
+        matches!(self, Surface::LeftWall | Surface::RightWall | Surface::Face(_) | Surface::Corner(_))
+    }
+}
+
+/// The container's periods: the nearest periodic image of a separation, on the axes that wrap
+/// (x without side walls, z without bottom and lid).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Periods {
+    /// Width and height of the box (one period on a periodic axis).
+    pub period: Vec2,
+    /// Half a period on a periodic axis, +∞ on a walled one.
+    half: Vec2,
+}
+
+impl Periods {
+    /// The periods of a `width` × `height` box whose axes `(x, z)` wrap as `periodic` says.
+    pub fn new(width: Real, height: Real, periodic: (bool, bool)) -> Self {
+        let half = |wraps: bool, length: Real| if wraps { 0.5 * length } else { Real::INFINITY };
+        Periods { period: Vec2::new(width, height), half: Vec2::new(half(periodic.0, width), half(periodic.1, height)) }
+    }
+
+    /// The nearest periodic image of a separation shorter than one period (the separation
+    /// itself on a walled axis); without branches, so that the compiler can vectorise it.
+    #[inline]
+    pub fn nearest_image(&self, dr: Vec2) -> Vec2 {
+        let fold = |x: Real, period: Real, half: Real| {
+            x - period * Real::from(u8::from(x > half)) + period * Real::from(u8::from(x < -half))
+        };
+        Vec2::new(fold(dr.x, self.period.x, self.half.x), fold(dr.y, self.period.y, self.half.y))
+    }
+}
