@@ -16,14 +16,13 @@
 //! A later stage runs only on a scene that passed the earlier ones, so the placement code never
 //! sees a scene whose estimate is over the limit.
 
+mod placement;
+
 use super::budget::{self, Estimate, Limits};
 use super::model::{
     Bottom, CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene, Sides,
 };
-use crate::initial::{CLOSE_PACKING, RANDOM_MAX_AREA_FRACTION, blocked_by, hexagonal_sites, profile_d, random_sites};
-use rand::SeedableRng;
-use std::collections::HashMap;
-use std::f64::consts::PI;
+use crate::initial::CLOSE_PACKING;
 
 /// Most disks a scene may have (`disks.count`, or the entries of a `List`): 400 times the
 /// paper's 2500.
@@ -451,8 +450,6 @@ pub fn num(x: f64) -> String {
     if x == 0.0 || (1e-4..1e6).contains(&x.abs()) { format!("{x}") } else { format!("{x:e}") }
 }
 
-const GEOMETRY: [&str; 3] = ["disks.count", "container.width_d", "container.height_d"];
-
 impl Checker {
     fn issue(&mut self, path: &str, message: &str) {
         self.issues.push(Issue { path: path.into(), related: Vec::new(), message: message.into() });
@@ -518,244 +515,7 @@ impl Checker {
         }
         ok
     }
-
-    fn placement(&mut self, scene: &Scene) {
-        let (w, h) = (scene.container.width_d, scene.container.height_d);
-        let n = scene.disks.count;
-        let profile = profile_d(scene);
-        let blocked = blocked_by(&profile);
-        // The bumps of a structured bottom take part of the box.
-        let solid: f64 = profile.as_ref().map_or(0.0, |p| p.stretches.iter().map(|s| (s.1 - s.0) * s.2).sum());
-        match &scene.disks.placement {
-            Placement::Random => {
-                let fraction = n as f64 * PI / 4.0 / (w * h - solid);
-                if fraction.is_nan() || fraction > RANDOM_MAX_AREA_FRACTION {
-                    self.related(
-                        "disks.placement",
-                        &GEOMETRY,
-                        format!(
-                            "Random placement of {n} disks in {w} d × {h} d needs area fraction \
-                             {fraction:.4}, above the limit {RANDOM_MAX_AREA_FRACTION} of random \
-                             sequential addition; use fewer disks, a larger container or Hexagonal(φ)"
-                        ),
-                    );
-                    return;
-                }
-                // The limit is not enough in thin containers: run the placement itself.
-                let mut rng = rand_pcg::Pcg64::seed_from_u64(scene.seed);
-                if let Err(placed) = random_sites(w, h, n, &blocked, &mut rng) {
-                    self.related(
-                        "disks.placement",
-                        &GEOMETRY,
-                        format!(
-                            "random sequential addition placed only {placed} of {n} disks in \
-                             {w} d × {h} d (area fraction {fraction:.4}); use fewer disks, a \
-                             wider container or Hexagonal(φ)"
-                        ),
-                    );
-                }
-            }
-            Placement::Hexagonal(phi) => {
-                let phi = *phi;
-                let fits = hexagonal_sites(w, h, phi, n, &blocked).len();
-                if fits < n {
-                    self.related(
-                        "disks.placement",
-                        &GEOMETRY,
-                        format!(
-                            "a hexagonal lattice at area fraction {phi} holds only {fits} disks in \
-                             {w} d × {h} d, not {n}; raise φ, enlarge the container or use fewer disks"
-                        ),
-                    );
-                }
-            }
-            Placement::List(list) => self.list(list, w, h, &blocked),
-        }
-    }
-
-    fn list(&mut self, list: &[super::model::DiskStart], w: f64, h: f64, blocked: &dyn Fn(f64, f64) -> bool) {
-        if list.is_empty() {
-            self.issue("disks.placement", "List([..]) must give at least one disk");
-            return;
-        }
-        let mut inside = Vec::with_capacity(list.len());
-        for (i, s) in list.iter().enumerate() {
-            let at = |f: &str| format!("disks.placement[{i}].{f}");
-            let mut ok = true;
-            for (f, x, top, what) in [("x_d", s.x_d, w, "the side walls"), ("z_d", s.z_d, h, "the floor and the lid")] {
-                if !(0.5..=top - 0.5).contains(&x) {
-                    self.related(
-                        &at(f),
-                        &["container.width_d", "container.height_d"],
-                        format!(
-                            "disk {i} at {f} = {x} is outside the container: its centre must be \
-                             at least r = 0.5 d from {what}, i.e. in [0.5, {}]",
-                            top - 0.5
-                        ),
-                    );
-                    ok = false;
-                }
-            }
-            if ok && blocked(s.x_d, s.z_d) {
-                self.related(
-                    &at("z_d"),
-                    &["bottom", "container.width_d"],
-                    format!("disk {i} at ({}, {}) d overlaps the structured bottom", s.x_d, s.z_d),
-                );
-                ok = false;
-            }
-            inside.push(ok);
-        }
-        // Overlaps: disks binned into cells of 1 d, each compared with the disks of its own and
-        // the neighbouring cells that came before it in the list (O(N) for disks that do not
-        // overlap: a cell holds at most four centres 1 d apart, so the scan stops early).
-        let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        let cell = |x: f64, z: f64| (x.floor() as i64, z.floor() as i64);
-        for (j, b) in list.iter().enumerate() {
-            if !inside[j] {
-                continue;
-            }
-            let (cx, cz) = cell(b.x_d, b.z_d);
-            let mut first: Option<(usize, f64)> = None;
-            for dz in -1..=1 {
-                for dx in -1..=1 {
-                    for &i in cells.get(&(cx + dx, cz + dz)).map_or(&[][..], Vec::as_slice) {
-                        let a = &list[i];
-                        let distance = ((a.x_d - b.x_d).powi(2) + (a.z_d - b.z_d).powi(2)).sqrt();
-                        if distance < 1.0 - 1e-12 && first.is_none_or(|(k, _)| i < k) {
-                            first = Some((i, distance));
-                        }
-                    }
-                }
-            }
-            if let Some((i, distance)) = first {
-                self.related(
-                    &format!("disks.placement[{j}]"),
-                    &[&format!("disks.placement[{i}]")],
-                    format!(
-                        "disk {j} overlaps disk {i}: their centres are {distance:.6} d apart, \
-                         less than one diameter"
-                    ),
-                );
-                // One report per disk; an overlapping disk is not binned, so that a pile of
-                // disks at one spot stays linear too.
-                continue;
-            }
-            cells.entry((cx, cz)).or_default().push(j);
-        }
-    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scene::load::PAPER_SCENE;
-    use crate::scene::model::DiskStart;
-    use crate::scene::source::ron_options;
-
-    fn paper() -> Scene {
-        ron_options().from_str(PAPER_SCENE).unwrap()
-    }
-
-    fn first(scene: &Scene) -> Option<Issue> {
-        validate(scene).into_iter().next()
-    }
-
-    #[test]
-    fn paper_scene_is_valid() {
-        assert_eq!(validate(&paper()), vec![]);
-    }
-
-    #[test]
-    fn ranges() {
-        let mut s = paper();
-        s.drive = Drive::Sine { frequency_hz: 20.0, gamma: -1.0 };
-        assert_eq!(first(&s).unwrap().path, "drive.gamma");
-        let mut s = paper();
-        s.restitution = Restitution::Constant(1.5);
-        assert_eq!(first(&s).unwrap().path, "restitution");
-        // The paper's law may not turn negative below its cutoff: 1 − 30 · 0.0542^0.75 < 0.
-        let mut s = paper();
-        s.restitution = Restitution::Paper { b: 30.0, alpha: 0.75, e: 0.75, v0_m_s: None };
-        let issue = first(&s).unwrap();
-        assert_eq!(issue.path, "restitution.b");
-        assert!(issue.message.contains("< 0 just below v0 = 0.0542"), "{}", issue.message);
-        // With a lower cutoff the same B stays positive (1 − 30 · 0.005^0.75 = 0.66).
-        s.restitution = Restitution::Paper { b: 30.0, alpha: 0.75, e: 0.75, v0_m_s: Some(0.005) };
-        assert_eq!(validate(&s), vec![]);
-        s.restitution = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: Some(-1.0) };
-        assert_eq!(first(&s).unwrap().path, "restitution.v0_m_s");
-        let mut s = paper();
-        s.rotation = Rotation::Rough { delta: 1.0, walls: Default::default() };
-        assert_eq!(first(&s).unwrap().path, "rotation.delta");
-        let mut s = paper();
-        s.disks.diameter_m = f64::NAN;
-        assert_eq!(first(&s).unwrap().path, "disks.diameter_m");
-        let mut s = paper();
-        s.sampling.frames_per_period = 0;
-        assert_eq!(first(&s).unwrap().path, "sampling.frames_per_period");
-        let mut s = paper();
-        s.statistics.correlation_bin_d = 0.0;
-        assert_eq!(first(&s).unwrap().path, "statistics.correlation_bin_d");
-        s.statistics.correlation_bin_d = 200.5;
-        assert!(first(&s).unwrap().message.contains("at most the width"));
-        s.statistics.correlation_bin_d = 200.0;
-        assert_eq!(first(&s), None);
-        s.statistics.close_packing_fraction = 0.95;
-        assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
-        s.statistics.close_packing_fraction = f64::NAN;
-        assert_eq!(first(&s).unwrap().path, "statistics.close_packing_fraction");
-        let mut s = paper();
-        s.statistics.onset_threshold_d = 0.0;
-        assert_eq!(first(&s).unwrap().path, "statistics.onset_threshold_d");
-        s.statistics.onset_threshold_d = f64::INFINITY;
-        assert_eq!(first(&s).unwrap().path, "statistics.onset_threshold_d");
-        let mut s = paper();
-        s.statistics.cell_width_d = 0.0;
-        assert_eq!(first(&s).unwrap().path, "statistics.cell_width_d");
-        s.statistics.cell_width_d = 200.0;
-        assert_eq!(first(&s), None, "one column");
-        s.statistics.cell_width_d = 400.0;
-        assert_eq!(first(&s).unwrap().path, "statistics.cell_width_d", "more than the container");
-        s.statistics.cell_width_d = 200.0;
-        s.statistics.cell_height_d = f64::NAN;
-        assert_eq!(first(&s).unwrap().path, "statistics.cell_height_d");
-        s.statistics.cell_height_d = 0.5;
-        s.statistics.mach_min_count = -1.0;
-        assert_eq!(first(&s).unwrap().path, "statistics.mach_min_count");
-        s.statistics.mach_min_count = 0.5;
-        assert_eq!(first(&s), None);
-    }
-
-    #[test]
-    fn placements() {
-        let mut s = paper();
-        s.disks.count = 20_000;
-        let issue = first(&s).unwrap();
-        assert_eq!(issue.path, "disks.placement");
-        assert!(issue.message.contains("0.5"), "{}", issue.message);
-        s.container.width_d = 3.0;
-        s.container.height_d = 3.0;
-        s.disks.count = 5; // area fraction 0.44, but random addition jams in so small a box
-        assert!(first(&s).unwrap().message.contains("placed only"));
-        s.container.width_d = 200.0;
-        s.container.height_d = 100.0;
-        s.disks.count = 20_000;
-        s.disks.placement = Placement::Hexagonal(0.8);
-        assert_eq!(first(&s), None);
-        s.disks.placement = Placement::Hexagonal(0.95);
-        assert_eq!(first(&s).unwrap().path, "disks.placement");
-        s.disks.placement = Placement::Hexagonal(0.2);
-        assert!(first(&s).unwrap().message.contains("holds only"));
-
-        let disk = |x_d, z_d| DiskStart { x_d, z_d, vx_m_s: 0.0, vz_m_s: 0.0, spin_rad_s: 0.0 };
-        s.disks.placement = Placement::List(vec![disk(1.0, 1.0), disk(2.0, 1.0), disk(2.5, 1.5)]);
-        assert_eq!(first(&s).unwrap().path, "disks.placement[2]");
-        s.disks.placement = Placement::List(vec![disk(1.0, 1.0), disk(0.4, 1.0)]);
-        assert_eq!(first(&s).unwrap().path, "disks.placement[1].x_d");
-        s.disks.placement = Placement::List(vec![disk(1.0, 99.6)]);
-        assert_eq!(first(&s).unwrap().path, "disks.placement[0].z_d");
-        s.disks.placement = Placement::List(vec![disk(0.5, 0.5), disk(1.5, 0.5)]);
-        assert_eq!(first(&s), None);
-    }
-}
+mod tests;

@@ -21,6 +21,8 @@
 //! can hold: `fields.csv` is read line by line and only the cells Fig. 1 draws are kept (the
 //! request of [`FieldRequest`]), so a legitimately huge `fields.csv` is read in bounded memory.
 
+mod lines;
+
 use super::PlotError;
 use crate::math::Vec2;
 use crate::scene::load::read_scene_str;
@@ -29,7 +31,8 @@ use crate::stats::fields::CellField;
 use crate::stats::files::{CORRELATION_HEADER, FIELDS_HEADER, SNAPSHOT_HEADER};
 use crate::stats::grid::{CellSize, Grid};
 use crate::stats::shocks::{Crossing, first_rise};
-use std::io::{BufRead, BufReader, Read};
+use lines::{Lines, at, input, open};
+use std::io::Read;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -137,21 +140,6 @@ impl FieldWindow {
         let inside = slot < self.request.phases.len() && window.contains(&column) && layer < self.kept_layers;
         inside.then(|| &self.cells[(slot * window.len() + column - window.start) * self.kept_layers + layer])
     }
-}
-
-fn input(path: &Path, message: impl std::fmt::Display) -> PlotError {
-    PlotError::Input(format!("{}: {message}", path.display()))
-}
-
-fn at(path: &Path, line: usize, message: impl std::fmt::Display) -> PlotError {
-    PlotError::Input(format!("{}:{line}: {message}", path.display()))
-}
-
-fn open(path: &Path) -> Result<std::fs::File, PlotError> {
-    if !path.is_file() {
-        return Err(input(path, "missing (is this a directory written by `vibrobed run`?)"));
-    }
-    std::fs::File::open(path).map_err(|e| input(path, e))
 }
 
 fn read_text(path: &Path, max_bytes: u64) -> Result<String, PlotError> {
@@ -266,127 +254,6 @@ pub fn read_run(
         correlation_above,
         snapshot,
     })
-}
-
-/// A CSV file read line by line, checked: the exact header, every line complete.
-struct Lines<'a> {
-    path: &'a Path,
-    reader: BufReader<std::fs::File>,
-    buffer: String,
-    line: usize,
-    names: Vec<&'a str>,
-}
-
-/// One row: its line number and fields.
-struct Row<'a> {
-    path: &'a Path,
-    line: usize,
-    values: Vec<&'a str>,
-    names: &'a [&'a str],
-}
-
-impl Row<'_> {
-    fn error(&self, message: impl std::fmt::Display) -> PlotError {
-        at(self.path, self.line, message)
-    }
-
-    fn bad(&self, k: usize, what: &str) -> PlotError {
-        self.error(format!("column {}: {what}: {:?}", self.names[k], self.values[k]))
-    }
-
-    /// A finite number.
-    fn number(&self, k: usize) -> Result<f64, PlotError> {
-        match self.values[k].parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            Ok(_) => Err(self.bad(k, "not a finite number")),
-            Err(_) => Err(self.bad(k, "not a number")),
-        }
-    }
-
-    /// A finite number ≥ 0.
-    fn non_negative(&self, k: usize) -> Result<f64, PlotError> {
-        let v = self.number(k)?;
-        if v < 0.0 { Err(self.bad(k, "negative")) } else { Ok(v) }
-    }
-
-    /// Empty, or a finite number (≥ 0 if `non_negative`).
-    fn optional(&self, k: usize, non_negative: bool) -> Result<Option<f64>, PlotError> {
-        match (self.values[k].is_empty(), non_negative) {
-            (true, _) => Ok(None),
-            (false, true) => self.non_negative(k).map(Some),
-            (false, false) => self.number(k).map(Some),
-        }
-    }
-
-    /// An index or count (a non-negative integer).
-    fn index(&self, k: usize) -> Result<usize, PlotError> {
-        self.values[k].parse::<usize>().map_err(|_| self.bad(k, "not a non-negative integer"))
-    }
-}
-
-impl<'a> Lines<'a> {
-    fn open(path: &'a Path, header: &'a str) -> Result<Lines<'a>, PlotError> {
-        let mut lines = Lines {
-            path,
-            reader: BufReader::new(open(path)?),
-            buffer: String::new(),
-            line: 0,
-            names: header.split(',').collect(),
-        };
-        if !lines.advance()? {
-            return Err(input(path, "empty (no header)"));
-        }
-        match lines.text() {
-            h if h == header => Ok(lines),
-            h => Err(at(path, 1, format!("the header is {h:?}, not {header:?}"))),
-        }
-    }
-
-    /// Reads the next line; false at the end of the file.
-    fn advance(&mut self) -> Result<bool, PlotError> {
-        self.buffer.clear();
-        let n = (&mut self.reader)
-            .take(MAX_LINE_BYTES + 1)
-            .read_line(&mut self.buffer)
-            .map_err(|e| at(self.path, self.line + 1, e))?;
-        if n == 0 {
-            return Ok(false);
-        }
-        self.line += 1;
-        if !self.buffer.ends_with('\n') {
-            if self.buffer.len() as u64 > MAX_LINE_BYTES {
-                return Err(at(
-                    self.path,
-                    self.line,
-                    format!("longer than {MAX_LINE_BYTES} bytes: not a line `run` writes"),
-                ));
-            }
-            return Err(at(self.path, self.line, "the last line is cut short (no end of line)"));
-        }
-        Ok(true)
-    }
-
-    /// The line read, without its end of line.
-    fn text(&self) -> &str {
-        let text = self.buffer.strip_suffix('\n').unwrap_or(&self.buffer);
-        text.strip_suffix('\r').unwrap_or(text)
-    }
-
-    /// The next row, with as many fields as the header; None at the end of the file.
-    fn next(&mut self) -> Result<Option<Row<'_>>, PlotError> {
-        if !self.advance()? {
-            return Ok(None);
-        }
-        let (path, line, expected) = (self.path, self.line, self.names.len());
-        let text = self.text();
-        let values: Vec<&str> = text.split(',').collect();
-        if values.len() != expected {
-            let what =
-                if text.trim().is_empty() { "an empty line".to_string() } else { format!("{} fields", values.len()) };
-            return Err(at(path, line, format!("{what}, not the header's {expected} (a cut or damaged line?)")));
-        }
-        Ok(Some(Row { path, line, values, names: &self.names }))
-    }
 }
 
 /// (phase, column, layer) of a row, for messages.
