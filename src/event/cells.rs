@@ -2,6 +2,7 @@
 //! diameter wide, so that a disk can only touch disks in its own and the 8 surrounding cells.
 
 use crate::math::Real;
+use crate::physics::boundary::Periodic;
 
 /// The members of every cell of a [`Grid`], as a checkpoint holds them.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -27,7 +28,7 @@ pub struct Grid {
     /// Height of the grid's lower edge in m.
     pub bottom: Real,
     /// Whether columns and rows wrap around (periodic axes).
-    wraps: (bool, bool),
+    wraps: Periodic,
     capacity: usize,
     slots: Vec<u32>,
     counts: Vec<u32>,
@@ -36,7 +37,7 @@ pub struct Grid {
 impl Grid {
     /// A grid over `[0, width] × [bottom, top]` with cells no smaller than `min_size`;
     /// `wraps` says which of the two axes are periodic.
-    pub fn new(width: Real, bottom: Real, top: Real, min_size: Real, wraps: (bool, bool)) -> Self {
+    pub fn new(width: Real, bottom: Real, top: Real, min_size: Real, wraps: Periodic) -> Self {
         // Slightly larger than d, so that round-off in positions never hides a neighbour.
         let size = min_size * (1.0 + 1e-6);
         let columns = ((width / size).floor() as usize).max(1);
@@ -152,8 +153,8 @@ impl Grid {
             }
             return (cells, count);
         }
-        let (column_list, column_count) = self.axis(columns, self.columns, self.wraps.0);
-        let (row_list, row_count) = self.axis(rows, self.rows, self.wraps.1);
+        let (column_list, column_count) = self.axis(columns, self.columns, self.wraps.x);
+        let (row_list, row_count) = self.axis(rows, self.rows, self.wraps.z);
         let mut cells = [0; 9];
         let mut count = 0;
         for &row in &row_list[..row_count] {

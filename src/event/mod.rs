@@ -14,6 +14,7 @@ pub mod settle;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
+use crate::physics::boundary::Periodic;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
@@ -23,7 +24,7 @@ use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};
 use counters::{Counters, Ledger};
-use engine::{Engine, EngineState, Setup, Stop};
+use engine::{Engine, EngineSetup, EngineState, Stop};
 use std::marker::PhantomData;
 use std::time::Instant;
 
@@ -173,14 +174,13 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
         let d = scene.disks.diameter_m;
         let period = scene.drive.period_s();
         let schedule = Schedule::of(scene);
-        let setup = Setup {
+        let setup = EngineSetup {
             disk: disk_properties(scene),
             gravity: scene.gravity_m_s2,
             width: scene.container.width_d * d,
             height: scene.container.height_d * d,
             amplitude,
-            end_time: schedule.end_time,
-            frames: (schedule.first_frame, schedule.frame_spacing, schedule.frames),
+            schedule,
             replan_interval: period,
             max_events: scene.run.max_events,
             stall_window: 1 << 20,
@@ -197,11 +197,11 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
                 stop: scene.collapse.response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,
-            periodic: (scene.container.sides == model::Sides::Periodic, scene.bottom == model::Bottom::Periodic),
+            periodic: Periodic::of(scene),
             structure: structure_m(scene),
         };
         let initial = initial_disks(scene);
         let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
-        Box::new(Running { engine, diameter: d, end_time: setup.end_time })
+        Box::new(Running { engine, diameter: d, end_time: setup.schedule.end_time })
     }
 }

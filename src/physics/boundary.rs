@@ -5,6 +5,7 @@
 use crate::math::{Real, Vec2};
 use crate::observer::CollisionKind;
 use crate::predict::profile::Profile;
+use crate::scene::model::{Bottom, Scene, Sides};
 use serde::{Deserialize, Serialize};
 
 /// A surface of the container a disk can touch. The order (derived) breaks ties between
@@ -94,6 +95,22 @@ impl Surface {
     }
 }
 
+/// Which axes of the container wrap around: x without side walls, z without bottom and lid.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Periodic {
+    /// Periodic sides (`container.sides: Periodic`).
+    pub x: bool,
+    /// Periodic top and bottom (`bottom: Periodic`).
+    pub z: bool,
+}
+
+impl Periodic {
+    /// The periodic axes of `scene`.
+    pub fn of(scene: &Scene) -> Periodic {
+        Periodic { x: scene.container.sides == Sides::Periodic, z: scene.bottom == Bottom::Periodic }
+    }
+}
+
 /// The container's periods: the nearest periodic image of a separation, on the axes that wrap
 /// (x without side walls, z without bottom and lid).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -105,10 +122,10 @@ pub struct Periods {
 }
 
 impl Periods {
-    /// The periods of a `width` × `height` box whose axes `(x, z)` wrap as `periodic` says.
-    pub fn new(width: Real, height: Real, periodic: (bool, bool)) -> Self {
+    /// The periods of a `width` × `height` box whose axes wrap as `periodic` says.
+    pub fn new(width: Real, height: Real, periodic: Periodic) -> Self {
         let half = |wraps: bool, length: Real| if wraps { 0.5 * length } else { Real::INFINITY };
-        Periods { period: Vec2::new(width, height), half: Vec2::new(half(periodic.0, width), half(periodic.1, height)) }
+        Periods { period: Vec2::new(width, height), half: Vec2::new(half(periodic.x, width), half(periodic.z, height)) }
     }
 
     /// The nearest periodic image of a separation shorter than one period (the separation

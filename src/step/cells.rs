@@ -6,6 +6,7 @@
 //! overlapping, and any number of centres may share a cell.
 
 use crate::math::{Real, Vec2};
+use crate::physics::boundary::Periodic;
 
 /// Disks binned into a rectangular grid: over the whole box on a periodic axis, over the span
 /// of the disks' centres otherwise.
@@ -13,7 +14,7 @@ use crate::math::{Real, Vec2};
 pub struct CellList {
     /// The box's periods (used on periodic axes only).
     box_size: Vec2,
-    wraps: (bool, bool),
+    wraps: Periodic,
     columns: usize,
     rows: usize,
     cell_width: Real,
@@ -28,7 +29,7 @@ pub struct CellList {
 
 impl CellList {
     /// An empty list for a box of `width` × `height`; `wraps` says which axes are periodic.
-    pub fn new(width: Real, height: Real, wraps: (bool, bool)) -> Self {
+    pub fn new(width: Real, height: Real, wraps: Periodic) -> Self {
         CellList {
             box_size: Vec2::new(width, height),
             wraps,
@@ -59,8 +60,8 @@ impl CellList {
             let count = ((span / size) as usize).max(1);
             (origin, count, if wraps { span / count as Real } else { size })
         };
-        let (x0, columns, cell_width) = axis(self.wraps.0, self.box_size.x, low.x, high.x);
-        let (z0, rows, cell_height) = axis(self.wraps.1, self.box_size.y, low.y, high.y);
+        let (x0, columns, cell_width) = axis(self.wraps.x, self.box_size.x, low.x, high.x);
+        let (z0, rows, cell_height) = axis(self.wraps.z, self.box_size.y, low.y, high.y);
         (self.columns, self.rows, self.cell_width, self.cell_height) = (columns, rows, cell_width, cell_height);
         let cells = columns * rows;
         self.start.clear();
@@ -118,8 +119,8 @@ impl CellList {
     #[inline]
     pub fn block(&self, cell: usize) -> ([usize; 9], usize) {
         let (column, row) = (cell % self.columns, cell / self.columns);
-        let (columns, nc) = around(column, self.columns, self.wraps.0);
-        let (rows, nr) = around(row, self.rows, self.wraps.1);
+        let (columns, nc) = around(column, self.columns, self.wraps.x);
+        let (rows, nr) = around(row, self.rows, self.wraps.z);
         let mut out = [0; 9];
         let mut k = 0;
         for &r in &rows[..nr] {
@@ -168,7 +169,7 @@ mod tests {
         ] {
             let points: Vec<Vec2> =
                 (0..300).map(|_| Vec2::new(rng.random::<Real>() * width, rng.random::<Real>() * height)).collect();
-            let mut list = CellList::new(width, height, wraps);
+            let mut list = CellList::new(width, height, Periodic { x: wraps.0, z: wraps.1 });
             list.rebuild(&points, reach);
             let image = |mut d: Vec2| {
                 if wraps.0 {

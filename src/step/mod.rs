@@ -96,13 +96,14 @@ use crate::event::counters::Ledger;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
+use crate::physics::boundary::Periodic;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
-use crate::scene::model::{self, Scene};
-use scheme::{Setup, Stepper};
+use crate::scene::model::Scene;
+use scheme::{StepSetup, Stepper};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -300,13 +301,13 @@ impl EffectVisitor for Start<'_> {
         let Effects { law, tangential, drive, amplitude } = effects;
         let scene = self.scene;
         let d = scene.disks.diameter_m;
-        let setup = Setup {
+        let setup = StepSetup {
             disk: disk_properties(scene),
             gravity: scene.gravity_m_s2,
             width: scene.container.width_d * d,
             height: scene.container.height_d * d,
             amplitude,
-            periodic: (scene.container.sides == model::Sides::Periodic, scene.bottom == model::Bottom::Periodic),
+            periodic: Periodic::of(scene),
             dt: self.dt,
             schedule: Schedule::of(scene),
             max_steps: self.options.max_steps,

@@ -8,7 +8,7 @@ use crate::event::counters::Ledger;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Frame, Observer};
-use crate::physics::boundary::{Container, Periods, Surface};
+use crate::physics::boundary::{Container, Periodic, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
@@ -28,15 +28,15 @@ pub const OVERLAP_TOLERANCE_D: Real = 1e-10;
 
 /// The container and run parameters the stepper needs, all SI.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Setup {
+pub(crate) struct StepSetup {
     pub disk: DiskProperties,
     pub gravity: Real,
     pub width: Real,
     pub height: Real,
     /// The drive's amplitude A (0 for a fixed container).
     pub amplitude: Real,
-    /// Whether x (no side walls) and z (no bottom, no lid) are periodic.
-    pub periodic: (bool, bool),
+    /// Which axes are periodic.
+    pub periodic: Periodic,
     pub dt: Real,
     pub schedule: Schedule,
     pub max_steps: Option<u64>,
@@ -56,7 +56,7 @@ enum With {
 /// step's start (`first` < the partner for pairs); `depth` is how far they overlap at the
 /// step's start (≤ 0 if they do not).
 #[derive(Debug, Clone, Copy)]
-struct Contact {
+struct StepContact {
     tau: Real,
     depth: Real,
     first: u32,
@@ -94,7 +94,7 @@ pub(crate) struct Stepper<R, T, D> {
     law: R,
     tangential: T,
     drive: D,
-    setup: Setup,
+    setup: StepSetup,
     /// Each disk's state at `clock[i]` after the current step's start.
     position: Vec<Vec2>,
     velocity: Vec<Vec2>,
@@ -104,7 +104,7 @@ pub(crate) struct Stepper<R, T, D> {
     used: Vec<bool>,
     cells: CellList,
     periods: Periods,
-    contacts: Vec<Contact>,
+    contacts: Vec<StepContact>,
     /// The structured bottom (None: flat).
     profile: Option<Profile>,
     /// Bound on the plate's speed, A ω.
@@ -126,7 +126,7 @@ pub(crate) struct Stepper<R, T, D> {
 }
 
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
-    pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
+    pub fn new(law: R, tangential: T, drive: D, setup: StepSetup, initial: &[InitialDisk]) -> Self {
         let n = initial.len();
         let mut stepper = Stepper {
             law,
@@ -346,7 +346,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                     if let Some(tau) = time_to_contact(dr, self.velocity[j as usize] - vi, sigma)
                         && tau < h
                     {
-                        contacts.push(Contact { tau, depth, first: i, with: With::Disk(j) });
+                        contacts.push(StepContact { tau, depth, first: i, with: With::Disk(j) });
                     }
                 }
             }
@@ -365,24 +365,24 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// Pushes disk `i`'s contacts with the container within `h`; returns how deep it reaches
     /// into the container now (≤ 0 if not).
     #[inline]
-    fn boundaries(&self, i: usize, h: Real, contacts: &mut Vec<Contact>) -> Real {
+    fn boundaries(&self, i: usize, h: Real, contacts: &mut Vec<StepContact>) -> Real {
         let r = self.setup.disk.radius;
         let (p, v) = (self.position[i], self.velocity[i]);
         let mut push = |tau: Option<Real>, depth: Real, with: With| {
             if let Some(tau) = tau
                 && tau < h
             {
-                contacts.push(Contact { tau, depth, first: i as u32, with });
+                contacts.push(StepContact { tau, depth, first: i as u32, with });
             }
         };
         let mut depth = Real::NEG_INFINITY;
-        if !self.setup.periodic.0 {
+        if !self.setup.periodic.x {
             let (left, right) = (r - p.x, p.x + r - self.setup.width);
             depth = depth.max(left).max(right);
             push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::Surface(Surface::LeftWall));
             push(time_to_vertical_wall(p.x, v.x, r, self.setup.width, false), right, With::Surface(Surface::RightWall));
         }
-        if !self.setup.periodic.1 {
+        if !self.setup.periodic.z {
             let t = self.now;
             let g = self.setup.gravity;
             let plate = self.drive.height(t);
@@ -570,7 +570,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
 
 /// `p` brought back into the box on periodic axes (a disk moves less than a period per step).
 #[inline]
-fn wrap(mut p: Vec2, width: Real, height: Real, periodic: (bool, bool)) -> Vec2 {
+fn wrap(mut p: Vec2, width: Real, height: Real, periodic: Periodic) -> Vec2 {
     let fold = |x: Real, length: Real| {
         if x < 0.0 {
             let y = x + length;
@@ -581,10 +581,10 @@ fn wrap(mut p: Vec2, width: Real, height: Real, periodic: (bool, bool)) -> Vec2 
             x
         }
     };
-    if periodic.0 {
+    if periodic.x {
         p.x = fold(p.x, width);
     }
-    if periodic.1 {
+    if periodic.z {
         p.y = fold(p.y, height);
     }
     p

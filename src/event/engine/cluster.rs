@@ -241,7 +241,7 @@ where
         let moving = Vec2::new(0.0, self.drive.velocity(t));
         let tolerance = ROUND_OFF_ULPS * Real::EPSILON * (p.abs().max() + self.setup.width + plate.abs());
         let mut touched = Vec::new();
-        if !self.setup.periodic.0 {
+        if !self.setup.periodic.x {
             if p.x - r <= tolerance {
                 touched.push((Vec2::new(1.0, 0.0), Vec2::zeros()));
             }

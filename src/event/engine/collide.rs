@@ -36,8 +36,8 @@ where
         };
         let (nc, nr) = (column as isize + dc, row as isize + dr);
         let (Some(wrapped_column), Some(wrapped_row)) = (
-            self.grid.wrap(nc, self.grid.columns, self.setup.periodic.0),
-            self.grid.wrap(nr, self.grid.rows, self.setup.periodic.1),
+            self.grid.wrap(nc, self.grid.columns, self.setup.periodic.x),
+            self.grid.wrap(nr, self.grid.rows, self.setup.periodic.z),
         ) else {
             return Err(Stop::Escaped { disk: i, time: self.now });
         };

@@ -42,9 +42,7 @@ where
         });
         self.counters.sample += 1;
         self.frames_taken += 1;
-        let (first, spacing, count) = self.setup.frames;
-        let next = if self.frames_taken < count { first + spacing * self.frames_taken as Real } else { Real::INFINITY };
-        self.calendar.set(self.disks.len(), next);
+        self.calendar.set(self.disks.len(), self.setup.schedule.frame_time(self.frames_taken));
     }
 
     /// Deepest disk–disk or disk–container overlap among `positions`, using the cell list.
@@ -71,13 +69,13 @@ where
     fn container_overlap(&self, p: Vec2) -> Real {
         let r = self.setup.disk.radius;
         let plate = self.drive.height(self.now);
-        let sides = if self.setup.periodic.0 { Real::NEG_INFINITY } else { (r - p.x).max(p.x + r - self.setup.width) };
+        let sides = if self.setup.periodic.x { Real::NEG_INFINITY } else { (r - p.x).max(p.x + r - self.setup.width) };
         let bottom = match &self.structure {
             None => plate + r - p.y,
             Some(structure) => structure.profile.overlap(p.x, p.y - plate, r),
         };
         let ends =
-            if self.setup.periodic.1 { Real::NEG_INFINITY } else { bottom.max(p.y + r - plate - self.setup.height) };
+            if self.setup.periodic.z { Real::NEG_INFINITY } else { bottom.max(p.y + r - plate - self.setup.height) };
         sides.max(ends)
     }
 

@@ -31,8 +31,9 @@ use super::pace::Pace;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::{Container, Periods};
+use crate::physics::boundary::{Container, Periodic, Periods};
 use crate::physics::collide::Motion;
+use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
@@ -42,6 +43,7 @@ use crate::predict::profile::SquareWave;
 use disk::{Disk, FREE, x_spacing};
 use predict::{Contact, Plan, Structure};
 use serde::{Deserialize, Serialize};
+use watch::NullPair;
 
 /// A normal speed at the round-off of the two velocities it is the difference of (their
 /// largest components bound their magnitudes to within √2, which is all a round-off needs).
@@ -58,7 +60,7 @@ fn positions_round_off(points: impl IntoIterator<Item = Vec2>) -> Real {
 
 /// The container and run parameters the engine needs, all SI.
 #[derive(Debug, Clone, Copy)]
-pub struct Setup {
+pub struct EngineSetup {
     /// Disk properties.
     pub disk: DiskProperties,
     /// Gravity g ≥ 0 (m/s²), pointing down.
@@ -69,10 +71,8 @@ pub struct Setup {
     pub height: Real,
     /// Largest excursion of the container from its mean position (the drive's amplitude).
     pub amplitude: Real,
-    /// Simulated time at which the run ends.
-    pub end_time: Real,
-    /// Times of the frames: the first, the spacing and the count.
-    pub frames: (Real, Real, u64),
+    /// The end time and the exact frame times.
+    pub schedule: Schedule,
     /// Longest time a plan may look ahead: a disk whose plan finds nothing sooner is re-planned
     /// then, so a search cut short by its horizon is always resumed (one drive cycle).
     pub replan_interval: Real,
@@ -89,7 +89,7 @@ pub struct Setup {
     /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
     pub resting_speed: Real,
     /// Whether x (no side walls) and z (no bottom, no lid, no gravity) are periodic.
-    pub periodic: (bool, bool),
+    pub periodic: Periodic,
     /// The structured bottom, in m (None: a flat bottom).
     pub structure: Option<SquareWave>,
 }
@@ -99,7 +99,7 @@ pub struct Engine<R, T, D, C> {
     law: R,
     tangential: T,
     drive: D,
-    setup: Setup,
+    setup: EngineSetup,
     disks: Vec<Disk>,
     plans: Vec<Plan>,
     grid: Grid,
@@ -121,9 +121,9 @@ pub struct Engine<R, T, D, C> {
     last_disk: usize,
     /// The latest run of non-approaching contacts: disk, time, count.
     receding_streak: (usize, Real, u32),
-    /// Pairs (i, stamp of i, j, stamp of j; i < j) found touching now with an approach too
-    /// slow for their impulse to change either stored motion (see `collide_pair`).
-    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    /// Pairs found touching now with an approach too slow for their impulse to change either
+    /// stored motion (see `collide_pair`).
+    null_pairs: InstantList<NullPair>,
     /// Feet of the stacks that met slower than the resting speed now, each with its group
     /// (named after one of its feet): a group slides on as one (`collide_stacks`).
     merged: InstantList<(u32, u32)>,
@@ -156,7 +156,7 @@ pub struct EngineState {
     frames_taken: u64,
     last_disk: usize,
     receding_streak: (usize, Real, u32),
-    null_pairs: InstantList<(u32, u32, u32, u32)>,
+    null_pairs: InstantList<NullPair>,
     merged: InstantList<(u32, u32)>,
     counters: Counters,
     ledger: Ledger,
@@ -181,7 +181,7 @@ where
     C: Calendar,
 {
     /// An engine at t = 0 with the given disks, every prediction made.
-    pub fn new(law: R, tangential: T, drive: D, setup: Setup, initial: &[InitialDisk]) -> Self {
+    pub fn new(law: R, tangential: T, drive: D, setup: EngineSetup, initial: &[InitialDisk]) -> Self {
         let d = 2.0 * setup.disk.radius;
         let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d, setup.periodic);
         // A structured bottom raises the band of rows that can reach the bottom by its height.
@@ -190,10 +190,10 @@ where
         let mut bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
         let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
         let mut lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
-        if setup.periodic.1 {
+        if setup.periodic.z {
             (bottom_rows, lid_row) = (0, usize::MAX);
         }
-        let wall_columns = if setup.periodic.0 { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
+        let wall_columns = if setup.periodic.x { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
         let n = initial.len();
         let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
         let mut engine = Engine {
@@ -250,11 +250,8 @@ where
             engine.predict(i);
         }
         engine.ledger.initial_j = engine.energy_at(0.0);
-        let (first_frame, _, count) = setup.frames;
-        if count > 0 {
-            engine.calendar.set(n, first_frame);
-        }
-        engine.calendar.set(n + 1, setup.end_time);
+        engine.calendar.set(n, setup.schedule.frame_time(0));
+        engine.calendar.set(n + 1, setup.schedule.end_time);
         engine
     }
 

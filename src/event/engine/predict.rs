@@ -151,7 +151,7 @@ where
         let sigma = 2.0 * self.setup.disk.radius;
         let riding = self.disks[i].riding();
         // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
-        let periodic = self.setup.periodic.0 || self.setup.periodic.1;
+        let periodic = self.setup.periodic.x || self.setup.periodic.z;
         let (cells, count) = self.grid.block(columns, rows);
         for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {

@@ -9,9 +9,21 @@ use crate::math::{Real, Vec2};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
+use serde::{Deserialize, Serialize};
 
 /// Non-approaching contacts of one disk in a row at one instant that count as pinned.
 const PINNED_STREAK: u32 = 1000;
+
+/// Two disks found touching at one instant with an approach too slow for an impulse to change
+/// either stored motion, filed with their collision stamps (`i` < `j`): while neither changes,
+/// their contact is not searched again at that instant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub(super) struct NullPair {
+    pub(super) i: u32,
+    pub(super) stamp_i: u32,
+    pub(super) j: u32,
+    pub(super) stamp_j: u32,
+}
 
 impl<R, T, D, C> Engine<R, T, D, C>
 where
@@ -115,7 +127,7 @@ where
     /// Files disks `i` and `j` as a null pair now (see `null_pairs`).
     pub(super) fn note_null_pair(&mut self, i: usize, j: usize) {
         let (i, j) = (i.min(j), i.max(j));
-        let entry = (i as u32, self.disks[i].stamp, j as u32, self.disks[j].stamp);
+        let entry = NullPair { i: i as u32, stamp_i: self.disks[i].stamp, j: j as u32, stamp_j: self.disks[j].stamp };
         self.null_pairs.at(self.now).push(entry);
     }
 
@@ -123,8 +135,10 @@ where
     #[inline(never)]
     pub(super) fn is_null_pair(&self, i: usize, j: usize) -> bool {
         let (i, j) = (i.min(j), i.max(j));
-        self.null_pairs.get(self.now).iter().any(|&(a, sa, b, sb)| {
-            (a as usize, b as usize) == (i, j) && sa == self.disks[i].stamp && sb == self.disks[j].stamp
+        self.null_pairs.get(self.now).iter().any(|pair| {
+            (pair.i as usize, pair.j as usize) == (i, j)
+                && pair.stamp_i == self.disks[i].stamp
+                && pair.stamp_j == self.disks[j].stamp
         })
     }
 }
