@@ -102,13 +102,12 @@ pub struct Schedule {
 impl Schedule {
     /// The schedule of `scene`.
     pub fn of(scene: &Scene) -> Schedule {
-        let period = scene.drive.period_s();
-        let sampling = &scene.sampling;
+        let derived = Derived::of(scene);
         Schedule {
-            end_time: (scene.run.transient_cycles + scene.run.cycles) * period,
-            first_frame: scene.run.transient_cycles * period,
-            frame_spacing: period * sampling.period_cycles as Real / sampling.frames_per_period as Real,
-            frames: Derived::of(scene).frames,
+            end_time: derived.total_time_s,
+            first_frame: derived.transient_s,
+            frame_spacing: derived.frame_spacing_s,
+            frames: derived.frames,
         }
     }
 

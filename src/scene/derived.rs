@@ -37,6 +37,8 @@ pub struct Derived {
     pub transient_s: f64,
     /// Total simulated time, transient plus sampled cycles, in seconds.
     pub total_time_s: f64,
+    /// Time between frames: one sampling period over `frames_per_period`, in seconds.
+    pub frame_spacing_s: f64,
     /// Frames taken: `frames_per_period` per sampling period over the sampled cycles,
     /// floor(cycles · frames_per_period / period_cycles).
     pub frames: u64,
@@ -78,6 +80,7 @@ impl Derived {
             sampling_period_s: period_s * f64::from(sampling.period_cycles),
             transient_s: scene.run.transient_cycles * period_s,
             total_time_s: (scene.run.transient_cycles + scene.run.cycles) * period_s,
+            frame_spacing_s: period_s * f64::from(sampling.period_cycles) / f64::from(sampling.frames_per_period),
             frames: if frames.is_finite() && frames > 0.0 { frames as u64 } else { 0 },
         }
     }

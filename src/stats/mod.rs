@@ -39,6 +39,7 @@ pub mod surface;
 
 use crate::math::Vec2;
 use crate::observer::{Frame, Observer};
+use crate::scene::Derived;
 use crate::scene::model::{Bottom, Restitution, Scene, TemperatureEstimate};
 use correlation::{Correlation, PairCorrelation};
 use fields::{FieldOptions, Fields};
@@ -95,8 +96,7 @@ impl StatsConfig {
             height_d: scene.container.height_d,
             frames_per_period: sampling.frames_per_period as usize,
             period_cycles: sampling.period_cycles,
-            frame_spacing_s: scene.drive.period_s() * f64::from(sampling.period_cycles)
-                / f64::from(sampling.frames_per_period),
+            frame_spacing_s: Derived::of(scene).frame_spacing_s,
             restitution: match scene.restitution {
                 Restitution::Paper { e, .. } => e,
                 Restitution::Constant(e) => e,
