@@ -6,9 +6,11 @@ use rand_pcg::Pcg64;
 use std::f64::consts::{PI, TAU};
 use vibrobed::math::Vec2;
 use vibrobed::observer::{Frame, Observer};
+use vibrobed::output::tables::{
+    CORRELATION_HEADER, FIELDS_HEADER, ONSET_HEADER, SHOCKS_HEADER, SNAPSHOT_HEADER, write_tables,
+};
 use vibrobed::scene::load::load_scene_str;
 use vibrobed::scene::model::TemperatureEstimate;
-use vibrobed::stats::files::{CORRELATION_HEADER, FIELDS_HEADER, ONSET_HEADER, SHOCKS_HEADER, SNAPSHOT_HEADER};
 use vibrobed::stats::grid::CellSize;
 use vibrobed::stats::sound::SoundModel;
 use vibrobed::stats::{Statistics, StatsConfig};
@@ -414,7 +416,7 @@ fn files_have_one_row_per_cell_and_bin() {
     feed(&mut stats, 3.0 * SPACING, (0.0, 0.0), &positions, &velocities);
     let dir = std::env::temp_dir().join(format!("vibrobed-stats-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    stats.write_files(&dir).unwrap();
+    write_tables(&dir, &stats).unwrap();
     let fields = std::fs::read_to_string(dir.join("fields.csv")).unwrap();
     let correlation = std::fs::read_to_string(dir.join("correlation.csv")).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
@@ -506,7 +508,7 @@ fn the_snapshot_is_the_last_frame_at_1_84_pi() {
     assert!((s.time_s - 123.0 * SPACING).abs() < 1e-15);
     let dir = std::env::temp_dir().join(format!("vibrobed-stats-snapshot-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    stats.write_files(&dir).unwrap();
+    write_tables(&dir, &stats).unwrap();
     let text = std::fs::read_to_string(dir.join("snapshot.csv")).unwrap();
     let shocks = std::fs::read_to_string(dir.join("shocks.csv")).unwrap();
     let onset = std::fs::read_to_string(dir.join("onset.csv")).unwrap();

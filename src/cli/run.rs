@@ -7,11 +7,10 @@ use super::{CliError, SceneArgs, say};
 use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use crate::checkpoint::{Cadence, Checkpoint};
 use crate::output::directory::PendingDirectory;
+use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
 use crate::physics::effects::Schedule;
 use crate::scene::model::Scene;
-use crate::stats::Statistics;
-use anyhow::Context;
 use std::path::{Path, PathBuf};
 
 /// How simulated time advances.
@@ -96,13 +95,6 @@ impl RunArgs {
     }
 }
 
-/// Writes summary.json, fields.csv and correlation.csv into `dir`.
-pub fn write_run(dir: &Path, summary: &Summary, stats: &Statistics) -> anyhow::Result<()> {
-    let json = serde_json::to_string_pretty(summary).context("encoding summary.json")?;
-    std::fs::write(dir.join("summary.json"), json + "\n").context("writing summary.json")?;
-    stats.write_files(dir)
-}
-
 /// One line saying how a run went.
 pub fn describe(summary: &Summary) -> String {
     let work = match (&summary.events, &summary.step) {
@@ -146,7 +138,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     session::listen_for_interrupts();
     let directory = PendingDirectory::create(&target, args.force)?;
     // The checkpoint of t = 0, written before any work, proves the place writable.
-    let scene_ron = crate::stats::files::scene_text(&scene)?;
+    let scene_ron = crate::output::tables::scene_text(&scene)?;
     let cadence =
         Cadence { every_cycles: args.checkpoint_every, next: 1, wall_interval_s: session::DEFAULT_WALL_INTERVAL_S };
     let checkpoints = Checkpoints {
@@ -186,7 +178,7 @@ pub fn finish(
     for warning in &summary.warnings {
         eprintln!("warning: {warning}");
     }
-    write_run(directory.path(), summary, &outcome.statistics)?;
+    write_run(directory.path(), scene, summary, &outcome.statistics)?;
     say(describe(summary));
     if outcome.interrupted {
         let written = directory.commit_interrupted()?;

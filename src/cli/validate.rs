@@ -3,10 +3,11 @@
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
 //! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
-use super::run::{check_dt_for, checked_dt, describe, write_run};
+use super::run::{check_dt_for, checked_dt, describe};
 use super::session::{self, Outcome, Scheme};
 use super::{CliError, SceneArgs, say};
 use crate::output::directory::PendingDirectory;
+use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
 use crate::output::target::write_marker;
 use crate::scene::model::Scene;
@@ -122,15 +123,15 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     session::listen_for_interrupts();
     let directory = PendingDirectory::create(&target, args.force)?;
 
-    let write = |name: &str, summary: &Summary, stats: &Statistics| -> anyhow::Result<()> {
+    let write = |name: &str, scene: &Scene, summary: &Summary, stats: &Statistics| -> anyhow::Result<()> {
         let dir = directory.path().join(name);
         std::fs::create_dir(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_run(&dir, summary, stats)?;
+        write_run(&dir, scene, summary, stats)?;
         write_marker(&dir).with_context(|| format!("marking {}", dir.display()))
     };
     let (event, event_stats) = simulate_scene(&scene, Scheme::Event { full_checks: false }, "event")?;
     eprintln!("{}", describe(&event));
-    write("event", &event, &event_stats)?;
+    write("event", &scene, &event, &event_stats)?;
     let reference = Profiles::of(&event_stats.fields());
     let mut rows = vec![Row { summary: event, seed: scene.seed, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
     for &seed in &args.seeds {
@@ -138,7 +139,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         let label = format!("event, seed {seed}");
         let (summary, stats) = simulate_scene(&reseeded, Scheme::Event { full_checks: false }, &label)?;
         eprintln!("{} (seed {seed})", describe(&summary));
-        write(&format!("event-seed-{seed}"), &summary, &stats)?;
+        write(&format!("event-seed-{seed}"), &reseeded, &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,
@@ -153,7 +154,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
             eprintln!("warning (dt = {dt:e} s): {warning}");
         }
         eprintln!("{}", describe(&summary));
-        write(&format!("step-{dt:e}"), &summary, &stats)?;
+        write(&format!("step-{dt:e}"), &scene, &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,

@@ -296,7 +296,7 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     let periods = (frames / phases).ceil() + 1.0;
     part("statistics onset periods (stats/onset.rs)", Kind::Memory, periods * 40.0);
 
-    // The files (stats/files.rs, output/summary.rs).
+    // The files (output/tables.rs, output/summary.rs).
     // fields.csv: every (phase, column, layer) up to the highest layer reached; a row of an
     // occupied cell ~FIELDS_ROW_BYTES, of an empty one ~EMPTY_ROW_BYTES. At most one cell per disk
     // and frame is occupied.

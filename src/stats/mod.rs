@@ -25,7 +25,6 @@
 
 pub mod correlation;
 pub mod fields;
-pub mod files;
 pub mod grid;
 pub mod moments;
 pub mod onset;
@@ -49,7 +48,6 @@ use onset::Onset;
 use phase::Phases;
 use snapshot::Snapshot;
 use sound::SoundModel;
-use std::path::Path;
 use surface::SurfaceSpectrum;
 
 /// Everything the statistics need to know about a run (SI unless the name says `_d`).
@@ -151,7 +149,6 @@ pub struct Statistics {
     surface: SurfaceSpectrum,
     snapshot: Snapshot,
     onset: Onset,
-    scene: Option<Box<Scene>>,
     cells: Vec<usize>,
     profile_d: Vec<f64>,
 }
@@ -177,7 +174,6 @@ impl Statistics {
                 config.period_cycles,
                 config.onset_threshold_d,
             ),
-            scene: None,
             cells: Vec::new(),
             profile_d: Vec::new(),
             grid,
@@ -186,9 +182,9 @@ impl Statistics {
         }
     }
 
-    /// Empty statistics for a (validated) scene; the scene is kept and written as `scene.ron`.
+    /// Empty statistics for a (validated) scene.
     pub fn for_scene(scene: &Scene) -> Statistics {
-        Statistics { scene: Some(Box::new(scene.clone())), ..Statistics::new(StatsConfig::for_scene(scene)) }
+        Statistics::new(StatsConfig::for_scene(scene))
     }
 
     /// Everything accumulated so far, exactly.
@@ -267,27 +263,6 @@ impl Statistics {
     /// The surface modulation per sampling period and the onset.
     pub fn onset(&self) -> &Onset {
         &self.onset
-    }
-
-    /// Writes `fields.csv`, `correlation.csv` (and `correlation_above.csv` on a structured bottom),
-    /// `shocks.csv`, `mach_profile.csv`, `onset.csv`, `snapshot.csv` and (for statistics made for a
-    /// scene) `scene.ron` into `dir`, which must exist.
-    pub fn write_files(&self, dir: &Path) -> anyhow::Result<()> {
-        let fields = self.fields();
-        files::write_fields(&dir.join("fields.csv"), &fields)?;
-        files::write_correlation(&dir.join("correlation.csv"), &self.correlation())?;
-        if let Some(above) = self.correlation_above() {
-            files::write_correlation(&dir.join("correlation_above.csv"), &above)?;
-        }
-        let shocks = shocks::shocks(&fields);
-        files::write_shocks(&dir.join("shocks.csv"), &shocks)?;
-        files::write_mach_profiles(&dir.join("mach_profile.csv"), &shocks, fields.cell)?;
-        files::write_onset(&dir.join("onset.csv"), &self.onset)?;
-        files::write_snapshot(&dir.join("snapshot.csv"), self.snapshot(), self.config.diameter_m)?;
-        if let Some(scene) = &self.scene {
-            files::write_scene(&dir.join("scene.ron"), scene)?;
-        }
-        Ok(())
     }
 }
 

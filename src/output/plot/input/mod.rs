@@ -25,10 +25,10 @@ mod lines;
 
 use super::PlotError;
 use crate::math::Vec2;
+use crate::output::tables::{CORRELATION_HEADER, FIELDS_HEADER, SNAPSHOT_HEADER};
 use crate::scene::load::read_scene_str;
 use crate::scene::model::{Placement, Scene};
 use crate::stats::fields::CellField;
-use crate::stats::files::{CORRELATION_HEADER, FIELDS_HEADER, SNAPSHOT_HEADER};
 use crate::stats::grid::{CellSize, Grid};
 use crate::stats::shocks::{Crossing, first_rise};
 use lines::{Lines, at, input, open};

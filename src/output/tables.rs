@@ -2,14 +2,16 @@
 //! `correlation.csv` (C_xx per bin), `shocks.csv` (one row per phase), `mach_profile.csv` (one
 //! row per phase and layer), `onset.csv` (one row per sampling period), `snapshot.csv` (one row
 //! per disk) and `scene.ron`. Unknown values (an always empty cell, no shock) are empty fields.
+//! The statistics hand their results over; the headers are shared with the readers of `plot`.
 
-use super::correlation::Correlation;
-use super::fields::Fields;
-use super::grid::CellSize;
-use super::onset::Onset;
-use super::shocks::Shock;
-use super::snapshot::SnapshotFrame;
 use crate::scene::model::Scene;
+use crate::stats::Statistics;
+use crate::stats::correlation::Correlation;
+use crate::stats::fields::Fields;
+use crate::stats::grid::CellSize;
+use crate::stats::onset::Onset;
+use crate::stats::shocks::{self, Shock};
+use crate::stats::snapshot::SnapshotFrame;
 use anyhow::Context;
 use std::fmt::Display;
 use std::fs::File;
@@ -35,6 +37,23 @@ pub const ONSET_HEADER: &str = "period,cycle,frames,modulation_d,max_modulation_
 /// Header of `snapshot.csv`: x from the left wall and z above the plate surface, both in d;
 /// velocities in the lab frame; the frame's time, phase and plate position on every row.
 pub const SNAPSHOT_HEADER: &str = "disk,x_d,z_d,v_x_m_s,v_z_m_s,spin_rad_s,time_s,phase,phase_pi,plate_z_d,plate_v_m_s";
+
+/// Writes the statistics' tables into `dir`, which must exist: `fields.csv`, `correlation.csv`
+/// (and `correlation_above.csv` on a structured bottom), `shocks.csv`, `mach_profile.csv`,
+/// `onset.csv` and `snapshot.csv`.
+pub fn write_tables(dir: &Path, stats: &Statistics) -> anyhow::Result<()> {
+    let fields = stats.fields();
+    write_fields(&dir.join("fields.csv"), &fields)?;
+    write_correlation(&dir.join("correlation.csv"), &stats.correlation())?;
+    if let Some(above) = stats.correlation_above() {
+        write_correlation(&dir.join("correlation_above.csv"), &above)?;
+    }
+    let shocks = shocks::shocks(&fields);
+    write_shocks(&dir.join("shocks.csv"), &shocks)?;
+    write_mach_profiles(&dir.join("mach_profile.csv"), &shocks, fields.cell)?;
+    write_onset(&dir.join("onset.csv"), stats.onset())?;
+    write_snapshot(&dir.join("snapshot.csv"), stats.snapshot(), stats.config().diameter_m)
+}
 
 /// Writes `fields.csv`.
 pub fn write_fields(path: &Path, fields: &Fields) -> anyhow::Result<()> {
