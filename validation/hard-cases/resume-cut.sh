@@ -15,6 +15,7 @@ for summary in "$OUT"/*/summary.json; do
   grep -q '"stopped": "interrupted"' "$summary" || continue
   [[ "$(basename "$dir")" =~ ${ONLY:-.} ]] || continue
   timeout "${LIMIT_RESUME:-1800}" "$BIN" resume "$dir" >/dev/null 2>>"$dir.err"
-  printf '%-28s resumed: exit %s\n' "$(basename "$dir")" "$?"
+  code=$?
+  printf '%-28s resumed: exit %s\n' "$(basename "$dir")" "$code"
 done
 python3 "$HERE/summarize.py" "$OUT" "$HERE"
