@@ -1,4 +1,4 @@
-//! Counts of what the engine did, by event kind, and the energy ledger.
+//! Counts of what the engine did, by event kind.
 
 use serde::{Deserialize, Serialize};
 
@@ -61,31 +61,5 @@ impl Counters {
             + self.structure_top
             + self.structure_face
             + self.structure_corner
-    }
-}
-
-/// The energy ledger: initial + work by the walls − dissipated should equal final.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct Ledger {
-    /// Kinetic (translational + rotational) plus potential energy at the start, in J.
-    pub initial_j: f64,
-    /// The same at the end, in J.
-    pub final_j: f64,
-    /// Energy dissipated by collisions, in J.
-    pub dissipated_j: f64,
-    /// Work done on the disks by the moving container, in J.
-    pub wall_work_j: f64,
-    /// |final − (initial + work − dissipated)| divided by the largest of |initial|, |final|,
-    /// |work| and dissipated: the ledger's closing error relative to the energies in play.
-    pub ledger_error_rel: f64,
-}
-
-impl Ledger {
-    /// Closes the ledger with the final energy.
-    pub fn close(&mut self, final_j: f64) {
-        self.final_j = final_j;
-        let expected = self.initial_j + self.wall_work_j - self.dissipated_j;
-        let scale = self.initial_j.abs().max(final_j.abs()).max(self.wall_work_j.abs()).max(self.dissipated_j);
-        self.ledger_error_rel = if scale > 0.0 { (final_j - expected).abs() / scale } else { 0.0 };
     }
 }

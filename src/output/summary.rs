@@ -2,8 +2,9 @@
 
 use crate::event::Report;
 use crate::event::collapse::{CollapseLog, ContactDuration, Episode, HertzTime};
-use crate::event::counters::{Counters, Ledger};
+use crate::event::counters::Counters;
 use crate::math::{Real, Vec2};
+use crate::physics::energy::Ledger;
 use crate::stats::Statistics;
 use crate::step::{OVERLAP_WARNING_D, StepCollisions, StepReport};
 use serde::Serialize;

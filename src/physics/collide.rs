@@ -7,6 +7,7 @@ use super::energy::DiskProperties;
 use super::restitution::RestitutionLaw;
 use super::tangential::Tangential;
 use crate::math::{Real, Vec2, perp};
+use crate::observer::{CollisionEvent, CollisionKind};
 
 /// Velocity and spin of one disk just before (or after) a contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,12 +58,24 @@ impl PairOutcome {
             Motion { velocity: b.velocity - self.dv1, spin: b.spin + self.dspin },
         )
     }
+
+    /// The collision of disks `i` and `j` at `time`, as observers and the ledger see it.
+    pub fn event(&self, time: Real, i: usize, j: usize) -> CollisionEvent {
+        let (normal_speed, dissipated) = (self.normal_speed, self.dissipated);
+        CollisionEvent { time, kind: CollisionKind::Pair(i, j), normal_speed, dissipated, work: 0.0 }
+    }
 }
 
 impl SurfaceOutcome {
     /// Motion of the disk after the collision.
     pub fn apply(&self, a: Motion) -> Motion {
         Motion { velocity: a.velocity + self.dv, spin: a.spin + self.dspin }
+    }
+
+    /// The collision at `time`, reported as `kind`, as observers and the ledger see it.
+    pub fn event(&self, time: Real, kind: CollisionKind) -> CollisionEvent {
+        let (normal_speed, dissipated, work) = (self.normal_speed, self.dissipated, self.work);
+        CollisionEvent { time, kind, normal_speed, dissipated, work }
     }
 }
 

@@ -92,12 +92,12 @@ mod scheme;
 
 pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
-use crate::event::counters::Ledger;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::boundary::Periodic;
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
+use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;

@@ -4,14 +4,14 @@
 
 use super::cells::CellList;
 use super::{StepCollisions, StepStop};
-use crate::event::counters::Ledger;
 use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
-use crate::observer::{CollisionEvent, CollisionKind, Frame, Observer};
+use crate::observer::{Frame, Observer};
 use crate::physics::boundary::{Container, Periodic, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
+use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
@@ -495,14 +495,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         self.set_motion(i, a);
         self.set_motion(j, b);
         self.collisions.disk_disk += 1;
-        self.ledger.dissipated_j += outcome.dissipated;
-        observer.collision(&CollisionEvent {
-            time: self.now + tau,
-            kind: CollisionKind::Pair(i, j),
-            normal_speed: outcome.normal_speed,
-            dissipated: outcome.dissipated,
-            work: 0.0,
-        });
+        let event = outcome.event(self.now + tau, i, j);
+        self.ledger.book(&event);
+        observer.collision(&event);
     }
 
     fn collide_surface(&mut self, i: usize, surface: Surface, tau: Real, observer: &mut dyn Observer) {
@@ -523,15 +518,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             Surface::Top | Surface::Face(_) | Surface::Corner(_) => self.collisions.structure += 1,
             Surface::LeftWall | Surface::RightWall => self.collisions.side_wall += 1,
         }
-        self.ledger.dissipated_j += outcome.dissipated;
-        self.ledger.wall_work_j += outcome.work;
-        observer.collision(&CollisionEvent {
-            time: t,
-            kind,
-            normal_speed: outcome.normal_speed,
-            dissipated: outcome.dissipated,
-            work: outcome.work,
-        });
+        let event = outcome.event(t, kind);
+        self.ledger.book(&event);
+        observer.collision(&event);
     }
 
     #[inline]

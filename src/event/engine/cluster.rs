@@ -34,13 +34,7 @@ struct Cluster {
     floored: Vec<usize>,
 }
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Whether a contact of `disks` approaching at `approach` (computed from `velocities`)
     /// has its cluster settled at once: their collapse has reached one instant (see
     /// `CollapseLog::persists`) and the approach is above the round-off of the velocities

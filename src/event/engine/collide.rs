@@ -6,7 +6,7 @@ use super::{Engine, Stop, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
 use crate::math::{Real, Vec2};
-use crate::observer::{CollisionEvent, CollisionKind, Observer};
+use crate::observer::{CollisionKind, Observer};
 use crate::physics::boundary::{Surface, Touch};
 use crate::physics::collide::{disk_disk, disk_surface};
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
@@ -14,13 +14,7 @@ use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::{Frictionless, Tangential};
 use crate::predict::cell_crossing::Face;
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Moves disk `i` into the neighbouring cell its plan names and updates its plan: a still
     /// valid contact is kept, and only the newly adjacent cells and the boundaries are scanned.
     pub(super) fn cross(&mut self, i: usize) -> Result<(), Stop> {
@@ -216,14 +210,9 @@ where
             self.set_motion(i, a);
             self.set_motion(j, b);
             self.counters.disk_disk += 1;
-            self.ledger.dissipated_j += outcome.dissipated;
-            observer.collision(&CollisionEvent {
-                time: self.now,
-                kind: CollisionKind::Pair(i, j),
-                normal_speed: outcome.normal_speed,
-                dissipated: outcome.dissipated,
-                work: 0.0,
-            });
+            let event = outcome.event(self.now, i, j);
+            self.ledger.book(&event);
+            observer.collision(&event);
         }
         self.predict(i);
         self.predict(j);
@@ -302,15 +291,9 @@ where
                 Surface::Corner(_) => self.counters.structure_corner += 1,
                 Surface::LeftWall | Surface::RightWall => self.counters.side_wall += 1,
             }
-            self.ledger.dissipated_j += outcome.dissipated;
-            self.ledger.wall_work_j += outcome.work;
-            observer.collision(&CollisionEvent {
-                time: t,
-                kind,
-                normal_speed: outcome.normal_speed,
-                dissipated: outcome.dissipated,
-                work: outcome.work,
-            });
+            let event = outcome.event(t, kind);
+            self.ledger.book(&event);
+            observer.collision(&event);
         }
         self.predict(i);
         if applied {

@@ -9,13 +9,7 @@ use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     #[inline]
     pub(super) fn record_overlap(&mut self, depth: Real) {
         if depth > self.max_overlap {

@@ -25,7 +25,7 @@ pub use stop::Stop;
 use super::calendar::Calendar;
 use super::cells::{Grid, GridMembers};
 use super::collapse::{CollapseLog, CollapseRules, ROUND_OFF_ULPS};
-use super::counters::{Counters, Ledger};
+use super::counters::Counters;
 use super::instant::InstantList;
 use super::pace::Pace;
 use crate::initial::InitialDisk;
@@ -35,6 +35,7 @@ use crate::physics::boundary::{Container, Periodic, Periods};
 use crate::physics::collide::Motion;
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
+use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
@@ -173,13 +174,7 @@ impl EngineState {
     }
 }
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// An engine at t = 0 with the given disks, every prediction made.
     pub fn new(law: R, tangential: T, drive: D, setup: EngineSetup, initial: &[InitialDisk]) -> Self {
         let d = 2.0 * setup.disk.radius;

@@ -75,13 +75,7 @@ impl Structure {
     }
 }
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Remakes disk `i`'s whole plan at the current time.
     pub(super) fn predict(&mut self, i: usize) {
         let t = self.now;

@@ -12,13 +12,7 @@ use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::{Frictionless, Tangential};
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
     /// resting contact: one rests, and the other lands on it from above with a normal speed
     /// below the resting speed (or touches it, pushed in), while the container pushes up

@@ -25,13 +25,7 @@ pub(super) struct NullPair {
     pub(super) stamp_j: u32,
 }
 
-impl<R, T, D, C> Engine<R, T, D, C>
-where
-    R: RestitutionLaw,
-    T: Tangential,
-    D: SurfacePredictor,
-    C: Calendar,
-{
+impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Counts a predicted contact of disk `i` found not approaching when it came up. Many in a
     /// row at one instant mean the disk is pinned: touching with zero normal speed while pushed
     /// in (a disk resting on another), which impulses cannot resolve; the run stops then.
