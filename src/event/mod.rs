@@ -14,7 +14,7 @@ pub mod settle;
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::Periodic;
+use crate::physics::boundary::{Periodic, structure_of};
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
@@ -143,22 +143,6 @@ where
     }
 }
 
-/// The scene's structured bottom in metres (None for a flat or periodic bottom).
-pub fn structure_m(scene: &Scene) -> Option<crate::predict::profile::SquareWave> {
-    let d = scene.disks.diameter_m;
-    match scene.bottom {
-        model::Bottom::Structured { period_d, bump_d, height_d, offset_d, .. } => {
-            Some(crate::predict::profile::SquareWave {
-                period: period_d * d,
-                bump: bump_d * d,
-                height: height_d * d,
-                offset: offset_d * d,
-            })
-        }
-        model::Bottom::Flat | model::Bottom::Periodic => None,
-    }
-}
-
 /// What building an engine needs, handed to the effect dispatch.
 struct Start<'a, C> {
     scene: &'a Scene,
@@ -199,7 +183,7 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
             },
             resting_speed: scene.resting.speed_m_s,
             periodic: Periodic::of(scene),
-            structure: structure_m(scene),
+            structure: structure_of(scene),
         };
         let initial = initial_disks(scene);
         let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);

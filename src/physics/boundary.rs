@@ -4,7 +4,7 @@
 
 use crate::math::{Real, Vec2};
 use crate::observer::CollisionKind;
-use crate::predict::profile::Profile;
+use crate::predict::profile::{Profile, SquareWave};
 use crate::scene::model::{Bottom, Scene, Sides};
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +26,17 @@ pub enum Surface {
     Face(u32),
     /// The convex corner on top of a face (index in `Profile::faces`).
     Corner(u32),
+}
+
+/// The scene's structured bottom in metres (None for a flat or periodic bottom).
+pub fn structure_of(scene: &Scene) -> Option<SquareWave> {
+    let d = scene.disks.diameter_m;
+    match scene.bottom {
+        Bottom::Structured { period_d, bump_d, height_d, offset_d, .. } => {
+            Some(SquareWave { period: period_d * d, bump: bump_d * d, height: height_d * d, offset: offset_d * d })
+        }
+        Bottom::Flat | Bottom::Periodic => None,
+    }
 }
 
 /// The container's walls at one instant: its width and height, and the structured bottom if

@@ -95,7 +95,7 @@ pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::Periodic;
+use crate::physics::boundary::{Periodic, structure_of};
 use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
 use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
@@ -311,7 +311,7 @@ impl EffectVisitor for Start<'_> {
             dt: self.dt,
             schedule: Schedule::of(scene),
             max_steps: self.options.max_steps,
-            structure: crate::event::structure_m(scene),
+            structure: structure_of(scene),
         };
         let stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
         Box::new(Running { stepper, diameter: d, dt: self.dt, end_time: setup.schedule.end_time })
