@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The stress corpus of issue 11, run with the release binary: every hard scene class, seeds 1-3
-# (SEEDS="1 2 3 4 5" for the five the issue asks), 20 cycles (or the scene's length), each run
+# The stress corpus of issue 11, run with the release binary: every hard scene class, seeds 1-5
+# (the five the issue asks; SEEDS="1 2 3" and SEEDS="4 5" in two shells use both cores), 20 cycles (or the scene's length), each run
 # limited to LIMIT=60 s of wall time (LIMIT_HERTZ=300 s for the dissipative layers with the
 # Hertz contact time; timeout's SIGTERM makes the run checkpoint and stop
 # `interrupted`, which the table reports as the time limit). Writes
@@ -13,7 +13,7 @@ HERE="$(cd "$(dirname "$0")" && pwd)"
 REPO="$(cd "$HERE/../.." && pwd)"
 BIN="${BIN:-$REPO/target/release/vibrobed}"
 OUT="$HERE/out"
-SEEDS=(${SEEDS:-1 2 3})
+SEEDS=(${SEEDS:-1 2 3 4 5})
 LIMIT=${LIMIT:-60}
 mkdir -p "$OUT"
 SHORT=(--set run.transient_cycles=0 --set run.cycles=20)
