@@ -181,6 +181,25 @@ fn upright_column_on_a_vibrating_plate_takes_off_as_a_whole() {
 // ---------------------------------------------------------------------------------------------
 // 4. Three disks on a line.
 
+/// Moves three disks of unit diameter on a line (positions `x`, velocities `v`, time `t`) to
+/// their next collision and returns its pair (i, i + 1); None when no pair approaches.
+fn to_next_collision(x: &mut [f64; 3], v: &[f64; 3], t: &mut f64) -> Option<usize> {
+    let tau = |i: usize| {
+        let closing = v[i] - v[i + 1];
+        if closing > 0.0 { ((x[i + 1] - x[i] - 1.0) / closing).max(0.0) } else { f64::INFINITY }
+    };
+    let (t0, t1) = (tau(0), tau(1));
+    let (i, tau) = if t0 <= t1 { (0, t0) } else { (1, t1) };
+    if tau.is_infinite() {
+        return None;
+    }
+    *t += tau;
+    for k in 0..3 {
+        x[k] += v[k] * tau;
+    }
+    Some(i)
+}
+
 /// The exact 1D sequence of collisions of three equal smooth disks of unit diameter (in d)
 /// with constant restitution: returns the collision times (in units of d / speed) and the final
 /// velocities, stopping when no pair approaches or after `max` collisions.
@@ -188,19 +207,7 @@ fn line_of_three(x: [f64; 3], v: [f64; 3], e: f64, max: usize) -> (Vec<f64>, [f6
     let (mut x, mut v, mut t) = (x, v, 0.0);
     let mut times = Vec::new();
     while times.len() < max {
-        let tau = |i: usize| {
-            let closing = v[i] - v[i + 1];
-            if closing > 0.0 { ((x[i + 1] - x[i] - 1.0) / closing).max(0.0) } else { f64::INFINITY }
-        };
-        let (t0, t1) = (tau(0), tau(1));
-        let (i, tau) = if t0 <= t1 { (0, t0) } else { (1, t1) };
-        if tau.is_infinite() {
-            break;
-        }
-        t += tau;
-        for k in 0..3 {
-            x[k] += v[k] * tau;
-        }
+        let Some(i) = to_next_collision(&mut x, &v, &mut t) else { break };
         let change = 0.5 * (1.0 + e) * (v[i] - v[i + 1]);
         v[i] -= change;
         v[i + 1] += change;
@@ -312,19 +319,7 @@ fn line_of_three_hertz(x: [f64; 3], v: [f64; 3], e: f64, prefactor: f64) -> (Vec
     let (mut x, mut v, mut t) = (x, v, 0.0);
     let (mut until, mut elastic) = ([f64::NEG_INFINITY; 3], Vec::new());
     loop {
-        let tau = |i: usize| {
-            let closing = v[i] - v[i + 1];
-            if closing > 0.0 { ((x[i + 1] - x[i] - 1.0) / closing).max(0.0) } else { f64::INFINITY }
-        };
-        let (t0, t1) = (tau(0), tau(1));
-        let (i, tau) = if t0 <= t1 { (0, t0) } else { (1, t1) };
-        if tau.is_infinite() {
-            return (elastic, v);
-        }
-        t += tau;
-        for k in 0..3 {
-            x[k] += v[k] * tau;
-        }
+        let Some(i) = to_next_collision(&mut x, &v, &mut t) else { return (elastic, v) };
         let speed = v[i] - v[i + 1];
         let tc = t < until[i] || t < until[i + 1];
         let change = 0.5 * (1.0 + if tc { 1.0 } else { e }) * speed;
