@@ -115,7 +115,7 @@ pub fn summary(scene: &Scene) -> String {
         }
         CollapseResponse::Hertz { young_pa, poisson } => {
             let hertz = HertzTime::of(scene.disks.diameter_m, scene.disks.mass_kg, young_pa, poisson);
-            let v0 = (scene.gravity_m_s2 * scene.disks.diameter_m).sqrt();
+            let v0 = x.v0_m_s;
             format!(
                 "TC model, Hertz contact time (E = {young_pa:e} Pa, ν = {poisson}): t_c = {:.3e} s between disks at sqrt(g d) = {v0:.4} m/s, ∝ u^(-1/5)",
                 hertz.at(v0, true)
