@@ -193,3 +193,53 @@ fn a_disk_in_a_corner_gets_no_tangential_impulse() {
     assert!((velocity - Vec2::new(e * u, -e * u)).norm() <= 1e-15, "{velocity:?}");
     assert_eq!(spin, 0.0);
 }
+
+/// A free disk meets a stack of two resting disks (one on the floor, one on it) slower than
+/// the resting speed, at the apex of its flight, a little below the top disk's centre (so it
+/// does not come to rest on it; e = 0.5, no rotation). Newton's rule at the contact with the
+/// stack, one body of mass 2m sliding along x, the floor taking the vertical part. Closed form
+/// with n from the striking disk to the struck one and u along x: J = (1 + e) u n_x /
+/// (1/m + n_x²/(2m)); the striking disk leaves with (u, 0) − (J/m) n, the stack slides on at
+/// J n_x/(2m), momentum along x kept. As a body of infinite mass (before), the stack stayed
+/// put: a stack sliding into a free disk wedged against a neighbour drove through it
+/// (2.9e-10 d of overlap at Γ = 1.2).
+#[test]
+fn a_free_disk_striking_a_stack_sideways_slowly_shares_its_momentum_with_the_stack() {
+    let (d, g, e, u) = (300e-6, 9.81, 0.5, 5e-5);
+    let (nx, ny) = ((1.0f64 - 0.05 * 0.05).sqrt(), 0.05);
+    let gap = 1e-3;
+    let flight = gap * d / u;
+    let rise = 0.5 * g * flight * flight / d;
+    let sets = [
+        "restitution=Constant(0.5)".to_string(),
+        "rotation=Off".into(),
+        "drive=Fixed(period_s: 0.05)".into(),
+        format!(
+            "disks.placement=List([(x_d: 5.0, z_d: 0.5), (x_d: 5.0, z_d: 1.5), \
+             (x_d: {}, z_d: {}, vx_m_s: {u}, vz_m_s: {})])",
+            5.0 - nx - gap,
+            1.5 - ny - rise,
+            g * flight
+        ),
+        "container.width_d=10".into(),
+        "container.height_d=10".into(),
+        "run.transient_cycles=0".into(),
+        "run.cycles=0.3".into(),
+    ];
+    let scene = load_scene(None, &sets).expect("valid scene");
+    let mut record = Record::default();
+    let report = simulate(&scene, &Options::default(), &mut record);
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert_eq!(report.counters.stacking, 1, "only the top disk rests on another: {:?}", report.counters);
+    let strike = *record.pairs.iter().find(|&&t| t > 0.5 * flight).expect("the strike");
+    assert!((strike - flight).abs() <= 1e-9 * flight, "struck at {strike} s, not {flight} s");
+    let kick = (1.0 + e) * u * nx / (1.0 + 0.5 * nx * nx);
+    let (time, _, velocities) = record.frames.iter().find(|f| f.0 > strike).expect("a frame after the strike");
+    for (k, disk) in ["floor disk", "top disk"].iter().enumerate() {
+        let slide = Vec2::new(0.5 * kick * nx, 0.0);
+        assert!((velocities[k] - slide).norm() <= 1e-9 * u, "{disk}: {:?}, expected {slide:?}", velocities[k]);
+    }
+    let striker = Vec2::new(u - kick * nx, -kick * ny - g * (time - strike));
+    assert!((velocities[2] - striker).norm() <= 1e-9 * u, "striking disk: {:?}, expected {striker:?}", velocities[2]);
+    assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+}

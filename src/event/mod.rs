@@ -128,13 +128,13 @@ where
 
     fn finish(mut self: Box<Self>, stop: Stop, wall_time_s: f64) -> Report {
         let engine = &mut self.engine;
-        engine.finish();
+        let ledger = engine.finish();
         Report {
             disks: engine.len(),
             simulated_time: engine.now(),
             wall_time_s,
             counters: engine.counters,
-            ledger: engine.ledger,
+            ledger,
             max_overlap_d: engine.max_overlap / self.diameter,
             stop,
             collapse: engine.collapse.clone(),

@@ -52,19 +52,102 @@ pub struct Ledger {
     pub ledger_error_rel: f64,
 }
 
-impl Ledger {
+/// A sum of many terms with Neumaier's compensation: the ledger's sums run over 10⁷–10⁸
+/// collisions, whose plain sum lost up to 3e-11 of the energy in play (a cooling gas).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CompensatedSum {
+    sum: f64,
+    carry: f64,
+}
+
+impl CompensatedSum {
+    /// Adds `x`, keeping the rounding error of the sum in the carry.
+    #[inline]
+    pub fn add(&mut self, x: f64) {
+        let total = self.sum + x;
+        self.carry += if self.sum.abs() >= x.abs() { (self.sum - total) + x } else { (x - total) + self.sum };
+        self.sum = total;
+    }
+
+    /// The sum, its carry folded in.
+    pub fn value(&self) -> f64 {
+        self.sum + self.carry
+    }
+}
+
+/// A run's energy book while it runs: the initial energy and the compensated sums of the
+/// energy dissipated and of the container's work; closed into a [`Ledger`].
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EnergyBook {
+    /// Kinetic plus potential energy at the start, in J.
+    pub initial_j: f64,
+    dissipated: CompensatedSum,
+    wall_work: CompensatedSum,
+}
+
+impl EnergyBook {
+    /// A book opened with the energy `initial_j` in J.
+    pub fn open(initial_j: f64) -> Self {
+        EnergyBook { initial_j, ..EnergyBook::default() }
+    }
+
     /// Books a collision's dissipation and the work the container did in it.
     #[inline]
     pub fn book(&mut self, collision: &CollisionEvent) {
-        self.dissipated_j += collision.dissipated;
-        self.wall_work_j += collision.work;
+        self.dissipate(collision.dissipated);
+        self.work(collision.work);
     }
 
-    /// Closes the ledger with the final energy.
-    pub fn close(&mut self, final_j: f64) {
-        self.final_j = final_j;
-        let expected = self.initial_j + self.wall_work_j - self.dissipated_j;
-        let scale = self.initial_j.abs().max(final_j.abs()).max(self.wall_work_j.abs()).max(self.dissipated_j);
-        self.ledger_error_rel = if scale > 0.0 { (final_j - expected).abs() / scale } else { 0.0 };
+    /// Books `joules` dissipated.
+    #[inline]
+    pub fn dissipate(&mut self, joules: f64) {
+        self.dissipated.add(joules);
+    }
+
+    /// Books `joules` of work the container did on the disks.
+    #[inline]
+    pub fn work(&mut self, joules: f64) {
+        self.wall_work.add(joules);
+    }
+
+    /// The ledger closed with the final energy `final_j`.
+    pub fn close(&self, final_j: f64) -> Ledger {
+        let (dissipated_j, wall_work_j) = (self.dissipated.value(), self.wall_work.value());
+        let expected = self.initial_j + wall_work_j - dissipated_j;
+        let scale = self.initial_j.abs().max(final_j.abs()).max(wall_work_j.abs()).max(dissipated_j);
+        let ledger_error_rel = if scale > 0.0 { (final_j - expected).abs() / scale } else { 0.0 };
+        Ledger { initial_j: self.initial_j, final_j, dissipated_j, wall_work_j, ledger_error_rel }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Terms below half an ulp of the sum vanish from a plain sum; the carry keeps them.
+    #[test]
+    fn the_compensated_sum_keeps_terms_below_the_round_off_of_the_sum() {
+        let (mut compensated, mut plain) = (CompensatedSum::default(), 1.0);
+        compensated.add(1.0);
+        for _ in 0..10_000 {
+            compensated.add(1e-16);
+            plain += 1e-16;
+        }
+        assert_eq!(plain, 1.0);
+        // Within an ulp of 1 + 1e-12; the plain sum is 1e-12 off.
+        assert!((compensated.value() - 1.0 - 1e-12).abs() <= Real::EPSILON, "{}", compensated.value() - 1.0);
+    }
+
+    /// The ledger closes exactly when the book holds what happened, and reports the mismatch
+    /// relative to the largest energy in play otherwise.
+    #[test]
+    fn a_closed_book_reports_the_mismatch_relative_to_the_energies_in_play() {
+        let mut book = EnergyBook::open(2.0);
+        book.dissipate(1.5);
+        book.work(0.5);
+        assert_eq!(book.close(1.0).ledger_error_rel, 0.0);
+        let ledger = book.close(1.2);
+        assert_eq!((ledger.dissipated_j, ledger.wall_work_j), (1.5, 0.5));
+        assert!((ledger.ledger_error_rel - 0.1).abs() < 1e-15);
     }
 }

@@ -266,7 +266,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Resumable for Runnin
 
     fn finish(mut self: Box<Self>, stop: StepStop, wall_time_s: f64) -> StepReport {
         let stepper = &mut self.stepper;
-        stepper.finish();
+        let ledger = stepper.finish();
         StepReport {
             disks: stepper.len(),
             dt_s: self.dt,
@@ -274,7 +274,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Resumable for Runnin
             simulated_time: stepper.now,
             wall_time_s,
             collisions: stepper.collisions,
-            ledger: stepper.ledger,
+            ledger,
             max_overlap_d: stepper.max_overlap / self.diameter,
             overlapping_pairs: stepper.overlapping_pairs,
             container_overlaps: stepper.container_overlaps,

@@ -11,7 +11,7 @@ use crate::physics::boundary::{Container, Periodic, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
-use crate::physics::energy::Ledger;
+use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
@@ -74,7 +74,7 @@ pub struct StepperState {
     steps: u64,
     now: Real,
     collisions: StepCollisions,
-    ledger: Ledger,
+    energy_book: EnergyBook,
     max_overlap: Real,
     overlapping_pairs: u64,
     container_overlaps: u64,
@@ -116,7 +116,8 @@ pub(crate) struct Stepper<R, T, D> {
     pub steps: u64,
     pub now: Real,
     pub collisions: StepCollisions,
-    pub ledger: Ledger,
+    /// The energy book (closed into a ledger by `finish`).
+    pub energy_book: EnergyBook,
     /// Deepest overlap at a step end, in m.
     pub max_overlap: Real,
     pub overlapping_pairs: u64,
@@ -149,14 +150,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             steps: 0,
             now: 0.0,
             collisions: StepCollisions::default(),
-            ledger: Ledger::default(),
+            energy_book: EnergyBook::default(),
             max_overlap: 0.0,
             overlapping_pairs: 0,
             container_overlaps: 0,
             unprocessed_contacts: 0,
             receding_contacts: 0,
         };
-        stepper.ledger.initial_j = stepper.energy();
+        stepper.energy_book = EnergyBook::open(stepper.energy());
         stepper
     }
 
@@ -170,7 +171,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             steps: self.steps,
             now: self.now,
             collisions: self.collisions,
-            ledger: self.ledger,
+            energy_book: self.energy_book,
             max_overlap: self.max_overlap,
             overlapping_pairs: self.overlapping_pairs,
             container_overlaps: self.container_overlaps,
@@ -191,7 +192,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         self.steps = state.steps;
         self.now = state.now;
         self.collisions = state.collisions;
-        self.ledger = state.ledger;
+        self.energy_book = state.energy_book;
         self.max_overlap = state.max_overlap;
         self.overlapping_pairs = state.overlapping_pairs;
         self.container_overlaps = state.container_overlaps;
@@ -251,9 +252,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     }
 
     /// Closes the energy ledger at the current time (between steps).
-    pub fn finish(&mut self) {
-        let energy = self.energy();
-        self.ledger.close(energy);
+    pub fn finish(&mut self) -> Ledger {
+        self.energy_book.close(self.energy())
     }
 
     /// Positions, velocities and spins now (between steps).
@@ -496,7 +496,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         self.set_motion(j, b);
         self.collisions.disk_disk += 1;
         let event = outcome.event(self.now + tau, i, j);
-        self.ledger.book(&event);
+        self.energy_book.book(&event);
         observer.collision(&event);
     }
 
@@ -519,7 +519,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             Surface::LeftWall | Surface::RightWall => self.collisions.side_wall += 1,
         }
         let event = outcome.event(t, kind);
-        self.ledger.book(&event);
+        self.energy_book.book(&event);
         observer.collision(&event);
     }
 

@@ -50,8 +50,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// approaches; resting stacks slide on as one, free disks stay free. Booked as one
     /// collision of kind `kind`, with the energy dissipated and the work of the container; its
     /// normal speed is the largest impulse over the disk mass.
-    /// None when no velocity changes (the approach is at round-off): the contact is then
-    /// handled as any other.
+    /// None when no velocity changes by more than the round-off of the cluster's speeds (the
+    /// approach is at that round-off): the contact is then handled as any other.
     pub(super) fn settle_cluster(
         &mut self,
         seeds: &[usize],
@@ -118,7 +118,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let depth = positions_round_off(members.iter().map(|&k| self.position_of(&self.disks[k], t)));
         let tolerance = Tolerance { speed, depth, sigma: 2.0 * self.setup.disk.radius };
         let settled = settle(&mut bodies, &links, tolerance);
-        if members.iter().all(|&k| bodies[place[&k].0].velocity() == self.velocity_of(&self.disks[k], t)) {
+        // Changes within the solve's tolerance are round-off, not a settling: applied, they would
+        // make every member's contacts new at this instant, over and over.
+        let changed =
+            |k: &usize| (bodies[place[k].0].velocity() - self.velocity_of(&self.disks[*k], t)).abs().max() > speed;
+        if !members.iter().any(changed) {
             return None;
         }
         // The work of the container: through the surfaces, and through the bottom carrying the
@@ -147,8 +151,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.collapse.settled(members.len(), settled.impulses.iter().filter(|&&p| p > 0.0).count(), settled.converged);
         self.counters.disk_disk += 1;
-        self.ledger.dissipated_j += dissipated;
-        self.ledger.wall_work_j += work;
+        self.energy_book.dissipate(dissipated);
+        self.energy_book.work(work);
         let approach = settled.impulses.iter().cloned().fold(0.0, Real::max) / m;
         observer.collision(&CollisionEvent { time: t, kind, normal_speed: approach, dissipated, work });
         self.rest_settled(&floored, &pairs, observer);
@@ -175,8 +179,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             let level = self.structure.as_ref().map_or(0.0, |s| s.profile.stretch_at(self.disks[k].position.x).2);
             let disk = &mut self.disks[k];
             let change = support - disk.velocity.y;
-            self.ledger.dissipated_j += 0.5 * m * change * change;
-            self.ledger.wall_work_j += m * change * support;
+            self.energy_book.dissipate(0.5 * m * change * change);
+            self.energy_book.work(m * change * support);
             disk.velocity.y = support;
             disk.stamp = disk.stamp.wrapping_add(1);
             self.rest_on_bottom(k, level);

@@ -130,7 +130,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         for &j in &stack {
             self.bring_to_now(j);
             let vx = self.disks[j].velocity.x;
-            self.ledger.dissipated_j += 0.5 * self.setup.disk.mass * vx * vx;
+            self.energy_book.dissipate(0.5 * self.setup.disk.mass * vx * vx);
             self.slide(j, 0.0);
         }
         self.counters.halt += 1;
@@ -183,11 +183,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         } else if self.disks[i].riding() || self.disks[j].riding() {
             let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
             let approach = (motion.velocity - support.velocity).dot(&towards);
-            if approach > 0.0 && approach < self.setup.resting_speed {
-                return self.bounce_off_resting(free, (i, j), motion, support.velocity, towards, observer);
-            }
-            if approach > 0.0 && self.presses_into_support(towards) {
-                return self.strike_stack_from_above(free, (i, j), [motion, support], approach, towards, observer);
+            let slow = approach < self.setup.resting_speed;
+            if approach > 0.0 && (slow || self.presses_into_support(towards)) {
+                return self.strike_stack(free, (i, j), [motion, support], towards, !slow, observer);
             }
         }
         let tc = self.collapse.tc_applies(&[i, j], self.now);
@@ -211,7 +209,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             self.set_motion(j, b);
             self.counters.disk_disk += 1;
             let event = outcome.event(self.now, i, j);
-            self.ledger.book(&event);
+            self.energy_book.book(&event);
             observer.collision(&event);
         }
         self.predict(i);
@@ -292,7 +290,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 Surface::LeftWall | Surface::RightWall => self.counters.side_wall += 1,
             }
             let event = outcome.event(t, kind);
-            self.ledger.book(&event);
+            self.energy_book.book(&event);
             observer.collision(&event);
         }
         self.predict(i);

@@ -35,7 +35,7 @@ use crate::physics::boundary::{Container, Periodic, Periods};
 use crate::physics::collide::Motion;
 use crate::physics::effects::Schedule;
 use crate::physics::energy::DiskProperties;
-use crate::physics::energy::Ledger;
+use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
@@ -130,8 +130,8 @@ pub struct Engine<R, T, D, C> {
     merged: InstantList<(u32, u32)>,
     /// Counts by event kind.
     pub counters: Counters,
-    /// The energy ledger (closed by `finish`).
-    pub ledger: Ledger,
+    /// The energy book (closed into a ledger by `finish`).
+    pub energy_book: EnergyBook,
     /// Deepest overlap seen, in metres (0 if none).
     pub max_overlap: Real,
     /// Collapse episodes and TC collisions.
@@ -160,7 +160,7 @@ pub struct EngineState {
     null_pairs: InstantList<NullPair>,
     merged: InstantList<(u32, u32)>,
     counters: Counters,
-    ledger: Ledger,
+    energy_book: EnergyBook,
     max_overlap: Real,
     collapse: CollapseLog,
     window_start: (u64, Real),
@@ -212,7 +212,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             null_pairs: InstantList::default(),
             merged: InstantList::default(),
             counters: Counters::default(),
-            ledger: Ledger::default(),
+            energy_book: EnergyBook::default(),
             max_overlap: 0.0,
             collapse: CollapseLog::new(setup.collapse, n),
             structure,
@@ -244,7 +244,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         for i in 0..n {
             engine.predict(i);
         }
-        engine.ledger.initial_j = engine.energy_at(0.0);
+        engine.energy_book = EnergyBook::open(engine.energy_at(0.0));
         engine.calendar.set(n, setup.schedule.frame_time(0));
         engine.calendar.set(n + 1, setup.schedule.end_time);
         engine
@@ -279,7 +279,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             null_pairs: self.null_pairs.clone(),
             merged: self.merged.clone(),
             counters: self.counters,
-            ledger: self.ledger,
+            energy_book: self.energy_book,
             max_overlap: self.max_overlap,
             collapse: self.collapse.clone(),
             window_start: self.window_start,
@@ -306,7 +306,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.null_pairs = state.null_pairs;
         self.merged = state.merged;
         self.counters = state.counters;
-        self.ledger = state.ledger;
+        self.energy_book = state.energy_book;
         self.max_overlap = state.max_overlap;
         self.collapse = state.collapse;
         self.window_start = state.window_start;
@@ -451,16 +451,16 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     }
 
     /// Closes the energy ledger at the current time.
-    pub fn finish(&mut self) {
+    pub fn finish(&mut self) -> Ledger {
         let t = self.now;
         let riding_work: Real =
             self.disks.iter().filter(|disk| disk.riding()).map(|disk| self.riding_work(disk, t)).sum();
-        self.ledger.wall_work_j += riding_work;
+        self.energy_book.work(riding_work);
         for disk in self.disks.iter_mut().filter(|disk| disk.riding()) {
             disk.booked = t;
         }
         let final_energy = self.energy_at(t);
-        self.ledger.close(final_energy);
+        self.energy_book.close(final_energy)
     }
 
     /// Work done by the bottom (through its supports) on a resting disk from its booked time
@@ -483,7 +483,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let t = self.now;
         let velocity = self.velocity_of(&self.disks[i], t);
         if self.disks[i].riding() {
-            self.ledger.wall_work_j += self.riding_work(&self.disks[i], t);
+            self.energy_book.work(self.riding_work(&self.disks[i], t));
             self.disks[i].booked = t;
         } else {
             let position = self.position_of(&self.disks[i], t);

@@ -7,10 +7,10 @@ use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionEvent, CollisionKind, Observer};
-use crate::physics::collide::{Motion, disk_surface};
-use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
+use crate::physics::collide::Motion;
+use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
-use crate::physics::tangential::{Frictionless, Tangential};
+use crate::physics::tangential::Tangential;
 
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
@@ -75,7 +75,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.counters.disk_disk += 1;
         self.counters.halt += u64::from(slow);
-        self.ledger.dissipated_j += dissipated;
+        self.energy_book.dissipate(dissipated);
         observer.collision(&CollisionEvent {
             time: self.now,
             kind: CollisionKind::Pair(pair.0, pair.1),
@@ -113,53 +113,6 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         feet.filter(|&foot| self.disks[foot].support == BOTTOM).collect()
     }
 
-    /// Free disk `free` meets a resting disk (the pair `pair`) with normal speed `approach`
-    /// below the resting speed and does not come to rest on it (it is not above it, or the
-    /// bottom does not push up): it bounces
-    /// off it as off the bottom, a body of infinite mass moving with the resting disk's velocity
-    /// `support` (`towards`: unit vector from the free disk's centre to the resting one's);
-    /// e_n of the law (1 under the TC rule) and no tangential impulse. The resting disk stays
-    /// where it is: knocked off, it would fall back at once onto its support, take on its
-    /// velocity again and meet the free disk again at the same instant, its approach only
-    /// reduced, until the impulse rounds away. The bottom's work through the support is
-    /// booked; an approach at the round-off of the velocities is a null contact (see `null_pairs`).
-    pub(super) fn bounce_off_resting(
-        &mut self,
-        free: usize,
-        pair: (usize, usize),
-        motion: Motion,
-        support: Vec2,
-        towards: Vec2,
-        observer: &mut dyn Observer,
-    ) -> Result<(), Stop> {
-        let (i, j) = pair;
-        let tc = self.collapse.tc_applies(&[i, j], self.now);
-        let outcome = if tc {
-            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, towards, support, motion)
-        } else {
-            disk_surface(&self.law, &Frictionless, &self.setup.disk, towards, support, motion)
-        };
-        let after = outcome.apply(motion);
-        if outcome.normal_speed <= round_off(motion.velocity, support) || after == motion {
-            return self.null_contact((i, j), free);
-        }
-        self.set_motion(free, after);
-        self.counters.disk_disk += 1;
-        self.ledger.dissipated_j += outcome.dissipated;
-        self.ledger.wall_work_j += outcome.work;
-        observer.collision(&CollisionEvent {
-            time: self.now,
-            kind: CollisionKind::Pair(i, j),
-            normal_speed: outcome.normal_speed,
-            dissipated: outcome.dissipated,
-            work: outcome.work,
-        });
-        self.predict(i);
-        self.predict(j);
-        let velocities = [motion.velocity, support];
-        self.watch_collapse(&[i, j], Impact { speed: outcome.normal_speed, velocities, regularised: tc })
-    }
-
     /// Whether a free disk striking a resting disk along `towards` (unit vector from the free
     /// disk to the resting one) presses it into its support: it strikes from above while the
     /// container pushes up (the support's contact is closed and compressive).
@@ -167,29 +120,29 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         towards.y < 0.0 && self.drive.acceleration(self.now) > -self.setup.gravity
     }
 
-    /// Free disk `free` strikes a resting disk (the pair `pair`) from above with normal speed
-    /// `approach` (at least the resting speed; `towards`: unit vector from the free disk's
-    /// centre to the resting one's), pressing it into its support. The impact law of contact
-    /// dynamics (Moreau): Newton's rule at each contact on its own approach — e of the law (1
-    /// under the TC rule) at the struck contact, 0 at the support's, which was closed — so the
-    /// stack stays resting: the container takes the vertical part of the impulse and the stack,
-    /// one rigid body of its disks' mass M sliding along x, the horizontal part; effective mass
-    /// 1/(1/m + n_x²/M), no tangential impulse, as in the other contacts with a resting disk.
-    /// Knocked off its support (a binary collision), the struck disk would fall back at once,
-    /// its stack released: a layer pressed onto the plate by disks above made ~10⁹ collisions
-    /// per simulated second with `Constant(0.75)`. The container's work (its vertical impulse
-    /// times its velocity) and the dissipation are booked.
-    pub(super) fn strike_stack_from_above(
+    /// Free disk `free` strikes a resting disk (the pair `pair`, with motions `motion` and
+    /// `support`; `towards`: unit vector from the free disk to the resting one) and does not
+    /// come to rest on it: slower than the resting speed, or from above pressing it into its
+    /// support (`pressing`, counted as `pressed`). Contact dynamics (Moreau): Newton's rule at
+    /// the struck contact (e of the law, 1 under TC), the support's contact stays closed, so
+    /// the container takes the vertical part of the impulse and the stack, one body of mass M
+    /// sliding along x, the horizontal part (effective mass 1/(1/m + n_x²/M)); no tangential
+    /// impulse. Knocked off its support, the struck disk would fall back at once (~10⁹
+    /// collisions per second in a pressed layer with `Constant(0.75)`); a stack of infinite
+    /// horizontal mass drove a free disk wedged against a neighbour through it (2.9e-10 d at
+    /// Γ = 1.2). An approach at the round-off of the velocities is a null contact.
+    pub(super) fn strike_stack(
         &mut self,
         free: usize,
         pair: (usize, usize),
         [motion, support]: [Motion; 2],
-        approach: Real,
         towards: Vec2,
+        pressing: bool,
         observer: &mut dyn Observer,
     ) -> Result<(), Stop> {
         let (i, j) = pair;
         let struck = if free == i { j } else { i };
+        let approach = (motion.velocity - support.velocity).dot(&towards);
         let tc = self.collapse.tc_applies(&[i, j], self.now);
         let e = if tc { 1.0 } else { self.law.coefficient(approach) };
         let stack = self.stack_of(struck);
@@ -197,6 +150,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let stack_mass = m * stack.len() as Real;
         let inverse_mass = 1.0 / m + towards.x * towards.x / stack_mass;
         let impulse = (1.0 + e) * approach / inverse_mass;
+        let after = Motion { velocity: motion.velocity - (impulse / m) * towards, spin: motion.spin };
+        if approach <= round_off(motion.velocity, support.velocity) || after == motion {
+            return self.null_contact((i, j), free);
+        }
         let slide = impulse * towards.x / stack_mass;
         let work = -impulse * towards.y * self.drive.velocity(self.now);
         let dissipated = 0.5 * (1.0 - e * e) * approach * approach / inverse_mass;
@@ -205,12 +162,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             let vx = self.disks[k].velocity.x + slide;
             self.slide(k, vx);
         }
-        let after = Motion { velocity: motion.velocity - (impulse / m) * towards, spin: motion.spin };
         self.set_motion(free, after);
         self.counters.disk_disk += 1;
-        self.counters.pressed += 1;
-        self.ledger.dissipated_j += dissipated;
-        self.ledger.wall_work_j += work;
+        if pressing {
+            self.counters.pressed += 1;
+        }
+        self.energy_book.dissipate(dissipated);
+        self.energy_book.work(work);
         observer.collision(&CollisionEvent {
             time: self.now,
             kind: CollisionKind::Pair(i, j),
@@ -249,8 +207,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         disk.booked = self.now;
         self.counters.disk_disk += 1;
         self.counters.stacking += 1;
-        self.ledger.dissipated_j += dissipated;
-        self.ledger.wall_work_j += work;
+        self.energy_book.dissipate(dissipated);
+        self.energy_book.work(work);
         let normal = self.position_of(&self.disks[lower], self.now) - self.position_of(&self.disks[upper], self.now);
         let normal_speed = -change.dot(&normal.normalize());
         observer.collision(&CollisionEvent {
@@ -325,7 +283,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.counters.side_wall += 1;
         self.counters.halt += u64::from(slow);
-        self.ledger.dissipated_j += dissipated;
+        self.energy_book.dissipate(dissipated);
         observer.collision(&CollisionEvent { time: self.now, kind, normal_speed: approach, dissipated, work: 0.0 });
         for &j in stack {
             self.predict(j);
