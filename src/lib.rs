@@ -5,7 +5,6 @@
 pub mod checkpoint;
 pub mod cli;
 pub mod event;
-pub mod initial;
 pub mod math;
 pub mod observer;
 pub mod output;

@@ -64,7 +64,7 @@ fn fully_periodic_elastic_gas_conserves_energy_and_momentum() {
         "run.cycles=1000000",
         "run.max_events=500000",
     ]);
-    let initial = vibrobed::initial::initial_disks(&scene);
+    let initial = vibrobed::scene::initial::initial_disks(&scene);
     let momentum = |velocities: &mut dyn Iterator<Item = vibrobed::math::Vec2>| {
         velocities.fold(vibrobed::math::Vec2::zeros(), |sum, v| sum + v)
     };

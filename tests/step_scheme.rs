@@ -153,7 +153,7 @@ fn elastic_gas_keeps_energy_and_momentum_changes_only_at_walls() {
     // Smooth disks in a walled box: momentum from the wall impulses.
     let scene = fixed_box(&common);
     let mass = scene.disks.mass_kg;
-    let initial = vibrobed::initial::initial_disks(&scene);
+    let initial = vibrobed::scene::initial::initial_disks(&scene);
     let (report, log) = run(&scene, 2e-5);
     let before: Vec2 = initial.iter().map(|k| k.velocity * mass).sum();
     let after: Vec2 = report.final_state.iter().map(|s| s.1 * mass).sum();

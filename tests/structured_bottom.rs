@@ -494,8 +494,8 @@ fn placements_avoid_the_bumps() {
         s.bottom = Bottom::paper_structured();
         s.disks.placement = placement.clone();
         assert_eq!(validate(&s), vec![], "{placement:?}");
-        let profile = vibrobed::initial::profile_d(&s).expect("structured");
-        let disks = vibrobed::initial::initial_disks(&s);
+        let profile = vibrobed::scene::initial::profile_d(&s).expect("structured");
+        let disks = vibrobed::scene::initial::initial_disks(&s);
         assert_eq!(disks.len(), 1500);
         let deepest =
             disks.iter().map(|k| profile.overlap(k.position.x / D, k.position.y / D, 0.5)).fold(Real::MIN, Real::max);

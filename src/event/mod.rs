@@ -11,7 +11,6 @@ pub mod instant;
 pub mod pace;
 pub mod settle;
 
-use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::boundary::{Periodic, structure_of};
@@ -21,6 +20,7 @@ use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
+use crate::scene::initial::initial_disks;
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};

@@ -4,6 +4,7 @@
 pub mod budget;
 pub mod derived;
 pub mod error;
+pub mod initial;
 pub mod load;
 pub mod model;
 pub mod overrides;

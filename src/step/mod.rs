@@ -92,7 +92,6 @@ mod scheme;
 
 pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
-use crate::initial::initial_disks;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::boundary::{Periodic, structure_of};
@@ -102,6 +101,7 @@ use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::resumable::{Resumable, fraction_of};
+use crate::scene::initial::initial_disks;
 use crate::scene::model::Scene;
 use scheme::{StepSetup, Stepper};
 use serde::{Deserialize, Serialize};

@@ -4,7 +4,6 @@
 
 use super::cells::CellList;
 use super::{StepCollisions, StepStop};
-use crate::initial::InitialDisk;
 use crate::math::{Real, Vec2};
 use crate::observer::{Frame, Observer};
 use crate::physics::boundary::{Container, Periodic, Periods, Surface};
@@ -21,6 +20,7 @@ use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::VerticalMotion;
 use crate::predict::profile::{Feature, Profile, SquareWave};
+use crate::scene::initial::InitialDisk;
 
 /// Overlaps shallower than this fraction of a diameter are round-off, not counted as
 /// overlapping (they still enter the deepest overlap).

@@ -18,7 +18,6 @@
 //! show up as a difference. Runs that stop advancing time (the corner collapse described in
 //! `tests/oracle.rs`) are stopped and flagged instead of looping for ever.
 
-use vibrobed::initial::initial_disks;
 use vibrobed::math::{Real, Vec2};
 use vibrobed::observer::CollisionKind;
 use vibrobed::physics::collide::{Motion, disk_disk, disk_surface};
@@ -30,6 +29,7 @@ use vibrobed::physics::tangential::{Frictionless, RoughReverseWalls, RoughSmooth
 use vibrobed::predict::disk_disk::time_to_contact;
 use vibrobed::predict::disk_line::time_to_vertical_wall;
 use vibrobed::predict::disk_plate::VerticalMotion;
+use vibrobed::scene::initial::initial_disks;
 use vibrobed::scene::model::{self, Scene, WallTangential};
 
 /// One collision as the reference executed it.

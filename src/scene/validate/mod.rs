@@ -22,7 +22,7 @@ use super::budget::{self, Estimate, Limits};
 use super::model::{
     Bottom, CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene, Sides,
 };
-use crate::initial::CLOSE_PACKING;
+use crate::scene::initial::CLOSE_PACKING;
 
 /// Most disks a scene may have (`disks.count`, or the entries of a `List`): 400 times the
 /// paper's 2500.

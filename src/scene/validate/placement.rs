@@ -2,7 +2,7 @@
 //! List disks must lie inside the box and apart, lattices must fit their rows.
 
 use super::Checker;
-use crate::initial::{RANDOM_MAX_AREA_FRACTION, blocked_by, hexagonal_sites, profile_d, random_sites};
+use crate::scene::initial::{RANDOM_MAX_AREA_FRACTION, blocked_by, hexagonal_sites, profile_d, random_sites};
 use crate::scene::model::{DiskStart, Placement, Scene};
 use rand::SeedableRng;
 use std::collections::HashMap;

@@ -4,9 +4,9 @@
 //! height; at t = 0 the plate is there), the lid at z = `height_d`·d. Everything random comes
 //! from one `Pcg64` seeded with `scene.seed`: positions first (for `Random`), then velocities.
 
+use super::model::{Bottom, InitialVelocities, Placement, Scene};
 use crate::math::{Real, Vec2};
 use crate::predict::profile::{Profile, SquareWave};
-use crate::scene::model::{Bottom, InitialVelocities, Placement, Scene};
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64;
 
