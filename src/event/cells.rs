@@ -2,7 +2,7 @@
 //! diameter wide, so that a disk can only touch disks in its own and the 8 surrounding cells.
 
 use crate::math::Real;
-use crate::physics::boundary::Periodic;
+use crate::physics::boundary::{Periodic, cell_block};
 
 /// The members of every cell of a [`Grid`], as a checkpoint holds them.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -153,30 +153,7 @@ impl Grid {
             }
             return (cells, count);
         }
-        let (column_list, column_count) = self.axis(columns, self.columns, self.wraps.x);
-        let (row_list, row_count) = self.axis(rows, self.rows, self.wraps.z);
-        let mut cells = [0; 9];
-        let mut count = 0;
-        for &row in &row_list[..row_count] {
-            for &column in &column_list[..column_count] {
-                cells[count] = row * self.columns + column;
-                count += 1;
-            }
-        }
-        (cells, count)
-    }
-
-    /// The (at most three) valid indices of `range` on an axis of `n`.
-    #[inline(always)]
-    fn axis(&self, range: (isize, isize), n: usize, periodic: bool) -> ([usize; 3], usize) {
-        let mut list = [0; 3];
-        let mut count = 0;
-        let (low, high) = if periodic { range } else { (range.0.max(0), range.1.min(n as isize - 1)) };
-        for k in low..=high {
-            list[count] = if periodic { k.rem_euclid(n as isize) as usize } else { k as usize };
-            count += 1;
-        }
-        (list, count)
+        cell_block(columns, rows, (self.columns, self.rows), self.wraps)
     }
 
     /// The column or row `k` of an axis of `n`, wrapped if the axis is periodic, None if off

@@ -122,6 +122,46 @@ impl Periodic {
     }
 }
 
+/// The cells of a block of a grid of `shape` = (columns, rows) cells, row-major: the inclusive
+/// ranges `columns` × `rows` (at most three each), each cell once, wrapped on the axes that
+/// `wraps` and clipped on the others. Both schemes' cell grids take their 3 × 3 blocks from it.
+#[inline(always)]
+pub fn cell_block(
+    columns: (isize, isize),
+    rows: (isize, isize),
+    shape: (usize, usize),
+    wraps: Periodic,
+) -> ([usize; 9], usize) {
+    let (column_list, column_count) = axis_cells(columns, shape.0, wraps.x);
+    let (row_list, row_count) = axis_cells(rows, shape.1, wraps.z);
+    let mut cells = [0; 9];
+    let mut count = 0;
+    for &row in &row_list[..row_count] {
+        for &column in &column_list[..column_count] {
+            cells[count] = row * shape.0 + column;
+            count += 1;
+        }
+    }
+    (cells, count)
+}
+
+/// The cells of `range` on an axis of `n` cells, each once: wrapped on a periodic axis (one of
+/// fewer cells than the range is covered once), clipped on a walled one.
+#[inline(always)]
+fn axis_cells(range: (isize, isize), n: usize, periodic: bool) -> ([usize; 3], usize) {
+    if periodic && range.1 - range.0 >= n as isize {
+        return ([0, 1, 2], n);
+    }
+    let (low, high) = if periodic { range } else { (range.0.max(0), range.1.min(n as isize - 1)) };
+    let mut list = [0; 3];
+    let mut count = 0;
+    for k in low..=high {
+        list[count] = if periodic { k.rem_euclid(n as isize) as usize } else { k as usize };
+        count += 1;
+    }
+    (list, count)
+}
+
 /// The container's periods: the nearest periodic image of a separation, on the axes that wrap
 /// (x without side walls, z without bottom and lid).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,5 +187,29 @@ impl Periods {
             x - period * Real::from(u8::from(x > half)) + period * Real::from(u8::from(x < -half))
         };
         Vec2::new(fold(dr.x, self.period.x, self.half.x), fold(dr.y, self.period.y, self.half.y))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sorted((cells, count): ([usize; 9], usize)) -> Vec<usize> {
+        let mut cells = cells[..count].to_vec();
+        cells.sort();
+        cells
+    }
+
+    /// A block is clipped at walls, wrapped across periodic axes, and covers a periodic axis
+    /// of fewer cells than the block once (each pair of cells is then scanned once).
+    #[test]
+    fn cell_blocks_clip_at_walls_wrap_on_periodic_axes_and_repeat_no_cell() {
+        let walled = Periodic { x: false, z: false };
+        assert_eq!(sorted(cell_block((-1, 1), (-1, 1), (4, 4), walled)), vec![0, 1, 4, 5]);
+        let periodic = Periodic { x: true, z: true };
+        assert_eq!(sorted(cell_block((-1, 1), (-1, 1), (4, 4), periodic)), vec![0, 1, 3, 4, 5, 7, 12, 13, 15]);
+        assert_eq!(sorted(cell_block((0, 2), (-1, 1), (2, 4), periodic)), vec![0, 1, 2, 3, 6, 7]);
+        let sides = Periodic { x: true, z: false };
+        assert_eq!(sorted(cell_block((3, 5), (2, 4), (5, 4), sides)), vec![10, 13, 14, 15, 18, 19]);
     }
 }

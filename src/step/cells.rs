@@ -6,7 +6,7 @@
 //! overlapping, and any number of centres may share a cell.
 
 use crate::math::{Real, Vec2};
-use crate::physics::boundary::Periodic;
+use crate::physics::boundary::{Periodic, cell_block};
 
 /// Disks binned into a rectangular grid: over the whole box on a periodic axis, over the span
 /// of the disks' centres otherwise.
@@ -118,34 +118,8 @@ impl CellList {
     /// The cells around `cell` (itself included), each once, wrapping on periodic axes.
     #[inline]
     pub fn block(&self, cell: usize) -> ([usize; 9], usize) {
-        let (column, row) = (cell % self.columns, cell / self.columns);
-        let (columns, nc) = around(column, self.columns, self.wraps.x);
-        let (rows, nr) = around(row, self.rows, self.wraps.z);
-        let mut out = [0; 9];
-        let mut k = 0;
-        for &r in &rows[..nr] {
-            for &c in &columns[..nc] {
-                out[k] = r * self.columns + c;
-                k += 1;
-            }
-        }
-        (out, k)
-    }
-}
-
-/// Indices k − 1, k, k + 1 within `0..count`, each once: wrapped on a periodic axis, clamped
-/// otherwise.
-#[inline]
-fn around(k: usize, count: usize, wraps: bool) -> ([usize; 3], usize) {
-    if wraps && count >= 3 {
-        ([(k + count - 1) % count, k, (k + 1) % count], 3)
-    } else if wraps {
-        // One or two cells around a periodic axis: each of them once.
-        ([0, 1, 2], count)
-    } else {
-        let low = k.saturating_sub(1);
-        let high = (k + 1).min(count - 1);
-        ([low, low + 1, low + 2], high - low + 1)
+        let (column, row) = ((cell % self.columns) as isize, (cell / self.columns) as isize);
+        cell_block((column - 1, column + 1), (row - 1, row + 1), (self.columns, self.rows), self.wraps)
     }
 }
 
