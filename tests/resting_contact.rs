@@ -123,6 +123,26 @@ impl Observer for Record {
     }
 }
 
+/// The disks of `placement` (a `List([..])`) on a fixed floor in a 10 d × 10 d box, e = 0.5,
+/// no rotation, run for 0.3 of a 0.05 s "cycle" with every collision and frame recorded.
+fn on_a_fixed_floor(placement: &str) -> (vibrobed::event::Report, Record) {
+    let sets = [
+        "restitution=Constant(0.5)".to_string(),
+        "rotation=Off".into(),
+        "drive=Fixed(period_s: 0.05)".into(),
+        format!("disks.placement={placement}"),
+        "container.width_d=10".into(),
+        "container.height_d=10".into(),
+        "run.transient_cycles=0".into(),
+        "run.cycles=0.3".into(),
+    ];
+    let scene = load_scene(None, &sets).expect("valid scene");
+    let mut record = Record::default();
+    let report = simulate(&scene, &Options::default(), &mut record);
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    (report, record)
+}
+
 /// A disk resting on a fixed floor struck obliquely from above (e = 0.5, no rotation): the
 /// impulse presses it into the floor, so it stays resting and takes only the horizontal part;
 /// the floor takes the vertical part. Closed form with the effective mass 1/(1/m + n_x²/m):
@@ -135,20 +155,7 @@ fn a_resting_disk_struck_from_above_stays_resting_and_slides() {
     let (d, g, e) = (300e-6, 9.81, 0.5);
     let (nx, ny) = (-0.4, -(1.0f64 - 0.16).sqrt());
     let top = 2.0;
-    let sets = [
-        "restitution=Constant(0.5)".to_string(),
-        "rotation=Off".into(),
-        "drive=Fixed(period_s: 0.05)".into(),
-        format!("disks.placement=List([(x_d: 5.0, z_d: 0.5), (x_d: {}, z_d: {top})])", 5.0 - nx),
-        "container.width_d=10".into(),
-        "container.height_d=10".into(),
-        "run.transient_cycles=0".into(),
-        "run.cycles=0.3".into(),
-    ];
-    let scene = load_scene(None, &sets).expect("valid scene");
-    let mut record = Record::default();
-    let report = simulate(&scene, &Options::default(), &mut record);
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    let (report, record) = on_a_fixed_floor(&format!("List([(x_d: 5.0, z_d: 0.5), (x_d: {}, z_d: {top})])", 5.0 - nx));
     assert_eq!(report.counters.pressed, 1, "{:?}", report.counters);
     let fall = (top - 0.5 + ny) * d;
     let strike = (2.0 * fall / g).sqrt();
@@ -210,26 +217,12 @@ fn a_free_disk_striking_a_stack_sideways_slowly_shares_its_momentum_with_the_sta
     let gap = 1e-3;
     let flight = gap * d / u;
     let rise = 0.5 * g * flight * flight / d;
-    let sets = [
-        "restitution=Constant(0.5)".to_string(),
-        "rotation=Off".into(),
-        "drive=Fixed(period_s: 0.05)".into(),
-        format!(
-            "disks.placement=List([(x_d: 5.0, z_d: 0.5), (x_d: 5.0, z_d: 1.5), \
-             (x_d: {}, z_d: {}, vx_m_s: {u}, vz_m_s: {})])",
-            5.0 - nx - gap,
-            1.5 - ny - rise,
-            g * flight
-        ),
-        "container.width_d=10".into(),
-        "container.height_d=10".into(),
-        "run.transient_cycles=0".into(),
-        "run.cycles=0.3".into(),
-    ];
-    let scene = load_scene(None, &sets).expect("valid scene");
-    let mut record = Record::default();
-    let report = simulate(&scene, &Options::default(), &mut record);
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    let (report, record) = on_a_fixed_floor(&format!(
+        "List([(x_d: 5.0, z_d: 0.5), (x_d: 5.0, z_d: 1.5), (x_d: {}, z_d: {}, vx_m_s: {u}, vz_m_s: {})])",
+        5.0 - nx - gap,
+        1.5 - ny - rise,
+        g * flight
+    ));
     assert_eq!(report.counters.stacking, 1, "only the top disk rests on another: {:?}", report.counters);
     let strike = *record.pairs.iter().find(|&&t| t > 0.5 * flight).expect("the strike");
     assert!((strike - flight).abs() <= 1e-9 * flight, "struck at {strike} s, not {flight} s");
