@@ -154,6 +154,24 @@ fn classes_that_complete() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// A run of the full corpus that stopped `pinned` at t = 0.868 s: the walled gas at e = 0.3,
+/// seed 3, where a settling that changed velocities only within its tolerance (1e-67 m/s in a
+/// cluster moving at 1e-4 m/s) renewed its members' contacts at one instant, over and over.
+#[test]
+fn the_walled_gas_that_was_pinned_completes() {
+    let overrides = [
+        "seed=3",
+        "run.cycles=0.9",
+        "collapse.response=Tc(contact_fraction: 1e-9)",
+        "restitution=Constant(0.3)",
+        "container.sides=Walls",
+        "bottom=Flat",
+    ];
+    let failures =
+        check(vec![class("gas walled e = 0.3, seed 3", file("scenarios/collapse-cooling-gas.ron", &overrides), false)]);
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 /// The strongly dissipative layers, `Constant(e ≤ 0.5)`, with the TC model's Hertz contact time
 /// of glass: they complete (with the default response they crawl, below).
 #[test]
