@@ -151,10 +151,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.collapse.settled(members.len(), settled.impulses.iter().filter(|&&p| p > 0.0).count(), settled.converged);
         self.counters.disk_disk += 1;
-        self.energy_book.dissipate(dissipated);
-        self.energy_book.work(work);
         let approach = settled.impulses.iter().cloned().fold(0.0, Real::max) / m;
-        observer.collision(&CollisionEvent { time: t, kind, normal_speed: approach, dissipated, work });
+        let event = CollisionEvent { time: t, kind, normal_speed: approach, dissipated, work };
+        self.energy_book.book(&event);
+        observer.collision(&event);
         self.rest_settled(&floored, &pairs, observer);
         for &k in &members {
             self.predict(k);

@@ -75,14 +75,15 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.counters.disk_disk += 1;
         self.counters.halt += u64::from(slow);
-        self.energy_book.dissipate(dissipated);
-        observer.collision(&CollisionEvent {
+        let event = CollisionEvent {
             time: self.now,
             kind: CollisionKind::Pair(pair.0, pair.1),
             normal_speed: approach,
             dissipated,
             work: 0.0,
-        });
+        };
+        self.energy_book.book(&event);
+        observer.collision(&event);
         for (stack, _) in &groups {
             for &k in stack {
                 self.predict(k);
@@ -164,18 +165,16 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         self.set_motion(free, after);
         self.counters.disk_disk += 1;
-        if pressing {
-            self.counters.pressed += 1;
-        }
-        self.energy_book.dissipate(dissipated);
-        self.energy_book.work(work);
-        observer.collision(&CollisionEvent {
+        self.counters.pressed += u64::from(pressing);
+        let event = CollisionEvent {
             time: self.now,
             kind: CollisionKind::Pair(i, j),
             normal_speed: approach,
             dissipated,
             work,
-        });
+        };
+        self.energy_book.book(&event);
+        observer.collision(&event);
         self.predict(free);
         for &k in &stack {
             self.predict(k);
