@@ -191,7 +191,7 @@ struct ThreeDiskRun {
 fn run_three(base: &Scene, e: f64, response: CollapseResponse) -> ThreeDiskRun {
     let mut scene = base.clone();
     scene.restitution = Restitution::Constant(e);
-    scene.collapse.response = response;
+    scene.collapse.response = Some(response);
     let mut counter = CollisionCounter::default();
     let report = simulate(&scene, &Options::default(), &mut counter);
     let mut disks: Vec<(f64, f64)> = report.final_state.iter().map(|(p, v, _)| (p.x, v.x)).collect();
@@ -714,7 +714,7 @@ fn column_scene(base: &Scene, job: &ColumnJob) -> Scene {
     let Drive::Sine { frequency_hz, .. } = base.drive else { panic!("the column scene has a Sine drive") };
     scene.drive = Drive::Sine { frequency_hz, gamma: job.gamma };
     scene.restitution = Restitution::Constant(job.e);
-    scene.collapse.response = job.config.response;
+    scene.collapse.response = Some(job.config.response);
     if !job.config.resting {
         scene.resting.speed_m_s = 0.0;
     }
@@ -1225,7 +1225,7 @@ fn cooling_gas(out: &Path, tables: &mut String) -> Result<()> {
     let runs = parallel_map(&jobs, |&(e, response)| {
         let mut scene = base.clone();
         scene.restitution = Restitution::Constant(e);
-        scene.collapse.response = response;
+        scene.collapse.response = Some(response);
         let mut cooling = Cooling::new((n / 20) as u64);
         let report = simulate(&scene, &Options::default(), &mut cooling);
         GasRun::new(e, response, report, cooling, mass)

@@ -240,7 +240,7 @@ fn scene(start: &Start, verdict: &Verdict, response: CollapseResponse) -> Scene 
     scene.rotation = Rotation::Off;
     scene.run = Run { transient_cycles: 0.0, cycles: 1.0, max_events: Some(1_000_000), checkpoint_every_cycles: None };
     scene.sampling = Sampling { frames_per_period: 1, period_cycles: 1 };
-    scene.collapse = Collapse { response };
+    scene.collapse = Collapse { response: Some(response) };
     scene
 }
 
@@ -290,13 +290,13 @@ proptest! {
     #[test]
     fn three_disks_on_a_line(start in starts(Line::Three)) {
         check(&start, CollapseResponse::Stop)?;
-        check(&start, CollapseResponse::default())?;
+        check(&start, CollapseResponse::UNIT_FREE_TC)?;
     }
 
     #[test]
     fn two_disks_against_a_wall(start in starts(Line::Wall)) {
         check(&start, CollapseResponse::Stop)?;
-        check(&start, CollapseResponse::default())?;
+        check(&start, CollapseResponse::UNIT_FREE_TC)?;
     }
 }
 

@@ -232,7 +232,7 @@ fn three_on_a_line(e: f64, response: CollapseResponse) -> (Report, Log) {
     scene.drive = Drive::Fixed { period_s: D / u };
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(e);
-    scene.collapse = Collapse { response };
+    scene.collapse = Collapse { response: Some(response) };
     run(scene, 1_000)
 }
 
@@ -299,7 +299,7 @@ fn three_on_a_line_collapse_below_the_threshold() {
     // With the default response the collapse, once at one instant, is settled at once: the
     // three move on together at their centre of mass velocity (0 here), where the sequence
     // left them 1e-7 u apart in speed.
-    let (report, _) = three_on_a_line(e, CollapseResponse::default());
+    let (report, _) = three_on_a_line(e, CollapseResponse::UNIT_FREE_TC);
     assert_completed(&report, 1_000);
     // One episode, the one round-off ends, which one settling then takes over: the collapse is
     // filed once.
@@ -494,14 +494,14 @@ fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
 fn disk_struck_from_both_sides_at_once() {
     let u = 0.1;
     for (e, response) in
-        [(1.0, CollapseResponse::Stop), (0.5, CollapseResponse::Stop), (0.5, CollapseResponse::default())]
+        [(1.0, CollapseResponse::Stop), (0.5, CollapseResponse::Stop), (0.5, CollapseResponse::UNIT_FREE_TC)]
     {
         let list = vec![disk(3.0, 5.0, u, 0.0), disk(5.0, 5.0, 0.0, 0.0), disk(7.0, 5.0, -u, 0.0)];
         let mut scene = list_scene(list, 20.0, 10.0, 1.0);
         scene.name = format!("struck from both sides, e = {e}, {response:?}");
         scene.gravity_m_s2 = 0.0;
         scene.restitution = Restitution::Constant(e);
-        scene.collapse.response = response;
+        scene.collapse.response = Some(response);
         // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
         let budget = 1_000;
         let (report, log) = run(scene, budget);
@@ -677,7 +677,7 @@ fn corner_trap_is_gone() {
     let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
     scene.name = "paper corner, Stop".into();
     scene.disks.velocities = InitialVelocities::Rest;
-    scene.collapse.response = CollapseResponse::Stop;
+    scene.collapse.response = Some(CollapseResponse::Stop);
     let budget = 2_000_000;
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
@@ -738,16 +738,23 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
 // ---------------------------------------------------------------------------------------------
 // 14. A crawl ends the run instead of running forever.
 
-/// The paper's scene with `Constant(0)` (2500 disks, from rest) crawls after about 1.1 cycles:
-/// the layer, just off the plate, is a dense cluster whose collisions, perfectly plastic, make
-/// millions of events while simulated time barely moves (persistent contact among free disks is
-/// not modelled yet). It stops `Crawling` within 8 windows of 2²⁰ events of the crawl, naming
-/// the disks, at the place they are. (Until the strike from above kept resting disks resting,
+/// The paper's scene with `Constant(0)` (2500 disks, from rest) and the TC rule without a
+/// contact time (not this law's default, the Hertz time) crawls after about 1.1 cycles: the
+/// layer, just off the plate, is a dense cluster whose collisions, perfectly plastic, make
+/// millions of events while simulated time barely moves. It stops `Crawling` within 8 windows
+/// of 2²⁰ events of the crawl, naming the disks, at the place they are. (Until the strike from above kept resting disks resting,
 /// the structured bottom with smooth walls crawled so; it now runs.)
 #[test]
 fn a_crawl_is_reported_not_run_forever() {
-    let overrides: Vec<String> =
-        ["restitution=Constant(0.0)", "run.transient_cycles=0", "run.cycles=5"].iter().map(|s| s.to_string()).collect();
+    let overrides: Vec<String> = [
+        "restitution=Constant(0.0)",
+        "collapse.response=Tc(contact_fraction: 1e-9)",
+        "run.transient_cycles=0",
+        "run.cycles=5",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     let mut scene = vibrobed::scene::load_scene(None, &overrides).unwrap();
     let budget = 40_000_000;
     scene.run.max_events = Some(budget);

@@ -98,7 +98,7 @@ fn oracle_scene(cycles: Real, frames_per_cycle: u32) -> Scene {
     s.run = model::Run { transient_cycles: 0.0, cycles, max_events: None, checkpoint_every_cycles: None };
     s.sampling = model::Sampling { frames_per_period: frames_per_cycle, period_cycles: 1 };
     // The pure model, without the TC regularisation (the reference does not implement it).
-    s.collapse.response = model::CollapseResponse::Stop;
+    s.collapse.response = Some(model::CollapseResponse::Stop);
     s.resting.speed_m_s = 0.0;
     let issues: Vec<String> = validate(&s).into_iter().map(|i| format!("{}: {}", i.path, i.message)).collect();
     assert!(issues.is_empty(), "{issues:?}");

@@ -183,6 +183,8 @@ fn a_disk_in_a_corner_gets_no_tangential_impulse() {
     let (e, u) = (0.5, 0.05);
     let sets = [
         "restitution=Constant(0.5)".to_string(),
+        // Not this law's default, the Hertz time, which makes the second contact elastic.
+        "collapse.response=Tc(contact_fraction: 1e-9)".into(),
         "gravity_m_s2=0".into(),
         "drive=Fixed(period_s: 0.05)".into(),
         format!("disks.placement=List([(x_d: 2.5, z_d: 7.5, vx_m_s: {}, vz_m_s: {u})])", -u),

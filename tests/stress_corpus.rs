@@ -4,9 +4,9 @@
 //! most 1e-11 d and the energy ledger closes to 1e-11; the paper scene's variants also make at
 //! most 5 times the events per cycle of the paper scene with its own law.
 //!
-//! The strongly dissipative layers meet them with the Hertz contact time; with the default
-//! response they do not (`dissipative_layers_with_the_default_response`, ignored: `cargo test
-//! --release --test stress_corpus -- --ignored --nocapture` shows where each stands). The full corpus (3–5 seeds, 20 cycles) is
+//! A constant restitution below 1 runs with its default response, the Hertz contact time of
+//! glass; the strongly dissipative layers (`Constant(e ≤ 0.5)`) need it: with the TC rule for
+//! collapse in progress alone they crawl. The full corpus (5 seeds, 20 cycles) is
 //! `validation/hard-cases/stress.sh`.
 
 mod common;
@@ -24,8 +24,6 @@ const LEDGER: f64 = 1e-11;
 const EVENTS_PER_CYCLE: f64 = 5.0;
 /// No class needs anywhere near this many events in its short form.
 const BUDGET: u64 = 20_000_000;
-/// The TC model with the Hertz contact time of glass.
-const GLASS: &str = "collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)";
 
 /// A class: its label and scene (seed 1, short).
 struct Class {
@@ -172,29 +170,15 @@ fn the_walled_gas_that_was_pinned_completes() {
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
-/// The strongly dissipative layers, `Constant(e ≤ 0.5)`, with the TC model's Hertz contact time
-/// of glass: they complete (with the default response they crawl, below).
+/// The strongly dissipative layers, `Constant(e ≤ 0.5)`, with their default response, the TC
+/// model's Hertz contact time of glass: they complete (with the TC rule for collapse in
+/// progress alone they crawl: `tests/hard_cases.rs`, `a_crawl_is_reported_not_run_forever`).
 #[test]
-fn dissipative_layers_complete_with_the_hertz_contact_time() {
+fn dissipative_layers_complete_with_the_default_response() {
     let classes: Vec<Class> = [0.0, 0.3, 0.5]
         .map(|e| {
             let restitution = format!("restitution=Constant({e})");
-            class(format!("paper scene, Constant({e}), Hertz"), paper_short(&[&restitution, GLASS]), true)
-        })
-        .into();
-    let failures = check(classes);
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
-}
-
-/// The same layers with the default response, whose TC rule acts on collapse in progress only:
-/// they crawl just after they leave the plate, a dense free cluster whose collisions make
-/// millions of events while time barely moves. Kept to show where the collapse-only rule ends.
-#[test]
-#[ignore = "the free-time TC rule alone does not regularise a dense dissipative layer: these crawl"]
-fn dissipative_layers_with_the_default_response() {
-    let classes: Vec<Class> = [0.0, 0.3, 0.5]
-        .map(|e| {
-            class(format!("paper scene, Constant({e})"), paper_short(&[&format!("restitution=Constant({e})")]), true)
+            class(format!("paper scene, Constant({e})"), paper_short(&[&restitution]), true)
         })
         .into();
     let failures = check(classes);

@@ -108,7 +108,7 @@ pub fn summary(scene: &Scene) -> String {
         "sampling",
         format!("{} frames per {} cycles", scene.sampling.frames_per_period, scene.sampling.period_cycles),
     );
-    let response = match scene.collapse.response {
+    let response = match scene.collapse.response(&scene.restitution) {
         CollapseResponse::Stop => "stop at the first episode".to_string(),
         CollapseResponse::Tc { contact_fraction } => {
             format!("TC model, t_c = {contact_fraction:e} of each disk's free time")

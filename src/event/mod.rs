@@ -158,6 +158,7 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
         let scene = self.scene;
         let d = scene.disks.diameter_m;
         let period = scene.drive.period_s();
+        let response = scene.collapse.response(&scene.restitution);
         let schedule = Schedule::of(scene);
         let setup = EngineSetup {
             disk: disk_properties(scene),
@@ -172,14 +173,14 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
             stall_span: 1e-9 * period,
             full_checks: self.options.full_checks,
             collapse: CollapseRules {
-                contact: match scene.collapse.response {
+                contact: match response {
                     model::CollapseResponse::Stop => ContactDuration::Off,
                     model::CollapseResponse::Tc { contact_fraction } => ContactDuration::FreeTime(contact_fraction),
                     model::CollapseResponse::Hertz { young_pa, poisson } => {
                         ContactDuration::Hertz(HertzTime::of(d, scene.disks.mass_kg, young_pa, poisson))
                     }
                 },
-                stop: scene.collapse.response == model::CollapseResponse::Stop,
+                stop: response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,
             periodic: Periodic::of(scene),

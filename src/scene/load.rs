@@ -94,7 +94,8 @@ fn parse_and_override(
     {
         return Err(issue_error(origin, &map, &[], issue));
     }
-    let (scene, applied) = overrides::apply_overrides(scene, overrides)?;
+    let (mut scene, applied) = overrides::apply_overrides(scene, overrides)?;
+    scene.collapse.response = Some(scene.collapse.response(&scene.restitution));
     Ok((scene, map, applied))
 }
 
@@ -198,6 +199,21 @@ mod tests {
         let map = SourceMap::new(PAPER_SCENE);
         assert!(map.locate("drive.gamma").is_some());
         assert!(map.locate("rotation.delta").is_some());
+    }
+
+    /// The collapse response a scene does not name is the default for its restitution law, and
+    /// the loaded scene names it (so scene.ron does); one it names is kept.
+    #[test]
+    fn the_default_collapse_response_follows_the_restitution_law() {
+        use crate::scene::model::CollapseResponse;
+        let response = |sets: &[&str]| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            load_scene(None, &sets).unwrap().collapse.response
+        };
+        assert_eq!(response(&[]), Some(CollapseResponse::UNIT_FREE_TC));
+        assert_eq!(response(&["restitution=Constant(0.3)"]), Some(CollapseResponse::GLASS));
+        assert_eq!(response(&["restitution=Constant(1.0)"]), Some(CollapseResponse::UNIT_FREE_TC));
+        assert_eq!(response(&["restitution=Constant(0.3)", "collapse.response=Stop"]), Some(CollapseResponse::Stop));
     }
 
     fn error(text: &str, overrides: &[&str]) -> String {

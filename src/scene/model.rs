@@ -126,9 +126,25 @@ impl Default for Resting {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Collapse {
-    /// What the engine does about collapse.
+    /// What the engine does about collapse; None: the default for the restitution law,
+    /// [`Collapse::response`] (a loaded scene has it filled in, so scene.ron names it).
     #[serde(default)]
-    pub response: CollapseResponse,
+    pub response: Option<CollapseResponse>,
+}
+
+impl Collapse {
+    /// The response that runs: the scene's, or the default for `restitution`. The paper's law,
+    /// whose coefficient rises to 1 at low speeds (itself a model of the soft contact), gets the
+    /// TC rule in each disk's own time scale, which leaves a finite collision sequence alone; a
+    /// constant coefficient below 1 gets the Hertz contact time of glass: without a contact
+    /// duration its dense layers collapse cluster by cluster and crawl (README, "Inelastic
+    /// collapse and the TC model").
+    pub fn response(&self, restitution: &Restitution) -> CollapseResponse {
+        self.response.unwrap_or(match restitution {
+            Restitution::Constant(e) if *e < 1.0 => CollapseResponse::GLASS,
+            _ => CollapseResponse::UNIT_FREE_TC,
+        })
+    }
 }
 
 /// The response to inelastic collapse.
@@ -160,12 +176,14 @@ pub enum CollapseResponse {
     },
 }
 
-impl Default for CollapseResponse {
-    fn default() -> Self {
-        // Far below the factor (about 1e-6) by which a finite collision sequence near the
-        // collapse threshold shrinks a disk's intervals: the rule leaves those alone.
-        CollapseResponse::Tc { contact_fraction: 1e-9 }
-    }
+impl CollapseResponse {
+    /// The TC rule for collapse in progress, with a contact fraction far below the factor (about
+    /// 1e-6) by which a finite collision sequence near the collapse threshold shrinks a disk's
+    /// intervals: the rule leaves those alone.
+    pub const UNIT_FREE_TC: CollapseResponse = CollapseResponse::Tc { contact_fraction: 1e-9 };
+    /// The TC rule with the Hertz contact time of glass (E = 63 GPa, ν = 0.23), the material of
+    /// the disks' default mass.
+    pub const GLASS: CollapseResponse = CollapseResponse::Hertz { young_pa: 6.3e10, poisson: 0.23 };
 }
 
 /// Number, size and initial state of the (identical) disks.

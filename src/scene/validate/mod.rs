@@ -184,7 +184,7 @@ fn floats(scene: &Scene) -> Vec<(String, f64)> {
     put("statistics.cell_width_d", s.cell_width_d);
     put("statistics.cell_height_d", s.cell_height_d);
     put("statistics.mach_min_count", s.mach_min_count);
-    match scene.collapse.response {
+    match scene.collapse.response(&scene.restitution) {
         CollapseResponse::Tc { contact_fraction } => put("collapse.response.contact_fraction", contact_fraction),
         CollapseResponse::Hertz { young_pa, poisson } => {
             put("collapse.response.young_pa", young_pa);
@@ -290,7 +290,7 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
         }
     }
     v.within("resting.speed_m_s", scene.resting.speed_m_s, RESTING_SPEED_M_S, "m/s; 0 turns resting contact off");
-    match scene.collapse.response {
+    match scene.collapse.response(&scene.restitution) {
         CollapseResponse::Tc { contact_fraction } => {
             v.within("collapse.response.contact_fraction", contact_fraction, CONTACT_FRACTION, "of a disk's free time");
         }
