@@ -33,6 +33,9 @@ pub struct CollapseRules {
     pub contact: ContactDuration,
     /// Stop the run at the first episode (otherwise record it and go on).
     pub stop: bool,
+    /// The round-off of positions in the container (16 ulps of its largest coordinate), in m:
+    /// a gap that closes by less between two collisions is not resolved (see `wedged`).
+    pub resolution: Real,
 }
 
 /// The TC model's contact duration.
@@ -120,6 +123,18 @@ struct Burst {
     free_time: Real,
     /// When its latest Hertz contact ends (with [`ContactDuration::Hertz`]; 0 otherwise).
     contact_until: Real,
+    /// Collisions in a row each with another body than the one before, so soon after it that
+    /// the gap closed by less than the positions' round-off in between (see `wedged`).
+    wedge: u32,
+}
+
+impl Burst {
+    /// Whether a collision with `partner` at `now` and normal speed `speed` wedges the disk:
+    /// another body than its latest collision's, the gap closing by at most `resolution` since.
+    #[inline]
+    fn wedges(&self, partner: u32, now: Real, speed: Real, resolution: Real) -> bool {
+        !self.speeds[0].is_nan() && self.partner != partner && (now - self.last) * speed <= resolution
+    }
 }
 
 /// A collision as the collapse watch sees it.
@@ -197,6 +212,7 @@ impl CollapseLog {
             filed: false,
             free_time: 0.0,
             contact_until: 0.0,
+            wedge: 0,
         };
         CollapseLog {
             rules,
@@ -241,6 +257,24 @@ impl CollapseLog {
         !self.rules.stop && disks.iter().any(|&i| self.bursts[i].run >= ACCUMULATING && self.bursts[i].last == now)
     }
 
+    /// Whether a collision of `disks` (a pair, or one disk with the container) at `now`,
+    /// approaching at `approach`, wedges one of them for the [`ACCUMULATING`]th time in a row:
+    /// each collision with another body than the one before, so soon after it that the gap
+    /// closed by less than the positions' round-off, the disk touching both to working
+    /// precision. Such a disk alternates between two contacts that double precision cannot
+    /// tell apart (a free disk pressed between a halted stack and its neighbour, its x no longer
+    /// moving at all while the bottom lifts the stack past it), so its cluster is settled at
+    /// once, as a collapse at one instant is; never when the response is to stop.
+    #[inline]
+    pub fn wedged(&self, disks: &[usize], now: Real, approach: Real) -> bool {
+        !self.rules.stop
+            && disks.iter().enumerate().any(|(k, &i)| {
+                let partner = if disks.len() == 2 { disks[1 - k] as u32 } else { CONTAINER };
+                let burst = &self.bursts[i];
+                burst.wedge + 1 >= ACCUMULATING && burst.wedges(partner, now, approach, self.rules.resolution)
+            })
+    }
+
     /// Books a cluster of `disks` disks settled at once, `impulses` of its contacts pushed
     /// apart, and whether the settling converged.
     pub fn settled(&mut self, disks: usize, impulses: usize, converged: bool) {
@@ -273,7 +307,10 @@ impl CollapseLog {
     #[inline]
     pub fn record(&mut self, side: Side, now: Real, impact: Impact) -> Option<Recorded> {
         let burst = &mut self.bursts[side.disk];
-        burst.partner = side.partner.map_or(CONTAINER, |k| k as u32);
+        let partner = side.partner.map_or(CONTAINER, |k| k as u32);
+        let wedged = burst.wedges(partner, now, impact.speed, self.rules.resolution);
+        burst.wedge = if wedged { burst.wedge + 1 } else { 0 };
+        burst.partner = partner;
         let interval = now - burst.last;
         let accumulating = impact.speed < burst.speeds[1] || interval == 0.0;
         burst.run = if accumulating { burst.run + 1 } else { 0 };
@@ -328,7 +365,10 @@ mod tests {
     use super::*;
 
     fn log(contact_fraction: Real) -> CollapseLog {
-        CollapseLog::new(CollapseRules { contact: ContactDuration::FreeTime(contact_fraction), stop: false }, 1)
+        CollapseLog::new(
+            CollapseRules { contact: ContactDuration::FreeTime(contact_fraction), stop: false, resolution: 0.0 },
+            1,
+        )
     }
 
     /// Disk 0 against the container.
@@ -337,6 +377,40 @@ mod tests {
     /// An impact at `speed` among velocities of magnitude 1.
     fn at(speed: Real) -> Impact {
         Impact { speed, velocities: [Vec2::new(1.0, 0.0), Vec2::zeros()], regularised: false }
+    }
+
+    /// Disk 0 struck alternately by disks 1 and 2 at `speed`, `interval` apart, `times` times,
+    /// in a container whose positions resolve 1e-16 m; whether its next collision, with the
+    /// disk before the last, is wedged.
+    fn alternating(interval: Real, speed: Real, times: usize, stop: bool) -> bool {
+        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop, resolution: 1e-16 };
+        let mut log = CollapseLog::new(rules, 3);
+        let mut now = 1.0;
+        for k in 0..times {
+            let partner = 1 + k % 2;
+            log.record(Side { disk: 0, partner: Some(partner), touching_previous: false }, now, at(speed));
+            now += interval;
+        }
+        log.wedged(&[0, 1 + times % 2], now, speed)
+    }
+
+    #[test]
+    fn a_disk_alternating_between_contacts_the_positions_cannot_resolve_is_wedged() {
+        // Closing 1e-19 m between collisions: wedged from the eighth in a row on.
+        assert!(!alternating(1e-13, 1e-6, 7, false));
+        assert!(alternating(1e-13, 1e-6, 8, false));
+        assert!(alternating(1e-13, 1e-6, 100, false));
+        // Closing 1e-15 m, resolved: a finite sequence, never.
+        assert!(!alternating(1e-9, 1e-6, 100, false));
+        // Never with the response to stop.
+        assert!(!alternating(1e-13, 1e-6, 100, true));
+        // The same partner again is no wedge (the hard-disk law resolves a pair alone).
+        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop: false, resolution: 1e-16 };
+        let mut log = CollapseLog::new(rules, 2);
+        for k in 0..20 {
+            log.record(Side { disk: 0, partner: Some(1), touching_previous: false }, 1.0 + k as Real * 1e-13, at(1e-6));
+        }
+        assert!(!log.wedged(&[0, 1], 1.0 + 20.0 * 1e-13, 1e-6));
     }
 
     #[test]
@@ -465,7 +539,8 @@ mod tests {
     #[test]
     fn a_collision_within_the_hertz_contact_of_the_previous_one_is_elastic() {
         let hertz = HertzTime { disk: 2e-6, surface: 1e-6 };
-        let mut log = CollapseLog::new(CollapseRules { contact: ContactDuration::Hertz(hertz), stop: false }, 2);
+        let mut log =
+            CollapseLog::new(CollapseRules { contact: ContactDuration::Hertz(hertz), stop: false, resolution: 0.0 }, 2);
         let pair = |disk, partner| Side { disk, partner: Some(partner), touching_previous: false };
         // Disks 0 and 1 collide at u = 1 at t = 1: both in contact for 2e-6 s.
         log.record(pair(0, 1), 1.0, at(1.0));

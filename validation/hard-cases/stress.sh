@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The stress corpus of issue 11, run with the release binary: every hard scene class, seeds 1-5
 # (the five the issue asks; SEEDS="1 2 3" and SEEDS="4 5" in two shells use both cores), 20 cycles (or the scene's length), each run
-# limited to LIMIT=60 s of wall time (LIMIT_HERTZ=300 s for the dissipative layers with the
-# Hertz contact time; timeout's SIGTERM makes the run checkpoint and stop
+# limited to LIMIT=60 s of wall time (LIMIT_HERTZ=300 s for the dissipative layers, Constant(e <= 0.5); timeout's SIGTERM makes the run checkpoint and stop
 # `interrupted`, which the table reports as the time limit). Writes
 # runs.csv (one row per run) and table.md (per class: how the runs ended, wall time, events per
 # cycle, the TC-regularised fraction of collisions, collapse episodes, deepest overlap, ledger).
 # Resumable: a run whose summary.json exists is not run again (delete out/ to start over).
+# ONLY: a regex of the run labels to run (default: all).
 # Usage: cargo build --release && bash validation/hard-cases/stress.sh
 set -uo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
@@ -21,6 +21,7 @@ SHORT=(--set run.transient_cycles=0 --set run.cycles=20)
 # one CLASS LABEL [vibrobed run arguments...]: the run of one seed each.
 one() {
   local class="$1" label="$2"; shift 2
+  [[ "$label" =~ ${ONLY:-.} ]] || return 0
   for seed in "${SEEDS[@]}"; do
     local dir="$OUT/$label-s$seed"
     [[ -f "$dir/summary.json" ]] && continue
@@ -31,14 +32,16 @@ one() {
   done
 }
 
-for e in 0.0 0.3 0.5 0.75 0.9; do one "paper, Constant(e)" "paper-e$e" "${SHORT[@]}" --set "restitution=Constant($e)"; done
-one "paper, its law" "paper-law" "${SHORT[@]}"
-# The same with the TC model's Hertz contact time of glass (README, "Inelastic collapse and the
-# TC model"); the strongly dissipative layers take longer than the limit of the others.
-GLASS='collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)'
+# A constant restitution runs with its default response, the TC model's Hertz contact time of
+# glass (README, "Inelastic collapse and the TC model"); the strongly dissipative layers take
+# longer than the limit of the others.
 for e in 0.0 0.3 0.5; do
-  LIMIT=${LIMIT_HERTZ:-300} one "paper, Constant(e), Hertz" "paper-e$e-hertz" "${SHORT[@]}" --set "restitution=Constant($e)" --set "$GLASS"
+  LIMIT=${LIMIT_HERTZ:-300} one "paper, Constant(e)" "paper-e$e" "${SHORT[@]}" --set "restitution=Constant($e)"
 done
+for e in 0.75 0.9; do one "paper, Constant(e)" "paper-e$e" "${SHORT[@]}" --set "restitution=Constant($e)"; done
+one "paper, its law" "paper-law" "${SHORT[@]}"
+# The paper's law with the Hertz contact time of glass (not its default).
+GLASS='collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)'
 one "paper, its law, Hertz" "paper-law-hertz" "${SHORT[@]}" --set "$GLASS"
 for g in 0.5 0.9 1.2 20; do one "paper, Γ" "paper-gamma$g" "${SHORT[@]}" --set "drive.gamma=$g"; done
 for walls in Reverse Smooth; do

@@ -37,11 +37,14 @@ struct Cluster {
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Whether a contact of `disks` approaching at `approach` (computed from `velocities`)
     /// has its cluster settled at once: their collapse has reached one instant (see
-    /// `CollapseLog::persists`) and the approach is above the round-off of the velocities
+    /// `CollapseLog::persists`) or a disk is wedged between two contacts the positions cannot
+    /// tell apart (`CollapseLog::wedged`), and the approach is above the round-off of the velocities
     /// (below it, an ordinary collision, whose impulse rounds away or parts them, ends it).
     #[inline]
     pub(super) fn settles(&self, disks: &[usize], approach: Real, velocities: [Vec2; 2]) -> bool {
-        approach > 0.0 && self.collapse.persists(disks, self.now) && approach > round_off(velocities[0], velocities[1])
+        approach > 0.0
+            && (self.collapse.persists(disks, self.now) || self.collapse.wedged(disks, self.now, approach))
+            && approach > round_off(velocities[0], velocities[1])
     }
 
     /// Settles the cluster of disks touching `seeds` (and each other) at once, with the
