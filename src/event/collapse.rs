@@ -33,9 +33,6 @@ pub struct CollapseRules {
     pub contact: ContactDuration,
     /// Stop the run at the first episode (otherwise record it and go on).
     pub stop: bool,
-    /// The round-off of positions in the container (16 ulps of its largest coordinate), in m:
-    /// a gap that closes by less between two collisions is not resolved (see `wedged`).
-    pub resolution: Real,
 }
 
 /// The TC model's contact duration.
@@ -181,6 +178,9 @@ pub struct Recorded {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct CollapseLog {
     rules: CollapseRules,
+    /// The round-off of positions in the container, in m: a gap that closes by less between
+    /// two collisions is not resolved (see `wedged`).
+    resolution: Real,
     bursts: Vec<Burst>,
     /// Episodes detected.
     pub episodes: u64,
@@ -201,8 +201,9 @@ pub struct CollapseLog {
 }
 
 impl CollapseLog {
-    /// A log for `disks` disks that have not collided yet.
-    pub fn new(rules: CollapseRules, disks: usize) -> Self {
+    /// A log for `disks` disks that have not collided yet, in a container whose positions are
+    /// resolved to `resolution` (m).
+    pub fn new(rules: CollapseRules, disks: usize, resolution: Real) -> Self {
         let quiet = Burst {
             last: 0.0,
             intervals: [Real::NAN; 3],
@@ -216,6 +217,7 @@ impl CollapseLog {
         };
         CollapseLog {
             rules,
+            resolution,
             bursts: vec![quiet; disks],
             episodes: 0,
             first: None,
@@ -271,7 +273,7 @@ impl CollapseLog {
             && disks.iter().enumerate().any(|(k, &i)| {
                 let partner = if disks.len() == 2 { disks[1 - k] as u32 } else { CONTAINER };
                 let burst = &self.bursts[i];
-                burst.wedge + 1 >= ACCUMULATING && burst.wedges(partner, now, approach, self.rules.resolution)
+                burst.wedge + 1 >= ACCUMULATING && burst.wedges(partner, now, approach, self.resolution)
             })
     }
 
@@ -308,7 +310,7 @@ impl CollapseLog {
     pub fn record(&mut self, side: Side, now: Real, impact: Impact) -> Option<Recorded> {
         let burst = &mut self.bursts[side.disk];
         let partner = side.partner.map_or(CONTAINER, |k| k as u32);
-        let wedged = burst.wedges(partner, now, impact.speed, self.rules.resolution);
+        let wedged = burst.wedges(partner, now, impact.speed, self.resolution);
         burst.wedge = if wedged { burst.wedge + 1 } else { 0 };
         burst.partner = partner;
         let interval = now - burst.last;
@@ -365,10 +367,7 @@ mod tests {
     use super::*;
 
     fn log(contact_fraction: Real) -> CollapseLog {
-        CollapseLog::new(
-            CollapseRules { contact: ContactDuration::FreeTime(contact_fraction), stop: false, resolution: 0.0 },
-            1,
-        )
+        CollapseLog::new(CollapseRules { contact: ContactDuration::FreeTime(contact_fraction), stop: false }, 1, 0.0)
     }
 
     /// Disk 0 against the container.
@@ -383,8 +382,8 @@ mod tests {
     /// in a container whose positions resolve 1e-16 m; whether its next collision, with the
     /// disk before the last, is wedged.
     fn alternating(interval: Real, speed: Real, times: usize, stop: bool) -> bool {
-        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop, resolution: 1e-16 };
-        let mut log = CollapseLog::new(rules, 3);
+        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop };
+        let mut log = CollapseLog::new(rules, 3, 1e-16);
         let mut now = 1.0;
         for k in 0..times {
             let partner = 1 + k % 2;
@@ -405,8 +404,8 @@ mod tests {
         // Never with the response to stop.
         assert!(!alternating(1e-13, 1e-6, 100, true));
         // The same partner again is no wedge (the hard-disk law resolves a pair alone).
-        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop: false, resolution: 1e-16 };
-        let mut log = CollapseLog::new(rules, 2);
+        let rules = CollapseRules { contact: ContactDuration::FreeTime(1e-9), stop: false };
+        let mut log = CollapseLog::new(rules, 2, 1e-16);
         for k in 0..20 {
             log.record(Side { disk: 0, partner: Some(1), touching_previous: false }, 1.0 + k as Real * 1e-13, at(1e-6));
         }
@@ -539,8 +538,7 @@ mod tests {
     #[test]
     fn a_collision_within_the_hertz_contact_of_the_previous_one_is_elastic() {
         let hertz = HertzTime { disk: 2e-6, surface: 1e-6 };
-        let mut log =
-            CollapseLog::new(CollapseRules { contact: ContactDuration::Hertz(hertz), stop: false, resolution: 0.0 }, 2);
+        let mut log = CollapseLog::new(CollapseRules { contact: ContactDuration::Hertz(hertz), stop: false }, 2, 0.0);
         let pair = |disk, partner| Side { disk, partner: Some(partner), touching_previous: false };
         // Disks 0 and 1 collide at u = 1 at t = 1: both in contact for 2e-6 s.
         log.record(pair(0, 1), 1.0, at(1.0));

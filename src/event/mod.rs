@@ -23,7 +23,7 @@ use crate::resumable::{Resumable, fraction_of};
 use crate::scene::initial::initial_disks;
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
-use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime, ROUND_OFF_ULPS};
+use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};
 use counters::Counters;
 use engine::{Engine, EngineSetup, EngineState, Stop};
 use std::marker::PhantomData;
@@ -181,9 +181,6 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
                     }
                 },
                 stop: response == model::CollapseResponse::Stop,
-                resolution: ROUND_OFF_ULPS
-                    * Real::EPSILON
-                    * (scene.container.width_d * d).max(scene.container.height_d * d + amplitude.abs()),
             },
             resting_speed: scene.resting.speed_m_s,
             periodic: Periodic::of(scene),

@@ -190,6 +190,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         let wall_columns = if setup.periodic.x { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
         let n = initial.len();
+        // The container's farthest point: its positions are resolved to the round-off there.
+        let container_corner = Vec2::new(setup.width, setup.height + setup.amplitude);
         let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
         let mut engine = Engine {
             law,
@@ -214,7 +216,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             counters: Counters::default(),
             energy_book: EnergyBook::default(),
             max_overlap: 0.0,
-            collapse: CollapseLog::new(setup.collapse, n),
+            collapse: CollapseLog::new(setup.collapse, n, positions_round_off([container_corner])),
             structure,
             window_start: (0, 0.0),
             pace: Pace::new(n),
