@@ -238,3 +238,98 @@ fn a_free_disk_striking_a_stack_sideways_slowly_shares_its_momentum_with_the_sta
     assert!((velocities[2] - striker).norm() <= 1e-9 * u, "striking disk: {:?}, expected {striker:?}", velocities[2]);
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
 }
+
+/// One frame: time, plate height, plate velocity, and each disk's height and vertical velocity.
+type LidFrame = (Real, Real, Real, Vec<(Real, Real)>);
+
+/// Takeoffs and frames.
+#[derive(Default)]
+struct LidRecord {
+    takeoffs: Vec<Real>,
+    frames: Vec<LidFrame>,
+}
+
+impl Observer for LidRecord {
+    fn takeoff(&mut self, _disk: usize, time: Real) {
+        self.takeoffs.push(time);
+    }
+    fn frame(&mut self, frame: &vibrobed::observer::Frame<'_>) {
+        let disks = frame.positions.iter().zip(frame.velocities).map(|(p, v)| (p.y, v.y)).collect();
+        self.frames.push((frame.time, frame.plate_height, frame.plate_velocity, disks));
+    }
+}
+
+/// The disks of `placement` in a container 20 d wide and `height_d` tall at Γ = 3, 20 Hz, with
+/// constant restitution `e` and no rotation, for 10 cycles.
+fn under_a_low_lid(placement: &str, height_d: f64, e: f64) -> (vibrobed::event::Report, LidRecord) {
+    let sets = [
+        format!("restitution=Constant({e})"),
+        "rotation=Off".into(),
+        "drive.gamma=3".into(),
+        format!("disks.placement={placement}"),
+        "container.width_d=20".into(),
+        format!("container.height_d={height_d}"),
+        "run.transient_cycles=0".into(),
+        "run.cycles=10".into(),
+        "run.max_events=100000".into(),
+    ];
+    let scene = load_scene(None, &sets).expect("valid scene");
+    let mut record = LidRecord::default();
+    let report = simulate(&scene, &Options::default(), &mut record);
+    (report, record)
+}
+
+/// A disk on the plate of a container 2 d tall at Γ = 3 takes off at the phase arcsin(1/Γ);
+/// the container, pulled down faster than gravity, brings the lid down onto it. With e = 0 it
+/// stays against the lid (resting contact, mirrored: its centre follows the lid exactly) while
+/// the acceleration is below −g, and leaves it at the phase π − arcsin(1/Γ), when gravity wins
+/// again; with e = 0.5 its bounces under the lid die out (an inelastic collapse onto the lid)
+/// before it rests there. Before this rule the run stopped `pinned` at its first lid contact
+/// (t = 0.011 s: the disk at the lid's velocity, pressed into it, touching with zero normal
+/// speed at every later contact; the paper scene with `Constant(0)`, seed 4, at t = 0.97 s).
+#[test]
+fn a_disk_flung_against_the_lid_rests_against_it_until_the_pull_eases() {
+    let (d, gamma): (Real, Real) = (300e-6, 3.0);
+    let omega = TAU * 20.0;
+    let leave = (1.0 / gamma).asin();
+    for (e, height_d) in [(0.0, 2.0), (0.5, 1.5)] {
+        let (report, record) = under_a_low_lid("List([(x_d: 10.0, z_d: 0.5)])", height_d, e);
+        assert_eq!(report.stop.describe(), "completed", "e = {e}: {:?}", report.counters);
+        assert!(report.counters.lid_landing >= 5, "e = {e}: {:?}", report.counters);
+        let phases: Vec<Real> = record.takeoffs.iter().map(|t| (omega * t).rem_euclid(TAU)).collect();
+        let from_lid = phases.iter().filter(|&&p| (p - (PI - leave)).abs() <= 1e-9).count();
+        let from_plate = phases.iter().filter(|&&p| (p - leave).abs() <= 1e-9).count();
+        assert_eq!(from_lid + from_plate, phases.len(), "e = {e}: takeoffs at other phases: {phases:?}");
+        assert_eq!(from_lid as u64, report.counters.lid_landing, "e = {e}: each rest against the lid ends so");
+        let at_lid: Vec<_> = record
+            .frames
+            .iter()
+            .filter(|(_, plate, _, disks)| (plate + (height_d - 0.5) * d - disks[0].0).abs() <= 1e-12 * d)
+            .collect();
+        assert!(at_lid.len() >= 5, "e = {e}: {} frames against the lid", at_lid.len());
+        for (t, _, lid_velocity, disks) in at_lid {
+            let phase = (omega * t).rem_euclid(TAU);
+            assert!(phase >= leave && phase <= PI - leave, "e = {e}: at the lid at phase {phase}");
+            assert!((disks[0].1 - lid_velocity).abs() <= 1e-12, "e = {e}: moving {} against the lid", disks[0].1);
+        }
+        assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
+        assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+    }
+}
+
+/// Two disks, one on the other, on the plate of a container 3 d tall at Γ = 3 with e = 0: the
+/// upper comes to rest against the lid and the lower against it from below (a stack hanging
+/// from the lid, pressed up by the container's pull), until both leave at π − arcsin(1/Γ).
+#[test]
+fn two_disks_flung_against_the_lid_hang_from_it_as_a_stack() {
+    let d = 300e-6;
+    let (report, record) = under_a_low_lid("List([(x_d: 10.0, z_d: 0.5), (x_d: 10.0, z_d: 1.6)])", 3.0, 0.0);
+    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert!(report.counters.lid_landing >= 5 && report.counters.stacking >= 5, "{:?}", report.counters);
+    let hanging = record.frames.iter().filter(|(_, plate, _, disks)| {
+        (plate + 2.5 * d - disks[1].0).abs() <= 1e-12 * d && (plate + 1.5 * d - disks[0].0).abs() <= 1e-12 * d
+    });
+    assert!(hanging.count() >= 5, "frames with both disks hanging from the lid");
+    assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
+    assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
+}

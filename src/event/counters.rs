@@ -29,18 +29,23 @@ pub struct Counters {
     pub replan: u64,
     /// Landings on the bottom slow enough to rest on it (resting contact begins).
     pub landing: u64,
-    /// Slow landings on a resting disk from above: the disk comes to rest on it (a stack).
+    /// Slow contacts with the lid while the container pulls down faster than gravity
+    /// (acceleration below −g): the disk rests against the lid (resting contact begins).
+    pub lid_landing: u64,
+    /// Slow landings on a resting disk from above (from below on one pressed against the lid):
+    /// the disk comes to rest on it (a stack).
     pub stacking: u64,
-    /// Free disks striking a resting disk from above while the container pushes up: the
-    /// struck disk's stack stays resting and takes the horizontal part of the impulse.
+    /// Free disks striking a resting disk from above while the container pushes up (from below
+    /// while it presses the disk against the lid): the struck disk's stack stays resting and
+    /// takes the horizontal part of the impulse.
     pub pressed: u64,
     /// Collisions with a surface of a disk touching another surface too (a corner), given no
     /// tangential impulse.
     pub corner: u64,
     /// Resting disks stopped sliding (slower than the resting speed on landing or at a wall).
     pub halt: u64,
-    /// Resting disks leaving the bottom as its acceleration falls below −g, or sliding off the
-    /// end of a bump's top fast enough to leave its corner.
+    /// Resting disks leaving the bottom as its acceleration falls below −g (or the lid as it
+    /// rises above −g), or sliding off the end of a bump's top fast enough to leave its corner.
     pub takeoff: u64,
     /// Disks resting on a disk that left its support, set free with it.
     pub release: u64,

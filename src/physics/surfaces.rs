@@ -21,6 +21,9 @@ pub trait SurfacePredictor: Drive {
     /// The first time at or after `now` when the container's acceleration falls below −g, so
     /// that a disk resting on the bottom leaves it; +∞ if never.
     fn takeoff_after(&self, now: Real, gravity: Real) -> Real;
+    /// The end of the stretch around `now` in which the container's acceleration is below −g,
+    /// when a disk pressed against the lid leaves it; `now` if the acceleration is not below −g.
+    fn lid_release_after(&self, now: Real, gravity: Real) -> Real;
 }
 
 impl SurfacePredictor for SineDrive {
@@ -52,6 +55,18 @@ impl SurfacePredictor for SineDrive {
         now + wait / self.omega
     }
 
+    fn lid_release_after(&self, now: Real, gravity: Real) -> Real {
+        use std::f64::consts::PI;
+        // a_p < −g for phases between arcsin(1/Γ) and π − arcsin(1/Γ).
+        let peak = self.max_acceleration();
+        if peak <= gravity {
+            return now;
+        }
+        let leave = (gravity / peak).asin();
+        let phase = (self.omega * now).rem_euclid(std::f64::consts::TAU);
+        if phase > leave && phase < PI - leave { now + (PI - leave - phase) / self.omega } else { now }
+    }
+
     #[inline]
     fn time_to_bottom(
         &self,
@@ -76,6 +91,10 @@ impl SurfacePredictor for FixedDrive {
 
     fn takeoff_after(&self, _now: Real, _gravity: Real) -> Real {
         Real::INFINITY
+    }
+
+    fn lid_release_after(&self, now: Real, _gravity: Real) -> Real {
+        now
     }
 
     #[inline]

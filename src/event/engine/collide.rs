@@ -140,7 +140,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         false
     }
 
-    /// A disk resting on the bottom leaves it and flies freely from its riding state.
+    /// A disk resting on the bottom (or against the lid) leaves it and flies freely from its
+    /// riding state.
     fn take_off(&mut self, i: usize) {
         let motion = self.bring_to_now(i);
         self.set_motion(i, motion);
@@ -181,10 +182,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 return self.watch_collapse(&[i, j], Impact { speed: approach, velocities, regularised: false });
             }
         } else if self.disks[i].riding() || self.disks[j].riding() {
-            let (free, motion, support, towards) = if self.disks[j].riding() { (i, a, b, n) } else { (j, b, a, -n) };
+            let (free, struck, motion, support, towards) =
+                if self.disks[j].riding() { (i, j, a, b, n) } else { (j, i, b, a, -n) };
             let approach = (motion.velocity - support.velocity).dot(&towards);
             let slow = approach < self.setup.resting_speed;
-            if approach > 0.0 && (slow || self.presses_into_support(towards)) {
+            if approach > 0.0 && (slow || self.presses_into_support(towards, struck)) {
                 return self.strike_stack(free, (i, j), [motion, support], towards, !slow, observer);
             }
         }
@@ -232,10 +234,15 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
-        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration).
-        let lands = matches!(surface, Surface::Bottom | Surface::Top)
-            && approach.abs() < self.setup.resting_speed
-            && self.drive.acceleration(t) > -self.setup.gravity;
+        // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration),
+        // on the bottom while it pushes up, against the lid while it pulls down faster than g.
+        let excess = self.drive.acceleration(t) + self.setup.gravity;
+        let lands = approach.abs() < self.setup.resting_speed
+            && match surface {
+                Surface::Bottom | Surface::Top => excess > 0.0,
+                Surface::Lid => excess < 0.0,
+                _ => false,
+            };
         if !lands
             && self.settles(&[i], approach, [a.velocity, wall_velocity])
             && let Some(settled) = self.settle_cluster(&[i], kind, observer)
@@ -252,7 +259,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         let tc = !lands && self.collapse.tc_applies(&[i], t);
         let outcome = if lands {
-            // Resting contact: the normal motion relative to the bottom is stopped (e_n = 0).
+            // Resting contact: the normal motion relative to the surface is stopped (e_n = 0).
             let mut outcome = disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a);
             let sliding = a.velocity.x + outcome.dv.x;
             if sliding.abs() < self.setup.resting_speed {
@@ -278,8 +285,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             self.note_receding(i)?;
         } else {
             self.set_motion(i, outcome.apply(a));
-            if lands {
-                self.rest_on_bottom(i, if surface == Surface::Top { height } else { 0.0 });
+            match surface {
+                _ if !lands => {}
+                Surface::Lid => self.rest_against_lid(i),
+                _ => self.rest_on_bottom(i, if surface == Surface::Top { height } else { 0.0 }),
             }
             match surface {
                 Surface::Bottom => self.counters.plate += 1,

@@ -21,9 +21,10 @@ pub(super) struct Disk {
     pub(super) stamp: u32,
     pub(super) cell: u32,
     pub(super) slot: u32,
-    /// What the disk rests on: `FREE` (in flight), `BOTTOM`, or the index of a resting disk.
-    /// A resting disk moves with the container vertically: its stored `position.y` is its
-    /// centre's height above the bottom's surface, and its stored `velocity.y` is unused.
+    /// What the disk rests on: `FREE` (in flight), `BOTTOM`, `LID` (pressed against it while
+    /// the container pulls down faster than gravity), or the index of a resting disk. A resting
+    /// disk moves with the container vertically: its stored `position.y` is its centre's height
+    /// above the bottom's surface, and its stored `velocity.y` is unused.
     pub(super) support: u32,
 }
 
@@ -31,12 +32,21 @@ pub(super) struct Disk {
 pub(super) const FREE: u32 = u32::MAX;
 /// `Disk::support` of a disk resting on the bottom.
 pub(super) const BOTTOM: u32 = u32::MAX - 1;
+/// `Disk::support` of a disk resting against the lid (the container's acceleration below −g).
+pub(super) const LID: u32 = u32::MAX - 2;
 
 impl Disk {
-    /// Whether the disk rests on the bottom or on a resting disk.
+    /// Whether the disk rests on the bottom, against the lid or on a resting disk.
     #[inline]
     pub(super) fn riding(&self) -> bool {
         self.support != FREE
+    }
+
+    /// Whether the disk rests on the container itself (the bottom or the lid): the foot of
+    /// its stack.
+    #[inline]
+    pub(super) fn is_foot(&self) -> bool {
+        self.support == BOTTOM || self.support == LID
     }
 
     /// Position at `t` in free flight.

@@ -1,7 +1,7 @@
 //! Plans: each disk's next contact (with disks, walls, bottom, lid and the structured bottom)
 //! and next cell crossing, and the calendar entry they make.
 
-use super::disk::{BOTTOM, Disk};
+use super::disk::{BOTTOM, Disk, LID};
 use super::{Engine, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::cells::Grid;
@@ -28,7 +28,8 @@ pub(super) enum Contact {
         partner: u32,
         stamp: u32,
     },
-    /// A disk resting on the bottom leaves it (the bottom's acceleration falls below −g).
+    /// A disk resting on the bottom leaves it (the bottom's acceleration falls below −g), or one
+    /// resting against the lid leaves that (the acceleration rises above −g).
     Takeoff,
     /// A wall, the plate, the lid or a piece of the structured bottom.
     Surface(Surface),
@@ -253,8 +254,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         if self.disks[i].riding() {
             // A disk resting on another leaves when its support does.
-            if self.disks[i].support == BOTTOM {
-                consider(Some(self.takeoff_after(t) - t), Contact::Takeoff, plan);
+            match self.disks[i].support {
+                BOTTOM => consider(Some(self.takeoff_after(t) - t), Contact::Takeoff, plan),
+                LID => consider(Some(self.lid_release_after(t) - t), Contact::Takeoff, plan),
+                _ => {}
             }
             if let Some(structure) = &self.structure
                 && row < self.bottom_rows
@@ -277,11 +280,39 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
         }
         if row >= self.lid_row {
-            consider(
-                self.drive.time_to_lid(t, vertical, r, self.setup.height, horizon),
-                Contact::Surface(Surface::Lid),
-                plan,
-            );
+            let quiet = self.lid_quiet_time(position, velocity);
+            if quiet <= horizon {
+                let g = self.setup.gravity;
+                let then = VerticalMotion {
+                    z: position.y + (velocity.y - 0.5 * g * quiet) * quiet,
+                    vz: velocity.y - g * quiet,
+                    g,
+                };
+                consider(
+                    self.drive.time_to_lid(t + quiet, then, r, self.setup.height, horizon - quiet).map(|s| quiet + s),
+                    Contact::Surface(Surface::Lid),
+                    plan,
+                );
+            }
+        }
+    }
+
+    /// Of a free disk touching the lid at rest relative to it (to the round-off of positions
+    /// and velocities: just released from it, or stopped by it) while the container's
+    /// acceleration is above −g, the time until the acceleration next falls below −g; 0
+    /// otherwise. Until then the disk's height relative to the container has a negative second
+    /// derivative, so it cannot meet the lid again; from a gap at round-off the root finder
+    /// would find it touching again at once, forever.
+    fn lid_quiet_time(&self, position: Vec2, velocity: Vec2) -> Real {
+        let t = self.now;
+        let lid = Vec2::new(position.x, self.drive.height(t) + self.setup.height - self.setup.disk.radius);
+        let lid_velocity = Vec2::new(velocity.x, self.drive.velocity(t));
+        let touching = (lid.y - position.y).abs() <= positions_round_off([position, lid])
+            && (lid_velocity.y - velocity.y).abs() <= round_off(velocity, lid_velocity);
+        if touching && self.drive.acceleration(t) > -self.setup.gravity {
+            self.drive.takeoff_after(t, self.setup.gravity) - t
+        } else {
+            0.0
         }
     }
 
@@ -399,13 +430,24 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// it has a triple zero, which the root finder would report as a touch at once.
     fn takeoff_after(&self, t: Real) -> Real {
         let g = self.setup.gravity;
-        let mut takeoff = self.drive.takeoff_after(t, g);
+        self.nudged(self.drive.takeoff_after(t, g), |a| a < -g)
+    }
+
+    /// When a disk resting against the lid leaves it, moved on as [`Self::takeoff_after`] so
+    /// that the acceleration is strictly above −g there.
+    fn lid_release_after(&self, t: Real) -> Real {
+        let g = self.setup.gravity;
+        self.nudged(self.drive.lid_release_after(t, g), |a| a > -g)
+    }
+
+    /// `time` moved on by up to 64 ulps until the container's acceleration there `leaves`.
+    fn nudged(&self, mut time: Real, leaves: impl Fn(Real) -> bool) -> Real {
         for _ in 0..64 {
-            if !takeoff.is_finite() || self.drive.acceleration(takeoff) < -g {
+            if !time.is_finite() || leaves(self.drive.acceleration(time)) {
                 break;
             }
-            takeoff = takeoff.next_up();
+            time = time.next_up();
         }
-        takeoff
+        time
     }
 }

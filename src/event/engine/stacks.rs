@@ -1,7 +1,7 @@
 //! Resting contact and stacks: disks landing on the bottom or on resting disks, stacks sliding,
 //! meeting each other, the walls and free disks, and disks leaving their supports.
 
-use super::disk::{BOTTOM, FREE, on_x_grid};
+use super::disk::{BOTTOM, FREE, LID, on_x_grid};
 use super::{Engine, Stop, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
@@ -14,17 +14,18 @@ use crate::physics::tangential::Tangential;
 
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Whether disks `i` and `j` (separation `dr` from i to j, motions `a` and `b` now) make a
-    /// resting contact: one rests, and the other lands on it from above with a normal speed
-    /// below the resting speed (or touches it, pushed in), while the container pushes up
-    /// (acceleration above −g). Returns (upper, lower).
+    /// resting contact: one rests, and the other lands on it from the side away from its
+    /// stack's support with a normal speed below the resting speed (or touches it, pushed in),
+    /// while the container presses the stack into that support (see `presses_into_support`).
+    /// Returns (the landing disk, the resting one).
     pub(super) fn lands_on(&self, i: usize, j: usize, dr: Vec2, a: Motion, b: Motion) -> Option<(usize, usize)> {
-        let (upper, lower) = match (self.disks[i].riding(), self.disks[j].riding()) {
-            (false, true) if dr.y < 0.0 => (i, j),
-            (true, false) if dr.y > 0.0 => (j, i),
+        let (free, rider, towards) = match (self.disks[i].riding(), self.disks[j].riding()) {
+            (false, true) => (i, j, dr),
+            (true, false) => (j, i, -dr),
             _ => return None,
         };
         let slow = (a.velocity - b.velocity).dot(&dr).abs() < self.setup.resting_speed * dr.norm();
-        (slow && self.drive.acceleration(self.now) > -self.setup.gravity).then_some((upper, lower))
+        (slow && self.presses_into_support(towards, rider)).then_some((free, rider))
     }
 
     /// Two stacks of resting disks (`first` holding disk `pair.0`, `second` holding `pair.1`)
@@ -111,14 +112,20 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
         }
         let feet = merged.iter().filter(|m| m.1 == ga).map(|m| m.0 as usize);
-        feet.filter(|&foot| self.disks[foot].support == BOTTOM).collect()
+        feet.filter(|&foot| self.disks[foot].is_foot()).collect()
     }
 
-    /// Whether a free disk striking a resting disk along `towards` (unit vector from the free
-    /// disk to the resting one) presses it into its support: it strikes from above while the
-    /// container pushes up (the support's contact is closed and compressive).
-    pub(super) fn presses_into_support(&self, towards: Vec2) -> bool {
-        towards.y < 0.0 && self.drive.acceleration(self.now) > -self.setup.gravity
+    /// Whether a free disk striking the resting disk `struck` along `towards` (from the free
+    /// disk to the resting one) presses it into its support (the support's contact is closed
+    /// and compressive): on a stack standing on the bottom it strikes from above while the
+    /// container pushes up (acceleration above −g); on one pressed against the lid, from below
+    /// while the container pulls down faster than gravity.
+    pub(super) fn presses_into_support(&self, towards: Vec2, struck: usize) -> bool {
+        let excess = self.drive.acceleration(self.now) + self.setup.gravity;
+        match self.disks[self.foot_of(struck)].support {
+            LID => towards.y > 0.0 && excess < 0.0,
+            _ => towards.y < 0.0 && excess > 0.0,
+        }
     }
 
     /// Free disk `free` strikes a resting disk (the pair `pair`, with motions `motion` and
@@ -223,21 +230,40 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Disk `i` (brought to now, moving with the bottom) rests on the bottom from now on, its
     /// centre r above the stretch at `level` above the plate.
     pub(super) fn rest_on_bottom(&mut self, i: usize, level: Real) {
-        let disk = &mut self.disks[i];
-        disk.position.y = self.setup.disk.radius + level;
-        disk.support = BOTTOM;
-        disk.booked = self.now;
+        self.rest_on_container(i, BOTTOM, self.setup.disk.radius + level);
         self.counters.landing += 1;
     }
 
-    /// The resting disks that slide as one body with the resting disk `i`: the disk at the foot
-    /// of its support chain (resting on the bottom) and every disk resting on it, transitively.
-    pub(super) fn stack_of(&self, i: usize) -> Vec<usize> {
+    /// Disk `i` (brought to now, moving with the lid) rests against the lid from now on, its
+    /// centre r below it.
+    pub(super) fn rest_against_lid(&mut self, i: usize) {
+        self.rest_on_container(i, LID, self.setup.height - self.setup.disk.radius);
+        self.counters.lid_landing += 1;
+    }
+
+    /// Disk `i` rests on `support` (`BOTTOM` or `LID`), its centre `offset` above the bottom's
+    /// mean level.
+    fn rest_on_container(&mut self, i: usize, support: u32, offset: Real) {
+        let disk = &mut self.disks[i];
+        disk.position.y = offset;
+        disk.support = support;
+        disk.booked = self.now;
+    }
+
+    /// The disk at the foot of resting disk `i`'s support chain (resting on the bottom or
+    /// against the lid).
+    fn foot_of(&self, i: usize) -> usize {
         let mut foot = i;
-        while self.disks[foot].support != BOTTOM {
+        while !self.disks[foot].is_foot() {
             foot = self.disks[foot].support as usize;
         }
-        let mut stack = vec![foot];
+        foot
+    }
+
+    /// The resting disks that slide as one body with the resting disk `i`: the disk at the foot
+    /// of its support chain and every disk resting on it, transitively.
+    pub(super) fn stack_of(&self, i: usize) -> Vec<usize> {
+        let mut stack = vec![self.foot_of(i)];
         let mut k = 0;
         while k < stack.len() {
             let dependents = self.dependents_of(stack[k]);
