@@ -9,6 +9,7 @@ pub mod math;
 pub mod observer;
 pub mod output;
 pub mod physics;
+pub mod plan;
 pub mod predict;
 pub mod resumable;
 pub mod scene;

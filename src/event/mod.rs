@@ -13,14 +13,13 @@ pub mod settle;
 
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::{Periodic, structure_of};
-use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
+use crate::physics::effects::{EffectVisitor, Effects, dispatch};
 use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
+use crate::plan::RunPlan;
 use crate::resumable::{Resumable, fraction_of};
-use crate::scene::initial::initial_disks;
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};
@@ -154,19 +153,14 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
     type Output = Box<EventRun>;
 
     fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<EventRun> {
-        let Effects { law, tangential, drive, amplitude } = effects;
+        let Effects { law, tangential, drive } = effects;
         let scene = self.scene;
         let d = scene.disks.diameter_m;
         let period = scene.drive.period_s();
         let response = scene.collapse.response(&scene.restitution);
-        let schedule = Schedule::of(scene);
+        let RunPlan { world, initial } = RunPlan::of(scene);
         let setup = EngineSetup {
-            disk: disk_properties(scene),
-            gravity: scene.gravity_m_s2,
-            width: scene.container.width_d * d,
-            height: scene.container.height_d * d,
-            amplitude,
-            schedule,
+            world,
             replan_interval: period,
             max_events: scene.run.max_events,
             stall_window: 1 << 20,
@@ -183,11 +177,8 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
                 stop: response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,
-            periodic: Periodic::of(scene),
-            structure: structure_of(scene),
         };
-        let initial = initial_disks(scene);
         let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
-        Box::new(Running { engine, diameter: d, end_time: setup.schedule.end_time })
+        Box::new(Running { engine, diameter: d, end_time: world.schedule.end_time })
     }
 }

@@ -26,8 +26,6 @@ pub struct Effects<R, T, D> {
     pub tangential: T,
     /// The container's motion.
     pub drive: D,
-    /// Largest excursion of the container from its mean position, in m (0 for a fixed one).
-    pub amplitude: Real,
 }
 
 /// Something run once with a scene's concrete effects (a scheme's set-up and main loop).
@@ -70,9 +68,9 @@ fn with_tangential<V: EffectVisitor, R: RestitutionLaw, T: Tangential>(
     match scene.drive {
         model::Drive::Sine { frequency_hz, gamma } => {
             let drive = SineDrive::from_gamma(frequency_hz, gamma, scene.gravity_m_s2);
-            visitor.visit(Effects { law, tangential, drive, amplitude: drive.amplitude })
+            visitor.visit(Effects { law, tangential, drive })
         }
-        model::Drive::Fixed { .. } => visitor.visit(Effects { law, tangential, drive: FixedDrive, amplitude: 0.0 }),
+        model::Drive::Fixed { .. } => visitor.visit(Effects { law, tangential, drive: FixedDrive }),
     }
 }
 

@@ -94,14 +94,13 @@ pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::{Periodic, structure_of};
-use crate::physics::effects::{EffectVisitor, Effects, Schedule, disk_properties, dispatch};
+use crate::physics::effects::{EffectVisitor, Effects, dispatch};
 use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
+use crate::plan::RunPlan;
 use crate::resumable::{Resumable, fraction_of};
-use crate::scene::initial::initial_disks;
 use crate::scene::model::Scene;
 use scheme::{StepSetup, Stepper};
 use serde::{Deserialize, Serialize};
@@ -298,22 +297,15 @@ impl EffectVisitor for Start<'_> {
     type Output = Box<StepRun>;
 
     fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<StepRun> {
-        let Effects { law, tangential, drive, amplitude } = effects;
-        let scene = self.scene;
-        let d = scene.disks.diameter_m;
-        let setup = StepSetup {
-            disk: disk_properties(scene),
-            gravity: scene.gravity_m_s2,
-            width: scene.container.width_d * d,
-            height: scene.container.height_d * d,
-            amplitude,
-            periodic: Periodic::of(scene),
+        let Effects { law, tangential, drive } = effects;
+        let RunPlan { world, initial } = RunPlan::of(self.scene);
+        let setup = StepSetup { world, dt: self.dt, max_steps: self.options.max_steps };
+        let stepper = Stepper::new(law, tangential, drive, setup, &initial);
+        Box::new(Running {
+            stepper,
+            diameter: self.scene.disks.diameter_m,
             dt: self.dt,
-            schedule: Schedule::of(scene),
-            max_steps: self.options.max_steps,
-            structure: structure_of(scene),
-        };
-        let stepper = Stepper::new(law, tangential, drive, setup, &initial_disks(scene));
-        Box::new(Running { stepper, diameter: d, dt: self.dt, end_time: setup.schedule.end_time })
+            end_time: world.schedule.end_time,
+        })
     }
 }

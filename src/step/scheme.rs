@@ -8,18 +8,17 @@ use crate::math::{Real, Vec2};
 use crate::observer::{Frame, Observer};
 use crate::physics::boundary::{Container, Periodic, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
-use crate::physics::effects::Schedule;
-use crate::physics::energy::DiskProperties;
 use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
+use crate::plan::World;
 use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;
 use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::VerticalMotion;
-use crate::predict::profile::{Feature, Profile, SquareWave};
+use crate::predict::profile::{Feature, Profile};
 use crate::scene::initial::InitialDisk;
 
 /// Overlaps shallower than this fraction of a diameter are round-off, not counted as
@@ -29,19 +28,10 @@ pub const OVERLAP_TOLERANCE_D: Real = 1e-10;
 /// The container and run parameters the stepper needs, all SI.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StepSetup {
-    pub disk: DiskProperties,
-    pub gravity: Real,
-    pub width: Real,
-    pub height: Real,
-    /// The drive's amplitude A (0 for a fixed container).
-    pub amplitude: Real,
-    /// Which axes are periodic.
-    pub periodic: Periodic,
+    /// The container, the disks' properties, gravity and the schedule.
+    pub world: World,
     pub dt: Real,
-    pub schedule: Schedule,
     pub max_steps: Option<u64>,
-    /// The structured bottom, in m (None: flat).
-    pub structure: Option<SquareWave>,
 }
 
 /// What a contact found in a step is with (its derived order breaks ties between contacts
@@ -139,11 +129,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             spin: initial.iter().map(|k| k.spin).collect(),
             clock: vec![0.0; n],
             used: vec![false; n],
-            cells: CellList::new(setup.width, setup.height, setup.periodic),
-            periods: Periods::new(setup.width, setup.height, setup.periodic),
+            cells: CellList::new(setup.world.width, setup.world.height, setup.world.periodic),
+            periods: Periods::new(setup.world.width, setup.world.height, setup.world.periodic),
             contacts: Vec::new(),
-            profile: setup.structure.map(|shape| Profile::new(shape, setup.width)),
-            plate_speed: (setup.amplitude * drive.max_acceleration()).sqrt(),
+            profile: setup.world.structure.map(|shape| Profile::new(shape, setup.world.width)),
+            plate_speed: (setup.world.amplitude * drive.max_acceleration()).sqrt(),
             frame_positions: vec![Vec2::zeros(); n],
             frame_velocities: vec![Vec2::zeros(); n],
             frames_taken: 0,
@@ -211,7 +201,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         pause_at: Real,
         interrupted: &dyn Fn() -> bool,
     ) -> Option<StepStop> {
-        let end = self.setup.schedule.end_time;
+        let end = self.setup.world.schedule.end_time;
         let dt = self.setup.dt;
         let stop = loop {
             if self.now >= end {
@@ -237,7 +227,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         };
         // The state at the end: its overlaps, and a frame due exactly now.
         self.survey(0.0);
-        while self.setup.schedule.frame_time(self.frames_taken) <= self.now {
+        while self.setup.world.schedule.frame_time(self.frames_taken) <= self.now {
             self.emit_frame(0.0, observer);
         }
         Some(stop)
@@ -245,9 +235,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
 
     /// Kinetic plus potential energy of the stored states (all at one time between steps).
     pub fn energy(&self) -> Real {
-        let g = self.setup.gravity;
+        let g = self.setup.world.gravity;
         (0..self.position.len())
-            .map(|i| self.setup.disk.energy(self.position[i].y, self.velocity[i], self.spin[i], g))
+            .map(|i| self.setup.world.disk.energy(self.position[i].y, self.velocity[i], self.spin[i], g))
             .sum()
     }
 
@@ -280,8 +270,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                 .then(a.with.cmp(&b.with))
         });
         for contact in &contacts {
-            while self.setup.schedule.frame_time(self.frames_taken) - self.now <= contact.tau {
-                self.emit_frame(self.setup.schedule.frame_time(self.frames_taken) - self.now, observer);
+            while self.setup.world.schedule.frame_time(self.frames_taken) - self.now <= contact.tau {
+                self.emit_frame(self.setup.world.schedule.frame_time(self.frames_taken) - self.now, observer);
             }
             let first = contact.first as usize;
             let partner = match contact.with {
@@ -299,13 +289,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         }
         contacts.clear();
         self.contacts = contacts;
-        while self.setup.schedule.frame_time(self.frames_taken) - self.now < h {
-            self.emit_frame(self.setup.schedule.frame_time(self.frames_taken) - self.now, observer);
+        while self.setup.world.schedule.frame_time(self.frames_taken) - self.now < h {
+            self.emit_frame(self.setup.world.schedule.frame_time(self.frames_taken) - self.now, observer);
         }
-        let (width, periodic) = (self.setup.width, self.setup.periodic);
+        let (width, periodic) = (self.setup.world.width, self.setup.world.periodic);
         for i in 0..self.position.len() {
             let (p, v) = self.drift(i, h);
-            self.position[i] = wrap(p, width, self.setup.height, periodic);
+            self.position[i] = wrap(p, width, self.setup.world.height, periodic);
             self.velocity[i] = v;
             self.clock[i] = 0.0;
             self.used[i] = false;
@@ -315,7 +305,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// Bins the disks (all at the step's start), books overlaps of this state, and collects
     /// the contacts predicted within `h` (none for h = 0).
     fn survey(&mut self, h: Real) {
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let sigma = 2.0 * r;
         let tolerance = OVERLAP_TOLERANCE_D * sigma;
         let speed = self.velocity.iter().map(|v| v.norm()).fold(0.0, Real::max);
@@ -366,7 +356,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// into the container now (≤ 0 if not).
     #[inline]
     fn boundaries(&self, i: usize, h: Real, contacts: &mut Vec<StepContact>) -> Real {
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let (p, v) = (self.position[i], self.velocity[i]);
         let mut push = |tau: Option<Real>, depth: Real, with: With| {
             if let Some(tau) = tau
@@ -376,17 +366,21 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             }
         };
         let mut depth = Real::NEG_INFINITY;
-        if !self.setup.periodic.x {
-            let (left, right) = (r - p.x, p.x + r - self.setup.width);
+        if !self.setup.world.periodic.x {
+            let (left, right) = (r - p.x, p.x + r - self.setup.world.width);
             depth = depth.max(left).max(right);
             push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::Surface(Surface::LeftWall));
-            push(time_to_vertical_wall(p.x, v.x, r, self.setup.width, false), right, With::Surface(Surface::RightWall));
+            push(
+                time_to_vertical_wall(p.x, v.x, r, self.setup.world.width, false),
+                right,
+                With::Surface(Surface::RightWall),
+            );
         }
-        if !self.setup.periodic.z {
+        if !self.setup.world.periodic.z {
             let t = self.now;
-            let g = self.setup.gravity;
+            let g = self.setup.world.gravity;
             let plate = self.drive.height(t);
-            let (floor_gap, lid_gap) = (p.y - r - plate, plate + self.setup.height - p.y - r);
+            let (floor_gap, lid_gap) = (p.y - r - plate, plate + self.setup.world.height - p.y - r);
             depth = depth.max(-lid_gap);
             // How far the gap to a surface can close within the step: only then is it searched.
             let reach = (v.y.abs() + self.plate_speed) * h + 0.5 * (g + self.drive.max_acceleration()) * h * h;
@@ -415,7 +409,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                 }
             }
             if lid_gap <= reach {
-                push(self.drive.time_to_lid(t, motion, r, self.setup.height, h), -lid_gap, With::Surface(Surface::Lid));
+                push(
+                    self.drive.time_to_lid(t, motion, r, self.setup.world.height, h),
+                    -lid_gap,
+                    With::Surface(Surface::Lid),
+                );
             }
         }
         depth
@@ -431,7 +429,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         v: Vec2,
         h: Real,
     ) -> (Option<Real>, With) {
-        let (t, g, r) = (self.now, self.setup.gravity, self.setup.disk.radius);
+        let (t, g, r) = (self.now, self.setup.world.gravity, self.setup.world.disk.radius);
         let height = profile.shape.height;
         match feature {
             Feature::Stretch { left, right, level } => {
@@ -460,7 +458,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// from its stored state.
     #[inline]
     fn drift(&self, i: usize, offset: Real) -> (Vec2, Vec2) {
-        let g = self.setup.gravity;
+        let g = self.setup.world.gravity;
         let s = offset - self.clock[i];
         let (p, v) = (self.position[i], self.velocity[i]);
         (Vec2::new(p.x + v.x * s, p.y + (v.y - 0.5 * g * s) * s), Vec2::new(v.x, v.y - g * s))
@@ -479,14 +477,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// The container's walls, for the boundary layer's contact geometry.
     #[inline]
     fn container(&self) -> Container<'_> {
-        Container { width: self.setup.width, height: self.setup.height, profile: self.profile.as_ref() }
+        Container { width: self.setup.world.width, height: self.setup.world.height, profile: self.profile.as_ref() }
     }
 
     fn collide_pair(&mut self, i: usize, j: usize, tau: Real, observer: &mut dyn Observer) {
         let (a, b) = (self.bring_to(i, tau), self.bring_to(j, tau));
         let dr = self.periods.nearest_image(self.position[j] - self.position[i]);
         let n = dr / dr.norm();
-        let outcome = disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b);
+        let outcome = disk_disk(&self.law, &self.tangential, &self.setup.world.disk, n, a, b);
         if outcome.normal_speed <= 0.0 {
             self.receding_contacts += 1;
             return;
@@ -503,10 +501,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     fn collide_surface(&mut self, i: usize, surface: Surface, tau: Real, observer: &mut dyn Observer) {
         let a = self.bring_to(i, tau);
         let t = self.now + tau;
-        let n = self.container().touch(surface, self.position[i], self.setup.disk.radius, self.drive.height(t)).normal;
+        let n = self
+            .container()
+            .touch(surface, self.position[i], self.setup.world.disk.radius, self.drive.height(t))
+            .normal;
         let kind = surface.collision_kind(i);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
-        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a);
+        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.world.disk, n, wall_velocity, a);
         if outcome.normal_speed <= 0.0 {
             self.receding_contacts += 1;
             return;
@@ -533,13 +534,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     /// Hands the observer the next frame, at `offset` after the step's start: every disk
     /// drifted there from its stored state (the state itself is not changed).
     fn emit_frame(&mut self, offset: Real, observer: &mut dyn Observer) {
-        let (width, height, periodic) = (self.setup.width, self.setup.height, self.setup.periodic);
+        let (width, height, periodic) = (self.setup.world.width, self.setup.world.height, self.setup.world.periodic);
         for i in 0..self.position.len() {
             let (p, v) = self.drift(i, offset);
             self.frame_positions[i] = wrap(p, width, height, periodic);
             self.frame_velocities[i] = v;
         }
-        let time = self.setup.schedule.frame_time(self.frames_taken);
+        let time = self.setup.world.schedule.frame_time(self.frames_taken);
         observer.frame(&Frame {
             time,
             plate_height: self.drive.height(time),

@@ -62,7 +62,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         observer: &mut dyn Observer,
     ) -> Option<Result<(), Stop>> {
         let t = self.now;
-        let m = self.setup.disk.mass;
+        let m = self.setup.world.disk.mass;
         let mut cluster = Cluster::default();
         for &k in seeds {
             self.join_cluster(k, &mut cluster);
@@ -95,7 +95,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                     cluster.pairs.push((k, j));
                 }
             }
-            let pushing_up = self.drive.acceleration(t) + self.setup.gravity;
+            let pushing_up = self.drive.acceleration(t) + self.setup.world.gravity;
             for (normal, velocity) in self.surfaces_touched(k) {
                 let floor = normal == Vec2::new(0.0, 1.0);
                 // A surface that accelerates into the disk would find it touching at exactly its
@@ -119,7 +119,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         // in the subnormal range (a line of disks settled at rest) carry no precision to settle.
         let speed = (ROUND_OFF_ULPS * Real::EPSILON * scale).max(Real::MIN_POSITIVE);
         let depth = positions_round_off(members.iter().map(|&k| self.position_of(&self.disks[k], t)));
-        let tolerance = Tolerance { speed, depth, sigma: 2.0 * self.setup.disk.radius };
+        let tolerance = Tolerance { speed, depth, sigma: 2.0 * self.setup.world.disk.radius };
         let settled = settle(&mut bodies, &links, tolerance);
         // Changes within the solve's tolerance are round-off, not a settling: applied, they would
         // make every member's contacts new at this instant, over and over.
@@ -173,10 +173,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// being pushed into it at once.
     fn rest_settled(&mut self, floored: &[usize], pairs: &[(usize, usize)], observer: &mut dyn Observer) {
         let t = self.now;
-        if self.drive.acceleration(t) <= -self.setup.gravity {
+        if self.drive.acceleration(t) <= -self.setup.world.gravity {
             return;
         }
-        let m = self.setup.disk.mass;
+        let m = self.setup.world.disk.mass;
         let support = self.drive.velocity(t);
         for &k in floored {
             let level = self.structure.as_ref().map_or(0.0, |s| s.profile.stretch_at(self.disks[k].position.x).2);
@@ -221,12 +221,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 cluster.members.push(j);
             }
             let velocity = Vec2::new(self.disks[stack[0]].velocity.x, self.drive.velocity(self.now));
-            cluster.bodies.push(Body::Slider { mass: self.setup.disk.mass * stack.len() as Real, velocity });
+            cluster.bodies.push(Body::Slider { mass: self.setup.world.disk.mass * stack.len() as Real, velocity });
         } else {
             let velocity = self.bring_to_now(k).velocity;
             cluster.place.insert(k, (body, cluster.members.len()));
             cluster.members.push(k);
-            cluster.bodies.push(Body::Free { mass: self.setup.disk.mass, velocity });
+            cluster.bodies.push(Body::Free { mass: self.setup.world.disk.mass, velocity });
         }
     }
 
@@ -236,22 +236,22 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// is carried by the bottom and meets only what bounds it sideways.
     pub(super) fn surfaces_touched(&self, i: usize) -> Vec<(Vec2, Vec2)> {
         let t = self.now;
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let p = self.position_of(&self.disks[i], t);
         let plate = self.drive.height(t);
         let moving = Vec2::new(0.0, self.drive.velocity(t));
-        let tolerance = ROUND_OFF_ULPS * Real::EPSILON * (p.abs().max() + self.setup.width + plate.abs());
+        let tolerance = ROUND_OFF_ULPS * Real::EPSILON * (p.abs().max() + self.setup.world.width + plate.abs());
         let mut touched = Vec::new();
-        if !self.setup.periodic.x {
+        if !self.setup.world.periodic.x {
             if p.x - r <= tolerance {
                 touched.push((Vec2::new(1.0, 0.0), Vec2::zeros()));
             }
-            if self.setup.width - p.x - r <= tolerance {
+            if self.setup.world.width - p.x - r <= tolerance {
                 touched.push((Vec2::new(-1.0, 0.0), Vec2::zeros()));
             }
         }
         let riding = self.disks[i].riding();
-        if !riding && plate + self.setup.height - p.y - r <= tolerance {
+        if !riding && plate + self.setup.world.height - p.y - r <= tolerance {
             touched.push((Vec2::new(0.0, -1.0), moving));
         }
         let Some(structure) = &self.structure else {

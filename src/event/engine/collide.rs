@@ -30,8 +30,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         };
         let (nc, nr) = (column as isize + dc, row as isize + dr);
         let (Some(wrapped_column), Some(wrapped_row)) = (
-            self.grid.wrap(nc, self.grid.columns, self.setup.periodic.x),
-            self.grid.wrap(nr, self.grid.rows, self.setup.periodic.z),
+            self.grid.wrap(nc, self.grid.columns, self.setup.world.periodic.x),
+            self.grid.wrap(nr, self.grid.rows, self.setup.world.periodic.z),
         ) else {
             return Err(Stop::Escaped { disk: i, time: self.now });
         };
@@ -119,7 +119,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             .expect("a top with an end has a face");
         self.disks[i].position.x = edge;
         let vx = motion.velocity.x;
-        let reach = self.setup.disk.radius * (self.setup.gravity + self.drive.max_acceleration());
+        let reach = self.setup.world.disk.radius * (self.setup.world.gravity + self.drive.max_acceleration());
         if vx * vx > reach * (1.0 + 1e-6) {
             self.set_motion(i, motion);
             self.counters.takeoff += 1;
@@ -130,7 +130,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         for &j in &stack {
             self.bring_to_now(j);
             let vx = self.disks[j].velocity.x;
-            self.energy_book.dissipate(0.5 * self.setup.disk.mass * vx * vx);
+            self.energy_book.dissipate(0.5 * self.setup.world.disk.mass * vx * vx);
             self.slide(j, 0.0);
         }
         self.counters.halt += 1;
@@ -155,7 +155,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let (p, q) = (self.position_of(&self.disks[i], t), self.position_of(&self.disks[j], t));
         let dr = self.nearest_image(q - p);
         let distance = dr.norm();
-        self.record_overlap(2.0 * self.setup.disk.radius - distance);
+        self.record_overlap(2.0 * self.setup.world.disk.radius - distance);
         let n = dr / distance;
         let velocities = [a.velocity, b.velocity];
         if self.grazes(i, j, n, a.velocity, b.velocity, positions_round_off([p, q])) {
@@ -192,9 +192,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         let tc = self.collapse.tc_applies(&[i, j], self.now);
         let outcome = if tc {
-            disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, a, b)
+            disk_disk(&ConstantLaw(1.0), &Frictionless, &self.setup.world.disk, n, a, b)
         } else {
-            disk_disk(&self.law, &self.tangential, &self.setup.disk, n, a, b)
+            disk_disk(&self.law, &self.tangential, &self.setup.world.disk, n, a, b)
         };
         let (after_a, after_b) = outcome.apply(a, b);
         // Receding (round-off at grazing incidence), or approaching at the round-off of the
@@ -229,14 +229,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let p = self.position_of(&self.disks[i], t);
         let plate = self.drive.height(t);
         let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
-        let Touch { normal: n, gap } = self.container().touch(surface, p, self.setup.disk.radius, plate);
+        let Touch { normal: n, gap } = self.container().touch(surface, p, self.setup.world.disk.radius, plate);
         let kind = surface.collision_kind(i);
         self.record_overlap(-gap);
         let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
         let approach = (a.velocity - wall_velocity).dot(&n);
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration),
         // on the bottom while it pushes up, against the lid while it pulls down faster than g.
-        let excess = self.drive.acceleration(t) + self.setup.gravity;
+        let excess = self.drive.acceleration(t) + self.setup.world.gravity;
         let lands = approach.abs() < self.setup.resting_speed
             && match surface {
                 Surface::Bottom | Surface::Top => excess > 0.0,
@@ -260,25 +260,26 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let tc = !lands && self.collapse.tc_applies(&[i], t);
         let outcome = if lands {
             // Resting contact: the normal motion relative to the surface is stopped (e_n = 0).
-            let mut outcome = disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.disk, n, wall_velocity, a);
+            let mut outcome =
+                disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.world.disk, n, wall_velocity, a);
             let sliding = a.velocity.x + outcome.dv.x;
             if sliding.abs() < self.setup.resting_speed {
                 // Slower than the resting speed along the bottom too: it stops sliding.
                 outcome.dv.x -= sliding;
-                outcome.dissipated += 0.5 * self.setup.disk.mass * sliding * sliding;
+                outcome.dissipated += 0.5 * self.setup.world.disk.mass * sliding * sliding;
                 self.counters.halt += 1;
             }
             outcome
         } else if tc {
-            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.disk, n, wall_velocity, a)
+            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.world.disk, n, wall_velocity, a)
         } else if self.tangential.wall_restitution().is_some() && self.surfaces_touched(i).len() > 1 {
             // In a corner (touching another surface too) the tangential reversal of one surface
             // sends the disk back into the other at once: a lossless trap, so no tangential
             // impulse there.
             self.counters.corner += 1;
-            disk_surface(&self.law, &Frictionless, &self.setup.disk, n, wall_velocity, a)
+            disk_surface(&self.law, &Frictionless, &self.setup.world.disk, n, wall_velocity, a)
         } else {
-            disk_surface(&self.law, &self.tangential, &self.setup.disk, n, wall_velocity, a)
+            disk_surface(&self.law, &self.tangential, &self.setup.world.disk, n, wall_velocity, a)
         };
         let applied = lands || outcome.normal_speed > 0.0;
         if !applied {

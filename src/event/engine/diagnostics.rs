@@ -36,12 +36,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         });
         self.counters.sample += 1;
         self.frames_taken += 1;
-        self.calendar.set(self.disks.len(), self.setup.schedule.frame_time(self.frames_taken));
+        self.calendar.set(self.disks.len(), self.setup.world.schedule.frame_time(self.frames_taken));
     }
 
     /// Deepest disk–disk or disk–container overlap among `positions`, using the cell list.
     fn deepest_overlap_in_cells(&self, positions: &[Vec2]) -> Real {
-        let sigma = 2.0 * self.setup.disk.radius;
+        let sigma = 2.0 * self.setup.world.disk.radius;
         let mut deepest: Real = 0.0;
         for (i, disk) in self.disks.iter().enumerate() {
             let (column, row) = self.grid.coordinates(disk.cell as usize);
@@ -61,22 +61,29 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
 
     /// How deep a disk at `p` reaches into a wall, the bottom or the lid now (≤ 0 if not).
     fn container_overlap(&self, p: Vec2) -> Real {
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let plate = self.drive.height(self.now);
-        let sides = if self.setup.periodic.x { Real::NEG_INFINITY } else { (r - p.x).max(p.x + r - self.setup.width) };
+        let sides = if self.setup.world.periodic.x {
+            Real::NEG_INFINITY
+        } else {
+            (r - p.x).max(p.x + r - self.setup.world.width)
+        };
         let bottom = match &self.structure {
             None => plate + r - p.y,
             Some(structure) => structure.profile.overlap(p.x, p.y - plate, r),
         };
-        let ends =
-            if self.setup.periodic.z { Real::NEG_INFINITY } else { bottom.max(p.y + r - plate - self.setup.height) };
+        let ends = if self.setup.world.periodic.z {
+            Real::NEG_INFINITY
+        } else {
+            bottom.max(p.y + r - plate - self.setup.world.height)
+        };
         sides.max(ends)
     }
 
     /// The debugging check: every pair and every disk against the container, now.
     pub(super) fn check_all_pairs(&mut self) {
         let positions: Vec<Vec2> = self.state_at(self.now).iter().map(|s| s.0).collect();
-        let sigma = 2.0 * self.setup.disk.radius;
+        let sigma = 2.0 * self.setup.world.disk.radius;
         let mut deepest: Real = 0.0;
         for i in 0..positions.len() {
             deepest = deepest.max(self.container_overlap(positions[i]));

@@ -30,16 +30,14 @@ use super::instant::InstantList;
 use super::pace::Pace;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
-use crate::physics::boundary::{Container, Periodic, Periods};
+use crate::physics::boundary::{Container, Periods};
 use crate::physics::collide::Motion;
-use crate::physics::effects::Schedule;
-use crate::physics::energy::DiskProperties;
 use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
+use crate::plan::World;
 use crate::predict::cell_crossing::Face;
-use crate::predict::profile::SquareWave;
 use crate::scene::initial::InitialDisk;
 use disk::{Disk, FREE, x_spacing};
 use predict::{Contact, Plan, Structure};
@@ -62,18 +60,8 @@ fn positions_round_off(points: impl IntoIterator<Item = Vec2>) -> Real {
 /// The container and run parameters the engine needs, all SI.
 #[derive(Debug, Clone, Copy)]
 pub struct EngineSetup {
-    /// Disk properties.
-    pub disk: DiskProperties,
-    /// Gravity g ≥ 0 (m/s²), pointing down.
-    pub gravity: Real,
-    /// Inner width of the container.
-    pub width: Real,
-    /// Inner height of the container (bottom to lid).
-    pub height: Real,
-    /// Largest excursion of the container from its mean position (the drive's amplitude).
-    pub amplitude: Real,
-    /// The end time and the exact frame times.
-    pub schedule: Schedule,
+    /// The container, the disks' properties, gravity and the schedule.
+    pub world: World,
     /// Longest time a plan may look ahead: a disk whose plan finds nothing sooner is re-planned
     /// then, so a search cut short by its horizon is always resumed (one drive cycle).
     pub replan_interval: Real,
@@ -89,10 +77,6 @@ pub struct EngineSetup {
     pub collapse: CollapseRules,
     /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
     pub resting_speed: Real,
-    /// Whether x (no side walls) and z (no bottom, no lid, no gravity) are periodic.
-    pub periodic: Periodic,
-    /// The structured bottom, in m (None: a flat bottom).
-    pub structure: Option<SquareWave>,
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -177,22 +161,29 @@ impl EngineState {
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// An engine at t = 0 with the given disks, every prediction made.
     pub fn new(law: R, tangential: T, drive: D, setup: EngineSetup, initial: &[InitialDisk]) -> Self {
-        let d = 2.0 * setup.disk.radius;
-        let grid = Grid::new(setup.width, -setup.amplitude, setup.height + setup.amplitude, d, setup.periodic);
+        let d = 2.0 * setup.world.disk.radius;
+        let grid = Grid::new(
+            setup.world.width,
+            -setup.world.amplitude,
+            setup.world.height + setup.world.amplitude,
+            d,
+            setup.world.periodic,
+        );
         // A structured bottom raises the band of rows that can reach the bottom by its height.
-        let raised = setup.structure.map_or(0.0, |s| s.height);
-        let reach_bottom = setup.amplitude + setup.disk.radius + raised;
+        let raised = setup.world.structure.map_or(0.0, |s| s.height);
+        let reach_bottom = setup.world.amplitude + setup.world.disk.radius + raised;
         let mut bottom_rows = (((reach_bottom - grid.bottom) / grid.cell_height).floor() as usize + 1).min(grid.rows);
-        let reach_lid = setup.height - setup.amplitude - setup.disk.radius;
+        let reach_lid = setup.world.height - setup.world.amplitude - setup.world.disk.radius;
         let mut lid_row = (((reach_lid - grid.bottom) / grid.cell_height).floor().max(0.0) as usize).min(grid.rows - 1);
-        if setup.periodic.z {
+        if setup.world.periodic.z {
             (bottom_rows, lid_row) = (0, usize::MAX);
         }
-        let wall_columns = if setup.periodic.x { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
+        let wall_columns = if setup.world.periodic.x { (usize::MAX, usize::MAX) } else { (0, grid.columns - 1) };
         let n = initial.len();
         // The container's farthest point: its positions are resolved to the round-off there.
-        let container_corner = Vec2::new(setup.width, setup.height + setup.amplitude);
-        let structure = setup.structure.map(|shape| Structure::new(shape, &grid, setup.width, setup.disk.radius));
+        let container_corner = Vec2::new(setup.world.width, setup.world.height + setup.world.amplitude);
+        let structure =
+            setup.world.structure.map(|shape| Structure::new(shape, &grid, setup.world.width, setup.world.disk.radius));
         let mut engine = Engine {
             law,
             tangential,
@@ -202,11 +193,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             plans: Vec::with_capacity(n),
             grid,
             calendar: C::with_keys(n + 2),
-            x_spacing: x_spacing(setup.width),
+            x_spacing: x_spacing(setup.world.width),
             bottom_rows,
             lid_row,
             wall_columns,
-            periods: Periods::new(setup.width, setup.height, setup.periodic),
+            periods: Periods::new(setup.world.width, setup.world.height, setup.world.periodic),
             now: 0.0,
             frames_taken: 0,
             last_disk: 0,
@@ -247,8 +238,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             engine.predict(i);
         }
         engine.energy_book = EnergyBook::open(engine.energy_at(0.0));
-        engine.calendar.set(n, setup.schedule.frame_time(0));
-        engine.calendar.set(n + 1, setup.schedule.end_time);
+        engine.calendar.set(n, setup.world.schedule.frame_time(0));
+        engine.calendar.set(n + 1, setup.world.schedule.end_time);
         engine
     }
 
@@ -376,7 +367,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                     });
                 }
                 if let Some(crawl) = self.pace.judge(total - self.window_start.0, span) {
-                    let d = 2.0 * self.setup.disk.radius;
+                    let d = 2.0 * self.setup.world.disk.radius;
                     let first = crawl.disks.first().map_or(self.last_disk, |&(i, _)| i);
                     let at = self.position_of(&self.disks[first], self.now) / d;
                     return Some(Stop::Crawling {
@@ -405,8 +396,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     #[inline]
     fn container(&self) -> Container<'_> {
         Container {
-            width: self.setup.width,
-            height: self.setup.height,
+            width: self.setup.world.width,
+            height: self.setup.world.height,
             profile: self.structure.as_ref().map(|s| &s.profile),
         }
     }
@@ -417,7 +408,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if disk.riding() {
             Vec2::new(disk.position.x + disk.velocity.x * (t - disk.time), self.drive.height(t) + disk.position.y)
         } else {
-            disk.position_at(t, self.setup.gravity)
+            disk.position_at(t, self.setup.world.gravity)
         }
     }
 
@@ -427,7 +418,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if disk.riding() {
             Vec2::new(disk.velocity.x, self.drive.velocity(t))
         } else {
-            disk.velocity_at(t, self.setup.gravity)
+            disk.velocity_at(t, self.setup.world.gravity)
         }
     }
 
@@ -445,10 +436,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
 
     /// Total kinetic plus potential energy at `t`.
     pub fn energy_at(&self, t: Real) -> Real {
-        let g = self.setup.gravity;
+        let g = self.setup.world.gravity;
         self.disks
             .iter()
-            .map(|disk| self.setup.disk.energy(self.position_of(disk, t).y, self.velocity_of(disk, t), disk.spin, g))
+            .map(|disk| {
+                self.setup.world.disk.energy(self.position_of(disk, t).y, self.velocity_of(disk, t), disk.spin, g)
+            })
             .sum()
     }
 
@@ -469,7 +462,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// to `t`: the change of its vertical kinetic and potential energy (its horizontal
     /// motion is untouched).
     fn riding_work(&self, disk: &Disk, t: Real) -> Real {
-        let (m, g, offset) = (self.setup.disk.mass, self.setup.gravity, disk.position.y);
+        let (m, g, offset) = (self.setup.world.disk.mass, self.setup.world.gravity, disk.position.y);
         let vertical = |time: Real| {
             let speed = self.drive.velocity(time);
             0.5 * m * speed * speed + m * g * (self.drive.height(time) + offset)

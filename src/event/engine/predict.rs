@@ -110,7 +110,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     pub(super) fn crossing(&self, disk: &Disk, position: Vec2, velocity: Vec2) -> (Real, Face) {
         let (xs, zs) = self.grid.bounds(disk.cell as usize);
         if !disk.riding() {
-            return time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.gravity, xs, zs);
+            return time_to_exit(position.x, position.y, velocity.x, velocity.y, self.setup.world.gravity, xs, zs);
         }
         // Riding: horizontally linear; vertically the bottom carries the centre through a face.
         let mut exit = time_to_exit(position.x, position.y, velocity.x, 0.0, 0.0, xs, zs);
@@ -142,11 +142,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         plan: &mut Plan,
     ) {
         let t = self.now;
-        let g = self.setup.gravity;
-        let sigma = 2.0 * self.setup.disk.radius;
+        let g = self.setup.world.gravity;
+        let sigma = 2.0 * self.setup.world.disk.radius;
         let riding = self.disks[i].riding();
         // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
-        let periodic = self.setup.periodic.x || self.setup.periodic.z;
+        let periodic = self.setup.world.periodic.x || self.setup.world.periodic.z;
         let (cells, count) = self.grid.block(columns, rows);
         for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
@@ -195,7 +195,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let dr2 = dr.norm_squared();
         let round = round_off(velocities[0], velocities[1]);
         let depth = positions_round_off(positions);
-        b2 <= round * round * dr2 || 2.0 * self.setup.disk.radius * b2 <= depth * dr2 * dv.norm_squared()
+        b2 <= round * round * dr2 || 2.0 * self.setup.world.disk.radius * b2 <= depth * dr2 * dv.norm_squared()
     }
 
     /// Time until disk `i` (at `position`, `velocity` now) touches `other` when one of them
@@ -203,7 +203,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     #[inline(never)]
     fn contact_with_rider(&self, i: usize, position: Vec2, velocity: Vec2, other: &Disk, plan: &Plan) -> Option<Real> {
         let t = self.now;
-        let sigma = 2.0 * self.setup.disk.radius;
+        let sigma = 2.0 * self.setup.world.disk.radius;
         let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
         let dr = self.nearest_image(other_position - position);
         let riding = self.disks[i].riding();
@@ -220,7 +220,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             ((position, velocity), Rider { x: position.x + dr.x, vx: other_velocity.x }, other.position.y)
         };
         let carrier = self.drive.surface(t, offset);
-        contact_with_rider(free_p, free_v, self.setup.gravity, rider, &carrier, sigma, horizon).time
+        contact_with_rider(free_p, free_v, self.setup.world.gravity, rider, &carrier, sigma, horizon).time
     }
 
     /// Lowers `plan`'s contact to the earliest contact with the walls, bottom or lid that the
@@ -228,7 +228,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     #[inline]
     pub(super) fn boundaries(&self, i: usize, position: Vec2, velocity: Vec2, plan: &mut Plan) {
         let t = self.now;
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
         let consider = |tau: Option<Real>, contact: Contact, plan: &mut Plan| {
             if let Some(tau) = tau
@@ -247,7 +247,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         if column == self.wall_columns.1 {
             consider(
-                time_to_vertical_wall(position.x, velocity.x, r, self.setup.width, false),
+                time_to_vertical_wall(position.x, velocity.x, r, self.setup.world.width, false),
                 Contact::Surface(Surface::RightWall),
                 plan,
             );
@@ -266,7 +266,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
             return;
         }
-        let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.gravity };
+        let vertical = VerticalMotion { z: position.y, vz: velocity.y, g: self.setup.world.gravity };
         // Cut at the crossing: boundaries are searched again after every crossing.
         let horizon = plan.contact_time.min(plan.crossing_time).min(t + self.setup.replan_interval) - t;
         if row < self.bottom_rows {
@@ -282,14 +282,16 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if row >= self.lid_row {
             let quiet = self.lid_quiet_time(position, velocity);
             if quiet <= horizon {
-                let g = self.setup.gravity;
+                let g = self.setup.world.gravity;
                 let then = VerticalMotion {
                     z: position.y + (velocity.y - 0.5 * g * quiet) * quiet,
                     vz: velocity.y - g * quiet,
                     g,
                 };
                 consider(
-                    self.drive.time_to_lid(t + quiet, then, r, self.setup.height, horizon - quiet).map(|s| quiet + s),
+                    self.drive
+                        .time_to_lid(t + quiet, then, r, self.setup.world.height, horizon - quiet)
+                        .map(|s| quiet + s),
                     Contact::Surface(Surface::Lid),
                     plan,
                 );
@@ -305,12 +307,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// would find it touching again at once, forever.
     fn lid_quiet_time(&self, position: Vec2, velocity: Vec2) -> Real {
         let t = self.now;
-        let lid = Vec2::new(position.x, self.drive.height(t) + self.setup.height - self.setup.disk.radius);
+        let lid = Vec2::new(position.x, self.drive.height(t) + self.setup.world.height - self.setup.world.disk.radius);
         let lid_velocity = Vec2::new(velocity.x, self.drive.velocity(t));
         let touching = (lid.y - position.y).abs() <= positions_round_off([position, lid])
             && (lid_velocity.y - velocity.y).abs() <= round_off(velocity, lid_velocity);
-        if touching && self.drive.acceleration(t) > -self.setup.gravity {
-            self.drive.takeoff_after(t, self.setup.gravity) - t
+        if touching && self.drive.acceleration(t) > -self.setup.world.gravity {
+            self.drive.takeoff_after(t, self.setup.world.gravity) - t
         } else {
             0.0
         }
@@ -323,7 +325,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     #[inline(never)]
     fn meets_structure(&self, features: &[Feature], position: Vec2, velocity: Vec2, horizon: Real, plan: &mut Plan) {
         let t = self.now;
-        let (r, g) = (self.setup.disk.radius, self.setup.gravity);
+        let (r, g) = (self.setup.world.disk.radius, self.setup.world.gravity);
         let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
         for &feature in features {
             let (tau, contact) = match feature {
@@ -378,7 +380,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         plan: &mut Plan,
     ) {
         let t = self.now;
-        let r = self.setup.disk.radius;
+        let r = self.setup.world.disk.radius;
         let (offset, height) = (self.disks[i].position.y, profile.shape.height);
         let mut consider = |tau: Option<Real>, contact: Contact| {
             if let Some(tau) = tau
@@ -429,14 +431,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// acceleration is strictly below −g there: at the exact root the gap to a disk leaving
     /// it has a triple zero, which the root finder would report as a touch at once.
     fn takeoff_after(&self, t: Real) -> Real {
-        let g = self.setup.gravity;
+        let g = self.setup.world.gravity;
         self.nudged(self.drive.takeoff_after(t, g), |a| a < -g)
     }
 
     /// When a disk resting against the lid leaves it, moved on as [`Self::takeoff_after`] so
     /// that the acceleration is strictly above −g there.
     fn lid_release_after(&self, t: Real) -> Real {
-        let g = self.setup.gravity;
+        let g = self.setup.world.gravity;
         self.nudged(self.drive.lid_release_after(t, g), |a| a > -g)
     }
 

@@ -70,7 +70,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             for &k in stack {
                 self.bring_to_now(k);
                 let before = self.disks[k].velocity.x;
-                dissipated += 0.5 * self.setup.disk.mass * (before * before - vx * vx);
+                dissipated += 0.5 * self.setup.world.disk.mass * (before * before - vx * vx);
                 self.slide(k, *vx);
             }
         }
@@ -121,7 +121,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// container pushes up (acceleration above −g); on one pressed against the lid, from below
     /// while the container pulls down faster than gravity.
     pub(super) fn presses_into_support(&self, towards: Vec2, struck: usize) -> bool {
-        let excess = self.drive.acceleration(self.now) + self.setup.gravity;
+        let excess = self.drive.acceleration(self.now) + self.setup.world.gravity;
         match self.disks[self.foot_of(struck)].support {
             LID => towards.y > 0.0 && excess < 0.0,
             _ => towards.y < 0.0 && excess > 0.0,
@@ -154,7 +154,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let tc = self.collapse.tc_applies(&[i, j], self.now);
         let e = if tc { 1.0 } else { self.law.coefficient(approach) };
         let stack = self.stack_of(struck);
-        let m = self.setup.disk.mass;
+        let m = self.setup.world.disk.mass;
         let stack_mass = m * stack.len() as Real;
         let inverse_mass = 1.0 / m + towards.x * towards.x / stack_mass;
         let impulse = (1.0 + e) * approach / inverse_mass;
@@ -202,7 +202,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         support: Motion,
         observer: &mut dyn Observer,
     ) -> Real {
-        let m = self.setup.disk.mass;
+        let m = self.setup.world.disk.mass;
         let change = support.velocity - motion.velocity;
         let dissipated = 0.5 * m * change.norm_squared();
         let work = m * change.dot(&support.velocity);
@@ -230,14 +230,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Disk `i` (brought to now, moving with the bottom) rests on the bottom from now on, its
     /// centre r above the stretch at `level` above the plate.
     pub(super) fn rest_on_bottom(&mut self, i: usize, level: Real) {
-        self.rest_on_container(i, BOTTOM, self.setup.disk.radius + level);
+        self.rest_on_container(i, BOTTOM, self.setup.world.disk.radius + level);
         self.counters.landing += 1;
     }
 
     /// Disk `i` (brought to now, moving with the lid) rests against the lid from now on, its
     /// centre r below it.
     pub(super) fn rest_against_lid(&mut self, i: usize) {
-        self.rest_on_container(i, LID, self.setup.height - self.setup.disk.radius);
+        self.rest_on_container(i, LID, self.setup.world.height - self.setup.world.disk.radius);
         self.counters.lid_landing += 1;
     }
 
@@ -303,7 +303,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         for &j in stack {
             self.bring_to_now(j);
             let (before, after) = (self.disks[j].velocity.x, -e * self.disks[j].velocity.x);
-            dissipated += 0.5 * self.setup.disk.mass * (before * before - after * after);
+            dissipated += 0.5 * self.setup.world.disk.mass * (before * before - after * after);
             self.slide(j, after);
         }
         self.counters.side_wall += 1;

@@ -70,7 +70,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if self.disks[i].riding() || self.disks[j].riding() || approach <= 0.0 {
             return false;
         }
-        grazing_depth(approach, b - a, 2.0 * self.setup.disk.radius) <= depth
+        grazing_depth(approach, b - a, 2.0 * self.setup.world.disk.radius) <= depth
     }
 
     /// Pair (i, j), touching at no approach to working precision, is not searched again at this
@@ -88,13 +88,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     #[inline(never)]
     pub(super) fn touching(&self, i: usize, j: usize) -> bool {
         let (p, q) = (self.position_of(&self.disks[i], self.now), self.position_of(&self.disks[j], self.now));
-        let gap = self.nearest_image(q - p).norm() - 2.0 * self.setup.disk.radius;
+        let gap = self.nearest_image(q - p).norm() - 2.0 * self.setup.world.disk.radius;
         gap <= positions_round_off([p, q])
     }
 
     /// The episode completed by disk `i` now: it and its neighbours in an accumulating run too.
     fn episode(&self, i: usize, recorded: Recorded, regularised: bool) -> Episode {
-        let d = 2.0 * self.setup.disk.radius;
+        let d = 2.0 * self.setup.world.disk.radius;
         let position = self.position_of(&self.disks[i], self.now);
         let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
         let (c, r) = (column as isize, row as isize);
