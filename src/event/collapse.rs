@@ -11,7 +11,7 @@
 //! round-off of the positions (two collisions of a disk at one instant) or the normal speed
 //! reaches the round-off of the disks' velocities. A finite sequence near the threshold
 //! shrinks too, but ends while both are still resolved, except for rare starts that need more
-//! than double precision (`tests/collapse_verdict.rs` decides and counts both).
+//! than double precision (`tests/suite/collapse_verdict.rs` decides and counts both).
 
 use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};

@@ -61,7 +61,7 @@
 //!
 //! A resting disk, or a dense bed pressed on the plate by gravity, collides once per step at most
 //! and sinks into its support: with constant e a disk on a fixed floor settles into a state where
-//! it sinks by g dt² (1 − e)/(2(1 + e)) per step (`tests/step_scheme.rs` checks this). In the
+//! it sinks by g dt² (1 − e)/(2(1 + e)) per step (`tests/suite/step_scheme.rs` checks this). In the
 //! paper's scene, once the layer has landed (first two cycles from rest), about 400 pairs overlap
 //! at every step end with dt = 1e-5 s (deepest 0.22 d), and about 13 with dt = 1e-6 s (0.018 d).
 //!

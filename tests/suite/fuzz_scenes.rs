@@ -11,10 +11,10 @@
 //! The default is a short run for CI (64 cases, PROPTEST_CASES overrides it). A long run:
 //!
 //! ```sh
-//! PROPTEST_CASES=100000 cargo test --release --test fuzz_scenes -- --nocapture
+//! PROPTEST_CASES=100000 cargo test --release --test suite fuzz_scenes:: -- --nocapture
 //! ```
 
-mod common;
+use crate::common;
 
 use common::cli::{scratch, vibrobed_limited};
 use proptest::prelude::*;

@@ -2,7 +2,7 @@
 //! summary with the documented keys; the same seed gives the same final state bit for bit; bad
 //! input exits with code 2 and writes nothing.
 
-mod common;
+use crate::common;
 
 use common::cli::vibrobed;
 use std::path::{Path, PathBuf};

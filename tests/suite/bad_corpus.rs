@@ -14,7 +14,7 @@
 //! Every run must also: not panic (no "panicked" on stderr), end by itself within a minute,
 //! and leave its scratch directory empty (no `x`, no staging directory).
 
-mod common;
+use crate::common;
 
 use common::cli::{Limited, ron_files, scratch, vibrobed_limited};
 use std::path::{Path, PathBuf};

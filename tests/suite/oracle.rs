@@ -1,5 +1,5 @@
 //! The event engine against an independent all-pairs reference scheduler
-//! (`tests/common/reference.rs`), with N = 200 disks in the paper's container: 200 d × 100 d,
+//! (`tests/suite/common/reference.rs`), with N = 200 disks in the paper's container: 200 d × 100 d,
 //! Γ = 4, f = 20 Hz, the paper's restitution law, rough disks with δ = 0.28, walls Reverse,
 //! starting as the paper does (at rest, spread uniformly).
 //!
@@ -48,7 +48,7 @@
 //! smooth-walls scene is also checked one by one. Finally the engine with its reference
 //! calendar (`ScanCalendar`) must reproduce the production one bit for bit.
 
-mod common;
+use crate::common;
 
 use common::reference::{DiskState, Recorded, reference_at, reference_for};
 use std::time::Instant;

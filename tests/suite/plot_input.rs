@@ -5,7 +5,7 @@
 //! that is a file, a link, `/`, the home directory or the current directory (or an ancestor) is
 //! refused; a tall legitimate box gives images of bounded size.
 
-mod common;
+use crate::common;
 
 use common::cli::{BIN, vibrobed};
 use std::path::{Path, PathBuf};

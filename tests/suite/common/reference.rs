@@ -16,7 +16,7 @@
 //! away (the root finder's conservative answer when it hits its iteration cap), it only
 //! predicts again from there, so such an answer executed as a collision by the engine would
 //! show up as a difference. Runs that stop advancing time (the corner collapse described in
-//! `tests/oracle.rs`) are stopped and flagged instead of looping for ever.
+//! `tests/suite/oracle.rs`) are stopped and flagged instead of looping for ever.
 
 use vibrobed::math::{Real, Vec2};
 use vibrobed::observer::CollisionKind;

@@ -16,10 +16,10 @@
 //! Every run must finish within its event budget, with no overlap deeper than 1e-10 d and the
 //! energy ledger (initial + work by the moving container − dissipated = final) closed to 1e-10.
 
+use crate::common;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use std::path::Path;
-mod common;
 
 use common::event_runs::{Log, MAX_OVERLAP_D, assert_completed, disk, paper, run};
 use vibrobed::event::{Options, Report, simulate};

@@ -25,10 +25,10 @@
 //! property; a long run (20 000 cases per line passed, 7 s):
 //!
 //! ```sh
-//! PROPTEST_CASES=20000 cargo test --release --test collapse_verdict
+//! PROPTEST_CASES=20000 cargo test --release --test suite collapse_verdict::
 //! ```
 
-mod common;
+use crate::common;
 
 use common::event_runs::{disk, paper, scene_file};
 use proptest::prelude::*;
@@ -300,7 +300,7 @@ proptest! {
     }
 }
 
-/// The map against the counts of `tests/hard_cases.rs` (its own 1D iteration in positions):
+/// The map against the counts of `tests/suite/hard_cases.rs` (its own 1D iteration in positions):
 /// x = 0, 1.2, 2.5 d, v = 1, 0, −1.
 #[test]
 fn the_map_reproduces_the_known_three_disk_counts() {

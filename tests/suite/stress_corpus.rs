@@ -9,7 +9,7 @@
 //! collapse in progress alone they crawl. The full corpus (5 seeds, 20 cycles) is
 //! `validation/hard-cases/stress.sh`.
 
-mod common;
+use crate::common;
 
 use common::event_runs::{paper, run, scene_file as file};
 use vibrobed::event::Report;
@@ -172,7 +172,7 @@ fn the_walled_gas_that_was_pinned_completes() {
 
 /// The strongly dissipative layers, `Constant(e ≤ 0.5)`, with their default response, the TC
 /// model's Hertz contact time of glass: they complete (with the TC rule for collapse in
-/// progress alone they crawl: `tests/hard_cases.rs`, `a_crawl_is_reported_not_run_forever`).
+/// progress alone they crawl: `tests/suite/hard_cases.rs`, `a_crawl_is_reported_not_run_forever`).
 #[test]
 fn dissipative_layers_complete_with_the_default_response() {
     let classes: Vec<Class> = [0.0, 0.3, 0.5]

@@ -2,7 +2,7 @@
 //! `tests/scenes/bad/` starts with `// expect: <substring of the message>`, and `vibrobed check`
 //! must reject it with that message and write nothing. Also `--set` overrides, good and bad.
 
-mod common;
+use crate::common;
 
 use common::cli::{ron_files, vibrobed};
 use std::path::{Path, PathBuf};

@@ -3,7 +3,7 @@
 //! identical byte for byte to those of the uninterrupted run, summary.json included but for its
 //! wall-clock keys. For the paper's scene (shortened), a structured bottom and the step scheme.
 
-mod common;
+use crate::common;
 
 use common::cli::{BIN, scratch, vibrobed};
 use std::fs;

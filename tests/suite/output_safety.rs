@@ -3,7 +3,7 @@
 //! input (exit code 2) and come before any simulation; an early stop is exit code 3; a closed
 //! stdout is not a crash.
 
-mod common;
+use crate::common;
 
 use common::cli::{BIN, entries, scratch as scratch_in, vibrobed};
 use std::fs;

@@ -4,7 +4,7 @@
 //! exit code 1, keeping the previous checkpoint, and `vibrobed resume` then finishes it with
 //! results identical to those of a run that never stopped.
 
-mod common;
+use crate::common;
 
 use common::cli::{BIN, entries, scratch, vibrobed};
 use std::fs;

@@ -3,7 +3,7 @@
 //! from it as non-trivial PNG and SVG files, also for two runs together; a directory without the
 //! files is bad input (exit 2) naming the missing file.
 
-mod common;
+use crate::common;
 
 use common::cli::vibrobed;
 use std::path::{Path, PathBuf};

@@ -11,10 +11,10 @@
 //!
 //! The structured-bottom cases (a corner hit head-on, the slot between a bump and a side wall,
 //! the paper's model on the square-wave bottom) live beside the structure's other tests, in
-//! `tests/structured_bottom.rs` (`corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate`,
+//! `tests/suite/structured_bottom.rs` (`corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate`,
 //! `paper_model_on_the_structured_bottom_with_200_disks`), with the same bounds.
 
-mod common;
+use crate::common;
 
 use common::event_runs::{Log, MAX_LEDGER_ERROR, assert_completed, assert_sound, disk, paper, run};
 use vibrobed::event::Report;
@@ -703,7 +703,7 @@ fn corner_trap_is_resolved_by_tc() {
     assert_completed(&report, budget);
 }
 
-// 12. The structured-bottom corner cases: see the module doc (tests/structured_bottom.rs).
+// 12. The structured-bottom corner cases: see the module doc (tests/suite/structured_bottom.rs).
 
 // ---------------------------------------------------------------------------------------------
 // 13. Resting contact at one instant.

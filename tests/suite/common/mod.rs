@@ -1,0 +1,5 @@
+//! Helpers shared by the modules of the test suite.
+
+pub mod cli;
+pub mod event_runs;
+pub mod reference;
