@@ -5,6 +5,9 @@
 //! window [`SLOWDOWN`] times slower is slow, and [`SLOW_WINDOWS`] slow windows in a row are a
 //! crawl, reported with the disks that made its events. No seconds or units enter: only the
 //! run's own history.
+//!
+//! [`Progress`] holds both watches of a run's progress: the stall window (events that cover
+//! next to no simulated time) and the pace.
 
 use crate::math::Real;
 use serde::{Deserialize, Serialize};
@@ -75,6 +78,73 @@ impl Pace {
         let mut order: Vec<usize> = (0..self.hits.len()).filter(|&i| self.hits[i] > 0).collect();
         order.sort_by_key(|&i| std::cmp::Reverse(self.hits[i]));
         order.into_iter().take(NAMED).map(|i| (i, Real::from(self.hits[i]) / total.max(1.0))).collect()
+    }
+}
+
+/// The start of the current window of events: the event count and the simulated time then.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct Window {
+    events: u64,
+    time: Real,
+}
+
+/// Why a run makes no progress, as [`Progress::judge`] saw it at the end of a window.
+#[derive(Debug, Clone, PartialEq)]
+pub enum NoProgress {
+    /// The window's `events` covered only `span` seconds, less than the stall span.
+    Stalled {
+        /// Events in the window.
+        events: u64,
+        /// Simulated time they covered, in s.
+        span: Real,
+    },
+    /// [`SLOW_WINDOWS`] windows in a row were slow: `events` events in all.
+    Crawling {
+        /// Events of the slow windows.
+        events: u64,
+        /// The crawl.
+        crawl: Crawl,
+    },
+}
+
+/// The watches of a run's progress (part of a checkpoint): every `window` events, a window
+/// covering less than `stall_span` seconds is a stall, and the window is judged for pace.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Progress {
+    window: Window,
+    pace: Pace,
+}
+
+impl Progress {
+    /// The watches for `disks` disks at the start of a run.
+    pub fn new(disks: usize) -> Progress {
+        Progress { window: Window { events: 0, time: 0.0 }, pace: Pace::new(disks) }
+    }
+
+    /// Counts an event of `disk`.
+    #[inline]
+    pub fn hit(&mut self, disk: usize) {
+        self.pace.hit(disk);
+    }
+
+    /// After `total` events at simulated time `now`: once `window` events have passed since the
+    /// window began, judges it (a stall if it covered less than `stall_span` seconds, else its
+    /// pace) and begins the next.
+    #[inline]
+    pub fn judge(&mut self, total: u64, now: Real, window: u64, stall_span: Real) -> Option<NoProgress> {
+        let events = total - self.window.events;
+        if events < window {
+            return None;
+        }
+        let span = now - self.window.time;
+        if span < stall_span {
+            return Some(NoProgress::Stalled { events, span });
+        }
+        if let Some(crawl) = self.pace.judge(events, span) {
+            return Some(NoProgress::Crawling { events: u64::from(SLOW_WINDOWS) * events, crawl });
+        }
+        self.window = Window { events: total, time: now };
+        None
     }
 }
 

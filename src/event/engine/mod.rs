@@ -27,7 +27,7 @@ use super::cells::{Grid, GridMembers};
 use super::collapse::{CollapseLog, CollapseRules, ROUND_OFF_ULPS};
 use super::counters::Counters;
 use super::instant::InstantList;
-use super::pace::Pace;
+use super::pace::Progress;
 use crate::math::{Real, Vec2};
 use crate::observer::Observer;
 use crate::physics::boundary::{Container, Periods};
@@ -42,7 +42,7 @@ use crate::scene::initial::InitialDisk;
 use disk::{Disk, FREE, x_spacing};
 use predict::{Contact, Plan, Structure};
 use serde::{Deserialize, Serialize};
-use watch::NullPair;
+use watch::{NullPair, Streak};
 
 /// A normal speed at the round-off of the two velocities it is the difference of (their
 /// largest components bound their magnitudes to within √2, which is all a round-off needs).
@@ -104,8 +104,8 @@ pub struct Engine<R, T, D, C> {
     frames_taken: u64,
     /// The disk of the most recent disk event (named when a stall is reported).
     last_disk: usize,
-    /// The latest run of non-approaching contacts: disk, time, count.
-    receding_streak: (usize, Real, u32),
+    /// The latest run of non-approaching contacts.
+    receding_streak: Streak,
     /// Pairs found touching now with an approach too slow for their impulse to change either
     /// stored motion (see `collide_pair`).
     null_pairs: InstantList<NullPair>,
@@ -122,10 +122,8 @@ pub struct Engine<R, T, D, C> {
     pub collapse: CollapseLog,
     /// The structured bottom (None: flat).
     structure: Option<Structure>,
-    /// Start of the current stall-detection window: events then, and the time.
-    window_start: (u64, Real),
-    /// Whether time advances at the run's own pace.
-    pace: Pace,
+    /// Whether the run still makes progress: the stall window and the pace watch.
+    progress: Progress,
 }
 
 /// Everything of an engine that changes as it runs, exactly: with the scene (which gives the
@@ -140,15 +138,14 @@ pub struct EngineState {
     now: Real,
     frames_taken: u64,
     last_disk: usize,
-    receding_streak: (usize, Real, u32),
+    receding_streak: Streak,
     null_pairs: InstantList<NullPair>,
     merged: InstantList<(u32, u32)>,
     counters: Counters,
     energy_book: EnergyBook,
     max_overlap: Real,
     collapse: CollapseLog,
-    window_start: (u64, Real),
-    pace: Pace,
+    progress: Progress,
 }
 
 impl EngineState {
@@ -201,7 +198,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             now: 0.0,
             frames_taken: 0,
             last_disk: 0,
-            receding_streak: (usize::MAX, Real::NAN, 0),
+            receding_streak: Streak { disk: usize::MAX, time: Real::NAN, count: 0 },
             null_pairs: InstantList::default(),
             merged: InstantList::default(),
             counters: Counters::default(),
@@ -209,8 +206,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             max_overlap: 0.0,
             collapse: CollapseLog::new(setup.collapse, n, positions_round_off([container_corner])),
             structure,
-            window_start: (0, 0.0),
-            pace: Pace::new(n),
+            progress: Progress::new(n),
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
@@ -275,8 +271,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             energy_book: self.energy_book,
             max_overlap: self.max_overlap,
             collapse: self.collapse.clone(),
-            window_start: self.window_start,
-            pace: self.pace.clone(),
+            progress: self.progress.clone(),
         }
     }
 
@@ -302,8 +297,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.energy_book = state.energy_book;
         self.max_overlap = state.max_overlap;
         self.collapse = state.collapse;
-        self.window_start = state.window_start;
-        self.pace = state.pace;
+        self.progress = state.progress;
         Ok(())
     }
 
@@ -339,7 +333,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 self.take_frame(observer);
             } else {
                 self.last_disk = key;
-                self.pace.hit(key);
+                self.progress.hit(key);
                 let plan = self.plans[key];
                 if plan.crossing_time < plan.contact_time {
                     if let Err(stop) = self.cross(key) {
@@ -356,30 +350,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             if Some(total) == self.setup.max_events {
                 return Some(Stop::EventBudget(total));
             }
-            if total - self.window_start.0 >= self.setup.stall_window {
-                let span = self.now - self.window_start.1;
-                if span < self.setup.stall_span {
-                    return Some(Stop::Stalled {
-                        time: self.now,
-                        events: total - self.window_start.0,
-                        span,
-                        disk: self.last_disk,
-                    });
-                }
-                if let Some(crawl) = self.pace.judge(total - self.window_start.0, span) {
-                    let d = 2.0 * self.setup.world.disk.radius;
-                    let first = crawl.disks.first().map_or(self.last_disk, |&(i, _)| i);
-                    let at = self.position_of(&self.disks[first], self.now) / d;
-                    return Some(Stop::Crawling {
-                        time: self.now,
-                        events: u64::from(super::pace::SLOW_WINDOWS) * (total - self.window_start.0),
-                        slowdown: crawl.slowdown,
-                        disks: crawl.disks,
-                        x_d: at.x,
-                        z_d: at.y,
-                    });
-                }
-                self.window_start = (total, self.now);
+            if let Some(verdict) = self.progress.judge(total, self.now, self.setup.stall_window, self.setup.stall_span)
+            {
+                return Some(self.no_progress(verdict));
             }
             if total & 0xFFF == 0 {
                 if total & 0xFFFF == 0 {

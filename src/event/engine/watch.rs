@@ -1,9 +1,11 @@
 //! The watch on contacts that do not resolve: receding and pinned contacts, collapse episodes,
-//! and null pairs (touching at no approach to working precision).
+//! null pairs (touching at no approach to working precision), and the stop for a run that
+//! makes no progress.
 
 use super::{Engine, Stop, positions_round_off};
 use crate::event::calendar::Calendar;
 use crate::event::collapse::{Episode, Impact, Recorded, Side};
+use crate::event::pace::NoProgress;
 use crate::event::settle::grazing_depth;
 use crate::math::{Real, Vec2};
 use crate::physics::restitution::RestitutionLaw;
@@ -25,15 +27,46 @@ pub(super) struct NullPair {
     pub(super) stamp_j: u32,
 }
 
+/// The latest run of non-approaching contacts of one disk at one instant.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+pub(super) struct Streak {
+    pub(super) disk: usize,
+    pub(super) time: Real,
+    pub(super) count: u32,
+}
+
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
+    /// The stop for a run that makes no progress (`verdict`), naming the disks and the place.
+    pub(super) fn no_progress(&self, verdict: NoProgress) -> Stop {
+        match verdict {
+            NoProgress::Stalled { events, span } => {
+                Stop::Stalled { time: self.now, events, span, disk: self.last_disk }
+            }
+            NoProgress::Crawling { events, crawl } => {
+                let d = 2.0 * self.setup.world.disk.radius;
+                let first = crawl.disks.first().map_or(self.last_disk, |&(i, _)| i);
+                let at = self.position_of(&self.disks[first], self.now) / d;
+                Stop::Crawling {
+                    time: self.now,
+                    events,
+                    slowdown: crawl.slowdown,
+                    disks: crawl.disks,
+                    x_d: at.x,
+                    z_d: at.y,
+                }
+            }
+        }
+    }
+
     /// Counts a predicted contact of disk `i` found not approaching when it came up. Many in a
     /// row at one instant mean the disk is pinned: touching with zero normal speed while pushed
     /// in (a disk resting on another), which impulses cannot resolve; the run stops then.
     pub(super) fn note_receding(&mut self, i: usize) -> Result<(), Stop> {
         self.counters.receding += 1;
-        let (disk, time, count) = self.receding_streak;
-        self.receding_streak = if disk == i && time == self.now { (i, time, count + 1) } else { (i, self.now, 1) };
-        if self.receding_streak.2 >= PINNED_STREAK {
+        let Streak { disk, time, count } = self.receding_streak;
+        let count = if disk == i && time == self.now { count + 1 } else { 1 };
+        self.receding_streak = Streak { disk: i, time: self.now, count };
+        if count >= PINNED_STREAK {
             return Err(Stop::Pinned { disk: i, time: self.now, events: PINNED_STREAK });
         }
         Ok(())
