@@ -1,12 +1,16 @@
 //! How each drive predicts contacts with the container's horizontal surfaces: a guaranteed
 //! root finder for a sinusoidal plate and lid, a closed-form quadratic for a fixed container.
 
-use crate::math::Real;
+use crate::math::{Real, Vec2};
+use crate::physics::boundary::Surface;
 use crate::physics::drive::{Drive, FixedDrive, SineDrive};
+use crate::predict::disk_corner::{CornerPoint, time_to_corner};
+use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::{time_to_fixed_floor, time_to_fixed_lid};
 use crate::predict::disk_plate::{
     OscillatingSurface, VerticalMotion, time_to_surface_from_above, time_to_surface_from_below,
 };
+use crate::predict::profile::{Feature, Profile};
 
 /// A drive that can predict a disk's next contact with the bottom and the lid.
 pub trait SurfacePredictor: Drive {
@@ -112,5 +116,43 @@ impl SurfacePredictor for FixedDrive {
     #[inline]
     fn time_to_lid(&self, _now: Real, disk: VerticalMotion, radius: Real, level: Real, horizon: Real) -> Option<Real> {
         time_to_fixed_lid(level - radius - disk.z, disk.vz, disk.g).filter(|&tau| tau <= horizon)
+    }
+}
+
+/// A free disk of radius `r` at `p` with velocity `v` at time `now` (gravity `g`): the time
+/// within `horizon` until it touches `feature` of the structured bottom `profile`, carried by
+/// `drive`, and which surface that is. Each flat stretch is searched like the plate while the
+/// centre is over it, each face while the centre is between its floor and top, each corner by
+/// the guaranteed root finder. Both schemes predict the structure's contacts with it.
+#[allow(clippy::too_many_arguments)]
+pub fn time_to_feature<D: SurfacePredictor>(
+    drive: &D,
+    now: Real,
+    profile: &Profile,
+    feature: Feature,
+    (p, v): (Vec2, Vec2),
+    g: Real,
+    r: Real,
+    horizon: Real,
+) -> (Option<Real>, Surface) {
+    let height = profile.shape.height;
+    match feature {
+        Feature::Stretch { left, right, level } => {
+            let surface = if level == 0.0 { Surface::Bottom } else { Surface::Top };
+            let Some((start, end)) = time_over_stretch(p.x, v.x, left, right, horizon) else {
+                return (None, surface);
+            };
+            let motion = VerticalMotion { z: p.y + (v.y - 0.5 * g * start) * start, vz: v.y - g * start, g };
+            (drive.time_to_bottom(now + start, motion, r, level, end - start).map(|s| start + s), surface)
+        }
+        Feature::Face { index, x, bump_on_right } => {
+            let face = FaceSpan { x, height, from_left: bump_on_right };
+            let tau = time_to_face(p, v, g, face, &drive.surface(now, 0.0), r);
+            (tau.filter(|&tau| tau <= horizon), Surface::Face(index))
+        }
+        Feature::Corner { index, x } => {
+            let corner = CornerPoint { x, bump_on_right: profile.faces[index as usize].1 };
+            (time_to_corner(p, v, g, corner, &drive.surface(now, height), r, horizon), Surface::Corner(index))
+        }
     }
 }

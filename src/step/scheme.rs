@@ -10,15 +10,13 @@ use crate::physics::boundary::{Container, Periodic, Periods, Surface};
 use crate::physics::collide::{Motion, disk_disk, disk_surface};
 use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
-use crate::physics::surfaces::SurfacePredictor;
+use crate::physics::surfaces::{SurfacePredictor, time_to_feature};
 use crate::physics::tangential::Tangential;
 use crate::plan::World;
-use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;
-use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::VerticalMotion;
-use crate::predict::profile::{Feature, Profile};
+use crate::predict::profile::Profile;
 use crate::scene::initial::InitialDisk;
 
 /// Overlaps shallower than this fraction of a diameter are round-off, not counted as
@@ -402,8 +400,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                     if floor_gap - profile.shape.height <= reach {
                         let sweep = v.x.abs() * h;
                         for feature in profile.features_in(p.x - sweep, p.x + sweep, r) {
-                            let (tau, with) = self.structure_contact(profile, feature, p, v, h);
-                            push(tau, into, with);
+                            let (tau, surface) = time_to_feature(&self.drive, t, profile, feature, (p, v), g, r, h);
+                            push(tau, into, With::Surface(surface));
                         }
                     }
                 }
@@ -417,41 +415,6 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             }
         }
         depth
-    }
-
-    /// Time within `h` until a disk at `p`, `v` (the step's start) touches one feature of the
-    /// structured bottom, by the event engine's predictors.
-    fn structure_contact(
-        &self,
-        profile: &Profile,
-        feature: Feature,
-        p: Vec2,
-        v: Vec2,
-        h: Real,
-    ) -> (Option<Real>, With) {
-        let (t, g, r) = (self.now, self.setup.world.gravity, self.setup.world.disk.radius);
-        let height = profile.shape.height;
-        match feature {
-            Feature::Stretch { left, right, level } => {
-                let Some((start, end)) = time_over_stretch(p.x, v.x, left, right, h) else {
-                    return (None, With::Surface(Surface::Bottom));
-                };
-                let motion = VerticalMotion { z: p.y + (v.y - 0.5 * g * start) * start, vz: v.y - g * start, g };
-                let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
-                (tau, if level == 0.0 { With::Surface(Surface::Bottom) } else { With::Surface(Surface::Top) })
-            }
-            Feature::Face { index, x, bump_on_right } => {
-                let face = FaceSpan { x, height, from_left: bump_on_right };
-                (time_to_face(p, v, g, face, &self.drive.surface(t, 0.0), r), With::Surface(Surface::Face(index)))
-            }
-            Feature::Corner { index, x } => {
-                let corner = CornerPoint { x, bump_on_right: profile.faces[index as usize].1 };
-                (
-                    time_to_corner(p, v, g, corner, &self.drive.surface(t, height), r, h),
-                    With::Surface(Surface::Corner(index)),
-                )
-            }
-        }
     }
 
     /// Position and velocity of disk `i` at `offset` after the step's start, in free flight

@@ -8,12 +8,10 @@ use crate::event::cells::Grid;
 use crate::math::{Real, Vec2};
 use crate::physics::boundary::Surface;
 use crate::physics::restitution::RestitutionLaw;
-use crate::physics::surfaces::SurfacePredictor;
+use crate::physics::surfaces::{SurfacePredictor, time_to_feature};
 use crate::physics::tangential::Tangential;
 use crate::predict::cell_crossing::{Face, time_to_exit};
-use crate::predict::disk_corner::{CornerPoint, time_to_corner};
 use crate::predict::disk_disk::time_to_contact;
-use crate::predict::disk_face::{FaceSpan, time_over_stretch, time_to_face};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
 use crate::predict::disk_rider::{Rider, contact_with_rider};
@@ -319,48 +317,19 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     }
 
     /// Lowers `plan`'s contact to the earliest contact of a free disk (at `position`, `velocity`
-    /// now) with the structured bottom's `features` within `horizon`: each flat stretch searched
-    /// like the plate while the centre is over it, each face while the centre is between its
-    /// floor and top, each corner by the guaranteed root finder.
+    /// now) with the structured bottom's `features` within `horizon` (see [`time_to_feature`]).
     #[inline(never)]
     fn meets_structure(&self, features: &[Feature], position: Vec2, velocity: Vec2, horizon: Real, plan: &mut Plan) {
-        let t = self.now;
-        let (r, g) = (self.setup.world.disk.radius, self.setup.world.gravity);
-        let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
+        let (t, r, g) = (self.now, self.setup.world.disk.radius, self.setup.world.gravity);
+        let Some(structure) = &self.structure else { return };
         for &feature in features {
-            let (tau, contact) = match feature {
-                Feature::Stretch { left, right, level } => {
-                    let Some((start, end)) = time_over_stretch(position.x, velocity.x, left, right, horizon) else {
-                        continue;
-                    };
-                    let motion = VerticalMotion {
-                        z: position.y + (velocity.y - 0.5 * g * start) * start,
-                        vz: velocity.y - g * start,
-                        g,
-                    };
-                    let tau = self.drive.time_to_bottom(t + start, motion, r, level, end - start).map(|s| start + s);
-                    (tau, if level == 0.0 { Contact::Surface(Surface::Bottom) } else { Contact::Surface(Surface::Top) })
-                }
-                Feature::Face { index, x, bump_on_right } => {
-                    let face = FaceSpan { x, height, from_left: bump_on_right };
-                    let tau = time_to_face(position, velocity, g, face, &self.drive.surface(t, 0.0), r);
-                    (tau.filter(|&tau| tau <= horizon), Contact::Surface(Surface::Face(index)))
-                }
-                Feature::Corner { index, x } => {
-                    let bump_on_right = self.structure.as_ref().is_some_and(|s| s.profile.faces[index as usize].1);
-                    let corner = CornerPoint { x, bump_on_right };
-                    let surface = self.drive.surface(t, height);
-                    (
-                        time_to_corner(position, velocity, g, corner, &surface, r, horizon),
-                        Contact::Surface(Surface::Corner(index)),
-                    )
-                }
-            };
+            let (tau, surface) =
+                time_to_feature(&self.drive, t, &structure.profile, feature, (position, velocity), g, r, horizon);
             if let Some(tau) = tau
                 && t + tau < plan.contact_time
             {
                 plan.contact_time = t + tau;
-                plan.contact = contact;
+                plan.contact = Contact::Surface(surface);
             }
         }
     }
