@@ -301,15 +301,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         Ok(())
     }
 
-    /// Runs until the end time, the event budget or a stall; `tick` is called every 65 536
-    /// events with the current time (for progress display).
-    pub fn run(&mut self, observer: &mut dyn Observer, tick: &mut dyn FnMut(Real)) -> Stop {
-        self.run_until(observer, tick, Real::INFINITY, &|| false).expect("a run without a pause ends")
-    }
-
-    /// Runs as [`Engine::run`] but pauses (returns None) before the first event at or after
-    /// `pause_at` other than the end, or when `interrupted()` says so (asked every 4096
-    /// events): a paused engine continues exactly where it stopped, saved or not.
+    /// Runs until the end time, the event budget or a stop (Some), or pauses (None) before the
+    /// first event at or after `pause_at` other than the end, or when `interrupted()` says so
+    /// (asked every 4096 events): a paused engine continues exactly where it stopped, saved or
+    /// not. `tick` gets the current time every 65 536 events (for progress display).
     pub fn run_until(
         &mut self,
         observer: &mut dyn Observer,
