@@ -1,15 +1,18 @@
 //! Events per second of the event-driven engine: an elastic gas (N = 10⁴, area fraction 0.5,
 //! no gravity) with each calendar, the same gas with each effect switched on, and the paper's
-//! scene.
+//! scene; and the cost of one prediction of a disk's contact with the sinusoidal plate.
 //!
 //! Run with `cargo bench --bench engine`; the collisions/events ratio of each case is printed
 //! once before it is measured, so collisions per second = events per second × that ratio.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use rand::{RngExt, SeedableRng};
+use std::f64::consts::PI;
 use std::hint::black_box;
 use vibrobed::event::calendar::{Calendar, HeapCalendar, TreeCalendar};
 use vibrobed::event::{Options, simulate_with};
 use vibrobed::observer::Silent;
+use vibrobed::predict::disk_plate::{OscillatingSurface, VerticalMotion, time_to_surface_from_above};
 use vibrobed::scene::load::load_scene;
 use vibrobed::scene::model::*;
 
@@ -56,7 +59,32 @@ fn measure<C: Calendar>(c: &mut Criterion, name: &str, scene: &Scene) {
     group.finish();
 }
 
+/// One prediction of a disk's next contact with the plate (f = 20 Hz, d = 0.3 mm), over 20 000
+/// flights drawn once: Γ up to 20, any phase, the disk up to 20 d above the plate, |v_z| < 1
+/// m/s, within one tenth of a second (the test `predict_plate::iteration_counts` counts the
+/// root finder's iterations on the same kind of states).
+fn plate_predictor(c: &mut Criterion) {
+    let (r, g, omega) = (1.5e-4, 9.81, 2.0 * PI * 20.0);
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(7);
+    let cases: Vec<(OscillatingSurface, VerticalMotion)> = (0..20_000)
+        .map(|_| {
+            let gamma = 20.0 * rng.random::<f64>();
+            let phase = 2.0 * PI * rng.random::<f64>();
+            let surface = OscillatingSurface { level: 0.0, amplitude: gamma * g / (omega * omega), omega, phase };
+            let z = surface.amplitude * phase.sin() + r + 20.0 * 3e-4 * rng.random::<f64>();
+            (surface, VerticalMotion { z, vz: 2.0 * rng.random::<f64>() - 1.0, g })
+        })
+        .collect();
+    let mut group = c.benchmark_group("predict");
+    group.throughput(Throughput::Elements(cases.len() as u64));
+    group.bench_function("plate contact, 20 000 flights", |b| {
+        b.iter(|| cases.iter().filter_map(|(s, d)| time_to_surface_from_above(s, d, r, 0.1)).count())
+    });
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    plate_predictor(c);
     let rough = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse };
     let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None };
     let elastic = gas(Restitution::Constant(1.0), Rotation::Off);

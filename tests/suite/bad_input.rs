@@ -75,7 +75,10 @@ fn good_scenes_and_the_built_in_scene_pass() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
     assert!(stdout.contains("huang-fig1") && stdout.contains("N = 2500"), "{stdout}");
-    assert!(stdout.contains("8.2830 d"), "amplitude: {stdout}");
+    // The paper's drive, Γ = 4 at 20 Hz: A = Γ g / ω² in diameters of 0.3 mm, as `check` prints it.
+    let omega = 2.0 * std::f64::consts::PI * 20.0;
+    let amplitude_d = 4.0 * 9.81 / (omega * omega) / 3e-4;
+    assert!(stdout.contains(&format!("{amplitude_d:.4} d")), "amplitude {amplitude_d:.4} d: {stdout}");
 }
 
 fn small() -> String {

@@ -398,12 +398,9 @@ fn iteration_counts() {
             max = max.max(n);
             hits += c.predict().is_some() as usize;
         }
-        let start = std::time::Instant::now();
-        let found = cases.iter().filter_map(|c| c.predict()).count();
-        let ns = start.elapsed().as_nanos() as Real / cases.len() as Real;
-        assert_eq!(found, hits);
         let mean = total as Real / cases.len() as Real;
-        println!("{name}: mean {mean:.2} max {max} iterations, {hits}/{} contacts, {ns:.0} ns/call", cases.len());
+        // The cost of a call is measured in `benches/engine.rs` (`predict`), not here.
+        println!("{name}: mean {mean:.2} max {max} iterations, {hits}/{} contacts", cases.len());
         mean
     };
     let mut flight_cases = Vec::new();
