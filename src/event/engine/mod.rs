@@ -15,6 +15,7 @@ mod cluster;
 mod collide;
 mod diagnostics;
 mod disk;
+mod groups;
 mod predict;
 mod stacks;
 mod stop;
@@ -40,6 +41,7 @@ use crate::plan::World;
 use crate::predict::cell_crossing::Face;
 use crate::scene::initial::InitialDisk;
 use disk::{Disk, FREE, x_spacing};
+use groups::SlidingGroups;
 use predict::{Contact, Plan, Structure};
 use serde::{Deserialize, Serialize};
 use watch::{NullPair, Streak};
@@ -111,7 +113,7 @@ pub struct Engine<R, T, D, C> {
     null_pairs: InstantList<NullPair>,
     /// Feet of the stacks that met slower than the resting speed now, each with its group
     /// (named after one of its feet): a group slides on as one (`collide_stacks`).
-    merged: InstantList<(u32, u32)>,
+    merged: SlidingGroups,
     /// Counts by event kind.
     pub counters: Counters,
     /// The energy book (closed into a ledger by `finish`).
@@ -140,7 +142,7 @@ pub struct EngineState {
     last_disk: usize,
     receding_streak: Streak,
     null_pairs: InstantList<NullPair>,
-    merged: InstantList<(u32, u32)>,
+    merged: SlidingGroups,
     counters: Counters,
     energy_book: EnergyBook,
     max_overlap: Real,
@@ -200,7 +202,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             last_disk: 0,
             receding_streak: Streak { disk: usize::MAX, time: Real::NAN, count: 0 },
             null_pairs: InstantList::default(),
-            merged: InstantList::default(),
+            merged: SlidingGroups::default(),
             counters: Counters::default(),
             energy_book: EnergyBook::default(),
             max_overlap: 0.0,

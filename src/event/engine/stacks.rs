@@ -92,27 +92,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
     }
 
-    /// Joins the groups of the stacks with feet `a` and `b` (a stack not yet met at this
-    /// instant is a group of its own) and returns the feet of the joined group that still
-    /// rest on the bottom (see `merged`).
+    /// Joins the groups of the stacks with feet `a` and `b` (see [`SlidingGroups`](super::groups::SlidingGroups)) and returns
+    /// the feet of the joined group that still rest on the container.
     fn slide_together(&mut self, a: usize, b: usize) -> Vec<usize> {
-        let merged = self.merged.at(self.now);
-        let mut group = |foot: usize| match merged.iter().find(|m| m.0 as usize == foot) {
-            Some(m) => m.1,
-            None => {
-                // A group is named after one of its feet, so a new foot names no group yet.
-                merged.push((foot as u32, foot as u32));
-                foot as u32
-            }
-        };
-        let (ga, gb) = (group(a), group(b));
-        for m in merged.iter_mut() {
-            if m.1 == gb {
-                m.1 = ga;
-            }
-        }
-        let feet = merged.iter().filter(|m| m.1 == ga).map(|m| m.0 as usize);
-        feet.filter(|&foot| self.disks[foot].is_foot()).collect()
+        let feet = self.merged.join(self.now, a as u32, b as u32);
+        feet.into_iter().map(|foot| foot as usize).filter(|&foot| self.disks[foot].is_foot()).collect()
     }
 
     /// Whether a free disk striking the resting disk `struck` along `towards` (from the free
