@@ -30,6 +30,16 @@ pub trait SurfacePredictor: Drive {
     fn lid_release_after(&self, now: Real, gravity: Real) -> Real;
 }
 
+impl SineDrive {
+    /// The phase arcsin(1/Γ) at which the container's acceleration a_p = −A ω² sin(ω t) falls
+    /// below −g (it stays below until π minus that), and the phase ω t at `now` in [0, 2π);
+    /// None if it never does (Γ ≤ 1).
+    fn pull_phases(&self, now: Real, gravity: Real) -> Option<(Real, Real)> {
+        let peak = self.max_acceleration();
+        (peak > gravity).then(|| ((gravity / peak).asin(), (self.omega * now).rem_euclid(std::f64::consts::TAU)))
+    }
+}
+
 impl SurfacePredictor for SineDrive {
     fn surface(&self, now: Real, level: Real) -> OscillatingSurface {
         OscillatingSurface {
@@ -42,13 +52,9 @@ impl SurfacePredictor for SineDrive {
 
     fn takeoff_after(&self, now: Real, gravity: Real) -> Real {
         use std::f64::consts::{PI, TAU};
-        // a_p = −A ω² sin(ω t) < −g  ⟺  sin(ω t) > 1/Γ: leave at the phase arcsin(1/Γ).
-        let peak = self.max_acceleration();
-        if peak <= gravity {
+        let Some((leave, phase)) = self.pull_phases(now, gravity) else {
             return Real::INFINITY;
-        }
-        let leave = (gravity / peak).asin();
-        let phase = (self.omega * now).rem_euclid(TAU);
+        };
         let wait = if phase <= leave {
             leave - phase
         } else if phase >= PI - leave {
@@ -61,14 +67,10 @@ impl SurfacePredictor for SineDrive {
 
     fn lid_release_after(&self, now: Real, gravity: Real) -> Real {
         use std::f64::consts::PI;
-        // a_p < −g for phases between arcsin(1/Γ) and π − arcsin(1/Γ).
-        let peak = self.max_acceleration();
-        if peak <= gravity {
-            return now;
+        match self.pull_phases(now, gravity) {
+            Some((leave, phase)) if phase > leave && phase < PI - leave => now + (PI - leave - phase) / self.omega,
+            _ => now,
         }
-        let leave = (gravity / peak).asin();
-        let phase = (self.omega * now).rem_euclid(std::f64::consts::TAU);
-        if phase > leave && phase < PI - leave { now + (PI - leave - phase) / self.omega } else { now }
     }
 
     #[inline]

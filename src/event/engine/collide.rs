@@ -1,6 +1,7 @@
 //! The events: a cell crossing, and the dispatch of a predicted contact to the collision of a
 //! pair, with a surface, a takeoff or a top's end.
 
+use super::disk::{BOTTOM, LID};
 use super::predict::{Contact, Plan};
 use super::{Engine, Stop, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
@@ -236,11 +237,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let approach = (a.velocity - wall_velocity).dot(&n);
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration),
         // on the bottom while it pushes up, against the lid while it pulls down faster than g.
-        let excess = self.drive.acceleration(t) + self.setup.world.gravity;
         let lands = approach.abs() < self.setup.resting_speed
             && match surface {
-                Surface::Bottom | Surface::Top => excess > 0.0,
-                Surface::Lid => excess < 0.0,
+                Surface::Bottom | Surface::Top => self.pressed_onto(BOTTOM),
+                Surface::Lid => self.pressed_onto(LID),
                 _ => false,
             };
         if !lands
@@ -286,10 +286,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             self.note_receding(i)?;
         } else {
             self.set_motion(i, outcome.apply(a));
-            match surface {
-                _ if !lands => {}
-                Surface::Lid => self.rest_against_lid(i),
-                _ => self.rest_on_bottom(i, if surface == Surface::Top { height } else { 0.0 }),
+            if lands && surface == Surface::Lid {
+                self.rest_against_lid(i);
+            } else if lands {
+                self.rest_on_bottom(i, if surface == Surface::Top { height } else { 0.0 });
             }
             match surface {
                 Surface::Bottom => self.counters.plate += 1,

@@ -280,7 +280,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if row >= self.lid_row {
             let quiet = self.lid_quiet_time(position, velocity);
             if quiet <= horizon {
-                let g = self.setup.world.gravity;
+                let g = vertical.g;
                 let then = VerticalMotion {
                     z: position.y + (velocity.y - 0.5 * g * quiet) * quiet,
                     vz: velocity.y - g * quiet,

@@ -105,11 +105,16 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// container pushes up (acceleration above −g); on one pressed against the lid, from below
     /// while the container pulls down faster than gravity.
     pub(super) fn presses_into_support(&self, towards: Vec2, struck: usize) -> bool {
+        let support = self.disks[self.foot_of(struck)].support;
+        let towards_support = if support == LID { towards.y > 0.0 } else { towards.y < 0.0 };
+        towards_support && self.pressed_onto(support)
+    }
+
+    /// Whether the container presses a disk onto `support` (`BOTTOM` or `LID`) now: the bottom
+    /// while its acceleration is above −g, the lid while it is below.
+    pub(super) fn pressed_onto(&self, support: u32) -> bool {
         let excess = self.drive.acceleration(self.now) + self.setup.world.gravity;
-        match self.disks[self.foot_of(struck)].support {
-            LID => towards.y > 0.0 && excess < 0.0,
-            _ => towards.y < 0.0 && excess > 0.0,
-        }
+        if support == LID { excess < 0.0 } else { excess > 0.0 }
     }
 
     /// Free disk `free` strikes a resting disk (the pair `pair`, with motions `motion` and
