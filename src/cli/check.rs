@@ -19,9 +19,9 @@ pub struct CheckArgs {
 
 /// Loads and validates the scene and prints a summary; bad input is exit code 2.
 pub fn check(args: &CheckArgs) -> Result<(), CliError> {
-    let (scene, estimate) = args.scene.load()?;
+    let (scene, valid) = args.scene.load()?;
     say(summary(&scene).trim_end());
-    say(resources(&estimate, &args.scene.limits()).trim_end());
+    say(resources(&valid.estimate, &args.scene.limits()).trim_end());
     Ok(())
 }
 

@@ -86,8 +86,8 @@ impl SceneArgs {
 
     /// Loads the scene, applies the overrides and validates it (ranges, then the resource
     /// budget, then the placement), as every subcommand must before it allocates anything the
-    /// scene sizes: the scene and its estimate, or bad input (exit code 2).
-    pub fn load(&self) -> Result<(crate::scene::Scene, crate::scene::Estimate), CliError> {
+    /// scene sizes: the scene, its estimate and its placed disks, or bad input (exit code 2).
+    pub fn load(&self) -> Result<(crate::scene::Scene, crate::scene::validate::Valid), CliError> {
         Ok(crate::scene::load_scene_with(self.scene.as_deref(), &self.overrides, &self.limits())?)
     }
 }

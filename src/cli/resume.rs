@@ -9,6 +9,7 @@ use super::{CliError, ResourceArgs};
 use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use crate::checkpoint::{Checkpoint, SavedScheme, program};
 use crate::output::directory::PendingDirectory;
+use crate::plan::RunPlan;
 use crate::scene::load::load_scene_str_with;
 use std::path::PathBuf;
 
@@ -33,7 +34,7 @@ pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
         eprintln!("note: {} was written by {}, resumed by {}", from.display(), checkpoint.program, program());
     }
     let origin = format!("{} (its scene)", from.display());
-    let (scene, estimate) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &limits)?;
+    let (scene, valid) = load_scene_str_with(&origin, &checkpoint.scene_ron, &[], &limits)?;
     directory.set_force(checkpoint.force)?;
     let scheme = match checkpoint.scheme {
         SavedScheme::Event { full_checks } => Scheme::Event { full_checks },
@@ -45,7 +46,8 @@ pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
         scene_ron: checkpoint.scene_ron.clone(),
         force: checkpoint.force,
         cadence: checkpoint.cadence,
-        results_bytes: estimate.output_bytes(),
+        results_bytes: valid.estimate.output_bytes(),
     };
-    finish(directory, &scene, scheme, checkpoints, Some(checkpoint), &args.dir)
+    let plan = RunPlan::new(&scene, valid.initial);
+    finish(directory, &scene, &plan, scheme, checkpoints, Some(checkpoint), &args.dir)
 }

@@ -10,6 +10,7 @@ use crate::output::directory::PendingDirectory;
 use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
 use crate::physics::effects::Schedule;
+use crate::plan::RunPlan;
 use crate::scene::model::Scene;
 use std::path::{Path, PathBuf};
 
@@ -126,7 +127,7 @@ pub fn describe(summary: &Summary) -> String {
 /// Runs the scene and writes its summary and statistics.
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let scheme = args.scheme()?;
-    let (scene, estimate) = args.scene.load()?;
+    let (scene, valid) = args.scene.load()?;
     if let Scheme::Step { dt } = scheme {
         check_dt_for(dt, &scene)?;
     }
@@ -146,9 +147,10 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         scene_ron,
         force: args.force,
         cadence,
-        results_bytes: estimate.output_bytes(),
+        results_bytes: valid.estimate.output_bytes(),
     };
-    finish(directory, &scene, scheme, checkpoints, None, &target)
+    let plan = RunPlan::new(&scene, valid.initial);
+    finish(directory, &scene, &plan, scheme, checkpoints, None, &target)
 }
 
 /// Simulates (from the start or from `resume`), then writes the results: into the target
@@ -157,12 +159,13 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 pub fn finish(
     directory: PendingDirectory,
     scene: &Scene,
+    plan: &RunPlan,
     scheme: Scheme,
     checkpoints: Checkpoints,
     resume: Option<Checkpoint>,
     shown: &Path,
 ) -> Result<(), CliError> {
-    let outcome = match session::simulate(scene, scheme, &scene.name, Some(checkpoints), resume) {
+    let outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {
         Ok(outcome) => outcome,
         Err(error) if directory.path().join(CHECKPOINT).is_file() => {
             let kept = directory.keep();

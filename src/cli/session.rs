@@ -7,6 +7,7 @@
 use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
 use crate::event::{self, Options};
 use crate::output::summary::Summary;
+use crate::plan::RunPlan;
 use crate::resumable::Resumable;
 use crate::scene::model::Scene;
 use crate::stats::Statistics;
@@ -83,10 +84,11 @@ pub struct Outcome {
     pub interrupted: bool,
 }
 
-/// Runs `scene` with `scheme` from t = 0, or from `resume`, saving `checkpoints` if given; shows
-/// progress on a terminal, labelled `label`.
+/// Runs `scene`, planned as `plan`, with `scheme` from t = 0, or from `resume`, saving
+/// `checkpoints` if given; shows progress on a terminal, labelled `label`.
 pub fn simulate(
     scene: &Scene,
+    plan: &RunPlan,
     scheme: Scheme,
     label: &str,
     checkpoints: Option<Checkpoints>,
@@ -99,7 +101,7 @@ pub fn simulate(
     );
     bar.set_message(label.to_string());
     let progress = |fraction: f64| bar.set_position((fraction * 1000.0) as u64);
-    let mut statistics = Statistics::for_scene(scene);
+    let mut statistics = Statistics::new(plan.statistics.clone());
     let (wall_before, state) = match resume {
         Some(checkpoint) => {
             statistics.restore(checkpoint.statistics).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
@@ -111,7 +113,7 @@ pub fn simulate(
     let mut driver = Driver { scene, checkpoints, fresh, wall_before, started: Instant::now(), progress: &progress };
     let (summary, interrupted) = match (scheme, state) {
         (Scheme::Event { full_checks }, state) => {
-            let mut run = event::start(scene, &Options { full_checks, progress: None });
+            let mut run = event::start(scene, plan, &Options { full_checks, progress: None });
             if let Some(state) = state {
                 let SchemeState::Event(state) = state else { anyhow::bail!("the checkpoint is of the step scheme") };
                 run.restore(*state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
@@ -122,7 +124,7 @@ pub fn simulate(
             (Summary::of_event_run(&scene.name, &report, &statistics), interrupted)
         }
         (Scheme::Step { dt }, state) => {
-            let mut run = step::start_step(scene, dt, &StepOptions::default());
+            let mut run = step::start_step(scene, plan, dt, &StepOptions::default());
             if let Some(state) = state {
                 let SchemeState::Step(state) = state else { anyhow::bail!("the checkpoint is of the event scheme") };
                 run.restore(*state).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;

@@ -10,7 +10,9 @@ use crate::output::directory::PendingDirectory;
 use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
 use crate::output::target::write_marker;
+use crate::plan::RunPlan;
 use crate::scene::model::Scene;
+use crate::scene::validate::validate_with;
 use crate::stats::Statistics;
 use crate::stats::profiles::Profiles;
 use anyhow::Context;
@@ -96,8 +98,13 @@ fn refuse_duplicates<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T])
 
 /// One run of the comparison (no checkpoints); an interruption ends the whole command, which
 /// then writes nothing.
-fn simulate_scene(scene: &Scene, scheme: Scheme, label: &str) -> Result<(Summary, Statistics), CliError> {
-    let Outcome { summary, statistics, interrupted } = session::simulate(scene, scheme, label, None, None)?;
+fn simulate_scene(
+    scene: &Scene,
+    plan: &RunPlan,
+    scheme: Scheme,
+    label: &str,
+) -> Result<(Summary, Statistics), CliError> {
+    let Outcome { summary, statistics, interrupted } = session::simulate(scene, plan, scheme, label, None, None)?;
     if interrupted {
         return Err(CliError::Stopped(format!(
             "{} in the run \"{label}\"; validate keeps no checkpoints, so nothing was written",
@@ -112,9 +119,21 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates("--dt", &steps)?;
     refuse_duplicates("--seeds", &args.seeds)?;
-    let (scene, _) = args.scene.load()?;
+    let (scene, valid) = args.scene.load()?;
     if args.seeds.contains(&scene.seed) {
         return Err(CliError::Input(format!("--seeds: {} is the scene's own seed", scene.seed)));
+    }
+    let plan = RunPlan::new(&scene, valid.initial);
+    // Each seed's scene is checked (its random placement may not fit) and planned once.
+    let mut reseeded = Vec::with_capacity(args.seeds.len());
+    for &seed in &args.seeds {
+        let scene = Scene { seed, ..scene.clone() };
+        let valid = validate_with(&scene, &args.scene.limits()).map_err(|issues| {
+            let issue = &issues[0];
+            CliError::Input(format!("--seeds {seed}: field `{}`: {}", issue.path, issue.message))
+        })?;
+        let plan = RunPlan::new(&scene, valid.initial);
+        reseeded.push((scene, plan));
     }
     for &dt in &steps {
         check_dt_for(dt, &scene)?;
@@ -129,17 +148,17 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         write_run(&dir, scene, summary, stats)?;
         write_marker(&dir).with_context(|| format!("marking {}", dir.display()))
     };
-    let (event, event_stats) = simulate_scene(&scene, Scheme::Event { full_checks: false }, "event")?;
+    let (event, event_stats) = simulate_scene(&scene, &plan, Scheme::Event { full_checks: false }, "event")?;
     eprintln!("{}", describe(&event));
     write("event", &scene, &event, &event_stats)?;
     let reference = Profiles::of(&event_stats.fields());
     let mut rows = vec![Row { summary: event, seed: scene.seed, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
-    for &seed in &args.seeds {
-        let reseeded = crate::scene::model::Scene { seed, ..scene.clone() };
+    for (reseeded, reseeded_plan) in &reseeded {
+        let seed = reseeded.seed;
         let label = format!("event, seed {seed}");
-        let (summary, stats) = simulate_scene(&reseeded, Scheme::Event { full_checks: false }, &label)?;
+        let (summary, stats) = simulate_scene(reseeded, reseeded_plan, Scheme::Event { full_checks: false }, &label)?;
         eprintln!("{} (seed {seed})", describe(&summary));
-        write(&format!("event-seed-{seed}"), &reseeded, &summary, &stats)?;
+        write(&format!("event-seed-{seed}"), reseeded, &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,
@@ -149,7 +168,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         });
     }
     for dt in steps {
-        let (summary, stats) = simulate_scene(&scene, Scheme::Step { dt }, &format!("step dt = {dt:e} s"))?;
+        let (summary, stats) = simulate_scene(&scene, &plan, Scheme::Step { dt }, &format!("step dt = {dt:e} s"))?;
         for warning in &summary.warnings {
             eprintln!("warning (dt = {dt:e} s): {warning}");
         }

@@ -67,7 +67,8 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
 pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
-    let mut run = dispatch(scene, Start::<C> { scene, options, calendar: PhantomData });
+    let plan = RunPlan::of(scene);
+    let mut run = dispatch(scene, Start::<C> { scene, plan: &plan, options, calendar: PhantomData });
     let started = Instant::now();
     let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
     run.finish(stop, started.elapsed().as_secs_f64())
@@ -76,9 +77,9 @@ pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer
 /// An event-driven run in progress (pauses before the first event at or after `pause_at`).
 pub type EventRun = dyn Resumable<State = EngineState, Stop = Stop, Report = Report>;
 
-/// Builds the engine of `scene` with the production calendar, at t = 0.
-pub fn start(scene: &Scene, options: &Options<'_>) -> Box<EventRun> {
-    dispatch(scene, Start::<TreeCalendar> { scene, options, calendar: PhantomData })
+/// Builds the engine of `scene`, planned as `plan`, with the production calendar, at t = 0.
+pub fn start(scene: &Scene, plan: &RunPlan, options: &Options<'_>) -> Box<EventRun> {
+    dispatch(scene, Start::<TreeCalendar> { scene, plan, options, calendar: PhantomData })
 }
 
 /// An engine and the diameter its report is scaled by.
@@ -145,6 +146,7 @@ where
 /// What building an engine needs, handed to the effect dispatch.
 struct Start<'a, C> {
     scene: &'a Scene,
+    plan: &'a RunPlan,
     options: &'a Options<'a>,
     calendar: PhantomData<C>,
 }
@@ -158,7 +160,7 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
         let d = scene.disks.diameter_m;
         let period = scene.drive.period_s();
         let response = scene.collapse.response(&scene.restitution);
-        let RunPlan { world, initial } = RunPlan::of(scene);
+        let world = self.plan.world;
         let setup = EngineSetup {
             world,
             replan_interval: period,
@@ -178,7 +180,7 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
             },
             resting_speed: scene.resting.speed_m_s,
         };
-        let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &initial);
+        let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &self.plan.initial);
         Box::new(Running { engine, diameter: d, end_time: world.schedule.end_time })
     }
 }

@@ -50,10 +50,25 @@ pub(crate) fn blocked_by(profile: &Option<Profile>) -> impl Fn(Real, Real) -> bo
     move |x, z| profile.as_ref().is_some_and(|p| p.overlap(x, z, 0.5) > 0.0)
 }
 
+/// Why a scene's disks could not all be placed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unplaced {
+    /// Random sequential addition gave up after placing this many disks.
+    Random(usize),
+    /// The hexagonal lattice holds only this many disks in the container.
+    Hexagonal(usize),
+}
+
 /// The disks of a validated scene at t = 0 (deterministic for a given seed).
 ///
-/// Panics only if the scene did not pass validation (validation runs the same placement).
+/// Panics only if the scene did not pass validation (validation places them with [`place`]).
 pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
+    place(scene).unwrap_or_else(|unplaced| panic!("{unplaced:?}: the scene was not validated"))
+}
+
+/// The disks of a scene at t = 0, or why they do not fit: validation's check that the disks fit
+/// runs this once and keeps the result for the run plan.
+pub fn place(scene: &Scene) -> Result<Vec<InitialDisk>, Unplaced> {
     let d = scene.disks.diameter_m;
     let (w, h) = (scene.container.width_d, scene.container.height_d);
     let mut rng = Pcg64::seed_from_u64(scene.seed);
@@ -75,27 +90,27 @@ pub fn initial_disks(scene: &Scene) -> Vec<InitialDisk> {
     };
     match &scene.disks.placement {
         Placement::Random => {
-            let mut sites = random_sites(w, h, scene.disks.count, &blocked, &mut rng).unwrap_or_else(|placed| {
-                panic!("random placement stopped after {placed} disks: the scene was not validated")
-            });
+            let mut sites = random_sites(w, h, scene.disks.count, &blocked, &mut rng).map_err(Unplaced::Random)?;
             // Number the disks row by row (rows one diameter high), so that neighbours in space
             // are near in memory: the engine's partner scans then hit the cache.
             sites.sort_by(|a, b| a.1.floor().total_cmp(&b.1.floor()).then(a.0.total_cmp(&b.0)));
-            generated(sites, &mut rng)
+            Ok(generated(sites, &mut rng))
         }
         Placement::Hexagonal(phi) => {
             let sites = hexagonal_sites(w, h, *phi, scene.disks.count, &blocked);
-            assert_eq!(sites.len(), scene.disks.count, "the lattice does not fit: the scene was not validated");
-            generated(sites, &mut rng)
+            if sites.len() < scene.disks.count {
+                return Err(Unplaced::Hexagonal(sites.len()));
+            }
+            Ok(generated(sites, &mut rng))
         }
-        Placement::List(list) => list
+        Placement::List(list) => Ok(list
             .iter()
             .map(|s| InitialDisk {
                 position: Vec2::new(s.x_d * d, s.z_d * d),
                 velocity: Vec2::new(s.vx_m_s, s.vz_m_s),
                 spin: s.spin_rad_s,
             })
-            .collect(),
+            .collect()),
     }
 }
 

@@ -5,12 +5,12 @@
 //! through transparently (`drive.gamma` is the `gamma` of `Sine(..)`, `restitution.e` the `e` of
 //! `Paper(..)`); [`SourceMap`] (in `source.rs`) finds where a path is written.
 
-use super::budget::{Estimate, Limits};
+use super::budget::Limits;
 use super::error::SceneError;
 use super::model::Scene;
 use super::overrides::{self, Applied};
 use super::source::{SourceMap, TextPos, display_path, join, ron_options};
-use super::validate::{self, Issue};
+use super::validate::{self, Issue, Valid};
 use std::path::Path;
 
 /// The paper's flat-bottom scene (Huang et al., Fig. 1), built into the binary; used when no
@@ -26,14 +26,14 @@ pub fn load_scene(path: Option<&Path>, overrides: &[String]) -> Result<Scene, Sc
     load_scene_with(path, overrides, &Limits::default()).map(|(scene, _)| scene)
 }
 
-/// [`load_scene`] with the resource `limits`: the scene and its [`Estimate`]. The checks run in
-/// the order of [`validate::validate_with`]: ranges, budget, placement; nothing the scene's
-/// numbers size is allocated before the budget has passed.
+/// [`load_scene`] with the resource `limits`: the scene, its resource estimate and its placed
+/// disks ([`Valid`]). The checks run in the order of [`validate::validate_with`]: ranges,
+/// budget, placement; nothing the scene's numbers size is allocated before the budget has passed.
 pub fn load_scene_with(
     path: Option<&Path>,
     overrides: &[String],
     limits: &Limits,
-) -> Result<(Scene, Estimate), SceneError> {
+) -> Result<(Scene, Valid), SceneError> {
     let (origin, text) = read_scene(path)?;
     load_scene_str_with(&origin, &text, overrides, limits)
 }
@@ -62,10 +62,10 @@ pub fn load_scene_str_with(
     text: &str,
     overrides: &[String],
     limits: &Limits,
-) -> Result<(Scene, Estimate), SceneError> {
+) -> Result<(Scene, Valid), SceneError> {
     let (scene, map, applied) = parse_and_override(origin, text, overrides)?;
     validate::validate_with(&scene, limits)
-        .map(|estimate| (scene, estimate))
+        .map(|valid| (scene, valid))
         .map_err(|issues| issue_error(origin, &map, &applied, first(issues)))
 }
 

@@ -38,8 +38,7 @@ pub mod surface;
 
 use crate::math::Vec2;
 use crate::observer::{Frame, Observer};
-use crate::scene::Derived;
-use crate::scene::model::{Bottom, Restitution, Scene, TemperatureEstimate};
+use crate::scene::model::TemperatureEstimate;
 use correlation::{Correlation, PairCorrelation};
 use fields::{FieldOptions, Fields};
 use grid::{CellSize, Grid};
@@ -50,7 +49,8 @@ use snapshot::Snapshot;
 use sound::SoundModel;
 use surface::SurfaceSpectrum;
 
-/// Everything the statistics need to know about a run (SI unless the name says `_d`).
+/// Everything the statistics need to know about a run (SI unless the name says `_d`), from the
+/// run plan (`crate::plan::RunPlan::statistics`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct StatsConfig {
     /// Disk diameter d in m.
@@ -82,35 +82,6 @@ pub struct StatsConfig {
     /// Least centre height above the plate surface (d) of the disks in the second C_xx (None:
     /// no second C_xx; a structured bottom's height + ½).
     pub correlation_above_d: Option<f64>,
-}
-
-impl StatsConfig {
-    /// The configuration a (validated) scene asks for.
-    pub fn for_scene(scene: &Scene) -> StatsConfig {
-        let sampling = &scene.sampling;
-        StatsConfig {
-            diameter_m: scene.disks.diameter_m,
-            width_d: scene.container.width_d,
-            height_d: scene.container.height_d,
-            frames_per_period: sampling.frames_per_period as usize,
-            period_cycles: sampling.period_cycles,
-            frame_spacing_s: Derived::of(scene).frame_spacing_s,
-            restitution: match scene.restitution {
-                Restitution::Paper { e, .. } => e,
-                Restitution::Constant(e) => e,
-            },
-            close_packing_fraction: scene.statistics.close_packing_fraction,
-            correlation_bin_d: scene.statistics.correlation_bin_d,
-            temperature: scene.statistics.temperature,
-            onset_threshold_d: scene.statistics.onset_threshold_d,
-            cell: CellSize { width_d: scene.statistics.cell_width_d, height_d: scene.statistics.cell_height_d },
-            mach_min_count: scene.statistics.mach_min_count,
-            correlation_above_d: match scene.bottom {
-                Bottom::Structured { height_d, .. } => Some(height_d + 0.5),
-                Bottom::Flat | Bottom::Periodic => None,
-            },
-        }
-    }
 }
 
 /// What the statistics have accumulated, exactly (a checkpoint holds it): with the scene it
@@ -180,11 +151,6 @@ impl Statistics {
             phases,
             config,
         }
-    }
-
-    /// Empty statistics for a (validated) scene.
-    pub fn for_scene(scene: &Scene) -> Statistics {
-        Statistics::new(StatsConfig::for_scene(scene))
     }
 
     /// Everything accumulated so far, exactly.

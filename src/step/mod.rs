@@ -206,7 +206,7 @@ pub struct StepReport {
 ///
 /// Panics if `dt` is not a positive finite number.
 pub fn simulate_step(scene: &Scene, dt: Real, options: &StepOptions<'_>, observer: &mut dyn Observer) -> StepReport {
-    let mut run = start_step(scene, dt, options);
+    let mut run = start_step(scene, &RunPlan::of(scene), dt, options);
     let started = Instant::now();
     let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
     run.finish(stop, started.elapsed().as_secs_f64())
@@ -216,12 +216,12 @@ pub fn simulate_step(scene: &Scene, dt: Real, options: &StepOptions<'_>, observe
 /// `pause_at`).
 pub type StepRun = dyn Resumable<State = StepperState, Stop = StepStop, Report = StepReport>;
 
-/// Builds the time-driven scheme of `scene` with step `dt` (s), at t = 0.
+/// Builds the time-driven scheme of `scene`, planned as `plan`, with step `dt` (s), at t = 0.
 ///
 /// Panics if `dt` is not a positive finite number.
-pub fn start_step(scene: &Scene, dt: Real, options: &StepOptions<'_>) -> Box<StepRun> {
+pub fn start_step(scene: &Scene, plan: &RunPlan, dt: Real, options: &StepOptions<'_>) -> Box<StepRun> {
     assert!(dt.is_finite() && dt > 0.0, "the time step must be positive and finite, not {dt}");
-    dispatch(scene, Start { scene, dt, options })
+    dispatch(scene, Start { scene, plan, dt, options })
 }
 
 /// A stepper and what its report needs.
@@ -289,6 +289,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Resumable for Runnin
 /// What building a stepper needs, handed to the effect dispatch.
 struct Start<'a> {
     scene: &'a Scene,
+    plan: &'a RunPlan,
     dt: Real,
     options: &'a StepOptions<'a>,
 }
@@ -298,9 +299,9 @@ impl EffectVisitor for Start<'_> {
 
     fn visit<R: RestitutionLaw, T: Tangential, D: SurfacePredictor>(self, effects: Effects<R, T, D>) -> Box<StepRun> {
         let Effects { law, tangential, drive } = effects;
-        let RunPlan { world, initial } = RunPlan::of(self.scene);
+        let world = self.plan.world;
         let setup = StepSetup { world, dt: self.dt, max_steps: self.options.max_steps };
-        let stepper = Stepper::new(law, tangential, drive, setup, &initial);
+        let stepper = Stepper::new(law, tangential, drive, setup, &self.plan.initial);
         Box::new(Running {
             stepper,
             diameter: self.scene.disks.diameter_m,

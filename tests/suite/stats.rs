@@ -9,6 +9,7 @@ use vibrobed::observer::{Frame, Observer};
 use vibrobed::output::tables::{
     CORRELATION_HEADER, FIELDS_HEADER, ONSET_HEADER, SHOCKS_HEADER, SNAPSHOT_HEADER, write_tables,
 };
+use vibrobed::plan::RunPlan;
 use vibrobed::scene::load::load_scene_str;
 use vibrobed::scene::model::TemperatureEstimate;
 use vibrobed::stats::grid::CellSize;
@@ -380,7 +381,7 @@ fn frames_are_binned_by_phase() {
 fn scene_options_reach_the_statistics() {
     let text = std::fs::read_to_string("scenarios/huang-fig1.ron").unwrap();
     let scene = load_scene_str("huang-fig1.ron", &text, &[]).unwrap();
-    let config = StatsConfig::for_scene(&scene);
+    let config = RunPlan::of(&scene).statistics;
     assert_eq!(config.correlation_bin_d, 1.0);
     assert_eq!(config.close_packing_fraction, 0.82);
     assert_eq!(config.temperature, TemperatureEstimate::Pooled);
@@ -395,7 +396,7 @@ fn scene_options_reach_the_statistics() {
     ]
     .map(String::from);
     let scene = load_scene_str("huang-fig1.ron", &text, &set).unwrap();
-    let config = StatsConfig::for_scene(&scene);
+    let config = RunPlan::of(&scene).statistics;
     assert_eq!(
         (config.restitution, config.correlation_bin_d, config.close_packing_fraction, config.temperature),
         (0.9, 0.5, 0.8, TemperatureEstimate::PerFrame)
@@ -403,7 +404,7 @@ fn scene_options_reach_the_statistics() {
     let bad = load_scene_str("huang-fig1.ron", &text, &["statistics.correlation_bin_d=-1".into()]);
     assert!(bad.unwrap_err().to_string().contains("statistics.correlation_bin_d"));
     let scene = load_scene_str("huang-fig1.ron", &text, &["statistics.onset_threshold_d=4".into()]).unwrap();
-    assert_eq!(StatsConfig::for_scene(&scene).onset_threshold_d, 4.0);
+    assert_eq!(RunPlan::of(&scene).statistics.onset_threshold_d, 4.0);
     let bad = load_scene_str("huang-fig1.ron", &text, &["statistics.onset_threshold_d=0".into()]);
     assert!(bad.unwrap_err().to_string().contains("statistics.onset_threshold_d"));
 }

@@ -10,8 +10,9 @@
 //!    structured bottom consistent. Nothing is allocated that depends on the scene's numbers.
 //! 2. the resource budget ([`super::budget`]): the bytes a run would allocate and write,
 //!    estimated from the numbers alone, against a limit.
-//! 3. [`placement`]: whether the disks fit (for `Random` this runs the placement itself, whose
-//!    grid is part of the estimate), and List disks inside the box and apart.
+//! 3. the placement (`placement.rs`): whether the disks fit — the placement itself is run (its
+//!    grid is part of the estimate) and its disks kept in [`Valid`] — and List disks inside the
+//!    box and apart.
 //!
 //! A later stage runs only on a scene that passed the earlier ones, so the placement code never
 //! sees a scene whose estimate is over the limit.
@@ -22,7 +23,7 @@ use super::budget::{self, Estimate, Limits};
 use super::model::{
     Bottom, CollapseResponse, Drive, InitialVelocities, Placement, Restitution, Rotation, Scene, Sides,
 };
-use crate::scene::initial::CLOSE_PACKING;
+use crate::scene::initial::{CLOSE_PACKING, InitialDisk};
 
 /// Most disks a scene may have (`disks.count`, or the entries of a `List`): 400 times the
 /// paper's 2500.
@@ -88,16 +89,29 @@ pub fn validate(scene: &Scene) -> Vec<Issue> {
     validate_with(scene, &Limits::default()).err().unwrap_or_default()
 }
 
-/// The three stages (see the module doc) with `limits`: the estimate, or the issues of the
-/// first stage that found any.
-pub fn validate_with(scene: &Scene, limits: &Limits) -> Result<Estimate, Vec<Issue>> {
+/// What a scene that passed every check comes with: its resource estimate and its disks at
+/// t = 0 (placed by the last check, so that nothing places them again).
+#[derive(Debug, Clone)]
+pub struct Valid {
+    /// The bytes a run would allocate and write.
+    pub estimate: Estimate,
+    /// Every disk's position, velocity and spin at t = 0.
+    pub initial: Vec<InitialDisk>,
+}
+
+/// The three stages (see the module doc) with `limits`: the estimate and the placed disks, or
+/// the issues of the first stage that found any.
+pub fn validate_with(scene: &Scene, limits: &Limits) -> Result<Valid, Vec<Issue>> {
     let issues = ranges(scene);
     if !issues.is_empty() {
         return Err(issues);
     }
     let estimate = budget::check(scene, limits).map_err(|issue| vec![issue])?;
-    let issues = placement(scene);
-    if issues.is_empty() { Ok(estimate) } else { Err(issues) }
+    let mut v = Checker { issues: Vec::new() };
+    match v.placement(scene) {
+        Some(initial) if v.issues.is_empty() => Ok(Valid { estimate, initial }),
+        _ => Err(v.issues),
+    }
 }
 
 /// The first float of `scene` that is not finite (NaN or ±inf), as an issue; None if all are.
@@ -431,13 +445,6 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
         }
     }
     v.within("statistics.mach_min_count", stats.mach_min_count, MACH_MIN_COUNT, "disks per frame");
-    v.issues
-}
-
-/// Stage 3: whether the disks fit. Only for a scene that passed [`ranges`] and the budget.
-pub fn placement(scene: &Scene) -> Vec<Issue> {
-    let mut v = Checker { issues: Vec::new() };
-    v.placement(scene);
     v.issues
 }
 

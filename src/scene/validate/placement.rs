@@ -1,10 +1,10 @@
-//! Stage 3 of the checks: whether the disks fit — for `Random` the placement itself is run,
-//! List disks must lie inside the box and apart, lattices must fit their rows.
+//! Stage 3 of the checks: whether the disks fit — the placement itself is run (and kept, so
+//! that a run does not place its disks again), List disks must lie inside the box and apart,
+//! lattices must fit their rows.
 
 use super::Checker;
-use crate::scene::initial::{RANDOM_MAX_AREA_FRACTION, blocked_by, hexagonal_sites, profile_d, random_sites};
+use crate::scene::initial::{InitialDisk, RANDOM_MAX_AREA_FRACTION, Unplaced, blocked_by, place, profile_d};
 use crate::scene::model::{DiskStart, Placement, Scene};
-use rand::SeedableRng;
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
@@ -12,7 +12,8 @@ use std::f64::consts::PI;
 const GEOMETRY: [&str; 3] = ["disks.count", "container.width_d", "container.height_d"];
 
 impl Checker {
-    pub(super) fn placement(&mut self, scene: &Scene) {
+    /// The disks at t = 0, or None with the issues that keep them from fitting.
+    pub(super) fn placement(&mut self, scene: &Scene) -> Option<Vec<InitialDisk>> {
         let (w, h) = (scene.container.width_d, scene.container.height_d);
         let n = scene.disks.count;
         let profile = profile_d(scene);
@@ -32,37 +33,39 @@ impl Checker {
                              sequential addition; use fewer disks, a larger container or Hexagonal(φ)"
                         ),
                     );
-                    return;
+                    return None;
                 }
-                // The limit is not enough in thin containers: run the placement itself.
-                let mut rng = rand_pcg::Pcg64::seed_from_u64(scene.seed);
-                if let Err(placed) = random_sites(w, h, n, &blocked, &mut rng) {
-                    self.related(
-                        "disks.placement",
-                        &GEOMETRY,
-                        format!(
-                            "random sequential addition placed only {placed} of {n} disks in \
-                             {w} d × {h} d (area fraction {fraction:.4}); use fewer disks, a \
-                             wider container or Hexagonal(φ)"
-                        ),
-                    );
-                }
+                // The limit is not enough in thin containers: the placement itself decides.
+                self.placed(scene, |placed| {
+                    format!(
+                        "random sequential addition placed only {placed} of {n} disks in \
+                         {w} d × {h} d (area fraction {fraction:.4}); use fewer disks, a \
+                         wider container or Hexagonal(φ)"
+                    )
+                })
             }
-            Placement::Hexagonal(phi) => {
-                let phi = *phi;
-                let fits = hexagonal_sites(w, h, phi, n, &blocked).len();
-                if fits < n {
-                    self.related(
-                        "disks.placement",
-                        &GEOMETRY,
-                        format!(
-                            "a hexagonal lattice at area fraction {phi} holds only {fits} disks in \
-                             {w} d × {h} d, not {n}; raise φ, enlarge the container or use fewer disks"
-                        ),
-                    );
-                }
+            Placement::Hexagonal(phi) => self.placed(scene, |fits| {
+                format!(
+                    "a hexagonal lattice at area fraction {phi} holds only {fits} disks in \
+                     {w} d × {h} d, not {n}; raise φ, enlarge the container or use fewer disks"
+                )
+            }),
+            Placement::List(list) => {
+                let issues = self.issues.len();
+                self.list(list, w, h, &blocked);
+                if self.issues.len() > issues { None } else { self.placed(scene, |_| unreachable!()) }
             }
-            Placement::List(list) => self.list(list, w, h, &blocked),
+        }
+    }
+
+    /// Places the disks; if they do not all fit, the issue `message(how many did)`.
+    fn placed(&mut self, scene: &Scene, message: impl Fn(usize) -> String) -> Option<Vec<InitialDisk>> {
+        match place(scene) {
+            Ok(disks) => Some(disks),
+            Err(Unplaced::Random(count) | Unplaced::Hexagonal(count)) => {
+                self.related("disks.placement", &GEOMETRY, message(count));
+                None
+            }
         }
     }
 
