@@ -1,9 +1,15 @@
 //! The container's surfaces as both schemes meet them: which surface a contact is with, where
-//! it is (the unit normal towards it and the gap) and how its collision is reported.
-//! The event engine and the time-driven scheme predict with `predict/` and collide through here.
+//! it is (the unit normal towards it and the gap), the surface's velocity, the collision with
+//! it and how that is reported. The event engine and the time-driven scheme predict with
+//! `predict/` (through `physics::surfaces` for the moving plate) and collide through here.
 
+use super::collide::{Motion, SurfaceOutcome, disk_surface};
+use super::drive::Drive;
+use super::energy::DiskProperties;
+use super::restitution::RestitutionLaw;
+use super::tangential::Tangential;
 use crate::math::{Real, Vec2};
-use crate::observer::CollisionKind;
+use crate::observer::{CollisionEvent, CollisionKind};
 use crate::predict::profile::{Profile, SquareWave};
 use crate::scene::model::{Bottom, Scene, Sides};
 use serde::{Deserialize, Serialize};
@@ -61,7 +67,54 @@ pub struct Touch {
     pub gap: Real,
 }
 
+/// A disk meeting a surface at one instant, as both schemes collide it: the surface, where
+/// the disk touches it and the surface's velocity (the container moves as one, vertically).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceContact {
+    /// The surface met.
+    pub surface: Surface,
+    /// The unit normal towards it and the gap.
+    pub touch: Touch,
+    /// The surface's velocity, in m/s.
+    pub wall_velocity: Vec2,
+}
+
+impl SurfaceContact {
+    /// The normal speed of a disk moving at `velocity` towards the surface (> 0: approaching).
+    #[inline]
+    pub fn approach(&self, velocity: Vec2) -> Real {
+        (velocity - self.wall_velocity).dot(&self.touch.normal)
+    }
+
+    /// The collision of a disk in motion `a` with the surface under `law` and `tangential`; it
+    /// is applied only when the disk approaches (`normal_speed > 0`).
+    #[inline]
+    pub fn collide<R: RestitutionLaw, T: Tangential>(
+        &self,
+        law: &R,
+        tangential: &T,
+        disk: &DiskProperties,
+        a: Motion,
+    ) -> SurfaceOutcome {
+        disk_surface(law, tangential, disk, self.touch.normal, self.wall_velocity, a)
+    }
+
+    /// Disk `i`'s collision `outcome` at `time`, as observers and the ledger see it.
+    #[inline]
+    pub fn event(&self, outcome: &SurfaceOutcome, time: Real, i: usize) -> CollisionEvent {
+        outcome.event(time, self.surface.collision_kind(i))
+    }
+}
+
 impl Container<'_> {
+    /// The contact at time `t` of a disk of radius `r` centred at `p` with `surface`, the
+    /// container moving as `drive` says.
+    #[inline]
+    pub fn contact<D: Drive>(&self, surface: Surface, p: Vec2, r: Real, drive: &D, t: Real) -> SurfaceContact {
+        let touch = self.touch(surface, p, r, drive.height(t));
+        SurfaceContact { surface, touch, wall_velocity: Vec2::new(0.0, drive.velocity(t)) }
+    }
+
     /// The contact of a disk of radius `r` centred at `p` with `surface`, the plate's mean
     /// level being at `plate`.
     pub fn touch(&self, surface: Surface, p: Vec2, r: Real, plate: Real) -> Touch {

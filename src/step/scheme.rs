@@ -7,7 +7,7 @@ use super::{StepCollisions, StepStop};
 use crate::math::{Real, Vec2};
 use crate::observer::{Frame, Observer};
 use crate::physics::boundary::{Container, Periodic, Periods, Surface};
-use crate::physics::collide::{Motion, disk_disk, disk_surface};
+use crate::physics::collide::{Motion, disk_disk};
 use crate::physics::energy::{EnergyBook, Ledger};
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::{SurfacePredictor, time_to_feature};
@@ -464,13 +464,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     fn collide_surface(&mut self, i: usize, surface: Surface, tau: Real, observer: &mut dyn Observer) {
         let a = self.bring_to(i, tau);
         let t = self.now + tau;
-        let n = self
-            .container()
-            .touch(surface, self.position[i], self.setup.world.disk.radius, self.drive.height(t))
-            .normal;
-        let kind = surface.collision_kind(i);
-        let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
-        let outcome = disk_surface(&self.law, &self.tangential, &self.setup.world.disk, n, wall_velocity, a);
+        let contact = self.container().contact(surface, self.position[i], self.setup.world.disk.radius, &self.drive, t);
+        let outcome = contact.collide(&self.law, &self.tangential, &self.setup.world.disk, a);
         if outcome.normal_speed <= 0.0 {
             self.receding_contacts += 1;
             return;
@@ -482,7 +477,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             Surface::Top | Surface::Face(_) | Surface::Corner(_) => self.collisions.structure += 1,
             Surface::LeftWall | Surface::RightWall => self.collisions.side_wall += 1,
         }
-        let event = outcome.event(t, kind);
+        let event = contact.event(&outcome, t, i);
         self.energy_book.book(&event);
         observer.collision(&event);
     }

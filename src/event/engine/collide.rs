@@ -8,8 +8,8 @@ use crate::event::calendar::Calendar;
 use crate::event::collapse::Impact;
 use crate::math::{Real, Vec2};
 use crate::observer::{CollisionKind, Observer};
-use crate::physics::boundary::{Surface, Touch};
-use crate::physics::collide::{disk_disk, disk_surface};
+use crate::physics::boundary::Surface;
+use crate::physics::collide::disk_disk;
 use crate::physics::restitution::{ConstantLaw, RestitutionLaw};
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::{Frictionless, Tangential};
@@ -228,13 +228,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let a = self.bring_to_now(i);
         let t = self.now;
         let p = self.position_of(&self.disks[i], t);
-        let plate = self.drive.height(t);
         let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
-        let Touch { normal: n, gap } = self.container().touch(surface, p, self.setup.world.disk.radius, plate);
+        let contact = self.container().contact(surface, p, self.setup.world.disk.radius, &self.drive, t);
         let kind = surface.collision_kind(i);
-        self.record_overlap(-gap);
-        let wall_velocity = Vec2::new(0.0, self.drive.velocity(t));
-        let approach = (a.velocity - wall_velocity).dot(&n);
+        self.record_overlap(-contact.touch.gap);
+        let wall_velocity = contact.wall_velocity;
+        let approach = contact.approach(a.velocity);
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration),
         // on the bottom while it pushes up, against the lid while it pulls down faster than g.
         let lands = approach.abs() < self.setup.resting_speed
@@ -260,8 +259,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let tc = !lands && self.collapse.tc_applies(&[i], t);
         let outcome = if lands {
             // Resting contact: the normal motion relative to the surface is stopped (e_n = 0).
-            let mut outcome =
-                disk_surface(&ConstantLaw(0.0), &self.tangential, &self.setup.world.disk, n, wall_velocity, a);
+            let mut outcome = contact.collide(&ConstantLaw(0.0), &self.tangential, &self.setup.world.disk, a);
             let sliding = a.velocity.x + outcome.dv.x;
             if sliding.abs() < self.setup.resting_speed {
                 // Slower than the resting speed along the bottom too: it stops sliding.
@@ -271,15 +269,15 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
             outcome
         } else if tc {
-            disk_surface(&ConstantLaw(1.0), &Frictionless, &self.setup.world.disk, n, wall_velocity, a)
+            contact.collide(&ConstantLaw(1.0), &Frictionless, &self.setup.world.disk, a)
         } else if self.tangential.wall_restitution().is_some() && self.surfaces_touched(i).len() > 1 {
             // In a corner (touching another surface too) the tangential reversal of one surface
             // sends the disk back into the other at once: a lossless trap, so no tangential
             // impulse there.
             self.counters.corner += 1;
-            disk_surface(&self.law, &Frictionless, &self.setup.world.disk, n, wall_velocity, a)
+            contact.collide(&self.law, &Frictionless, &self.setup.world.disk, a)
         } else {
-            disk_surface(&self.law, &self.tangential, &self.setup.world.disk, n, wall_velocity, a)
+            contact.collide(&self.law, &self.tangential, &self.setup.world.disk, a)
         };
         let applied = lands || outcome.normal_speed > 0.0;
         if !applied {
@@ -299,7 +297,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 Surface::Corner(_) => self.counters.structure_corner += 1,
                 Surface::LeftWall | Surface::RightWall => self.counters.side_wall += 1,
             }
-            let event = outcome.event(t, kind);
+            let event = contact.event(&outcome, t, i);
             self.energy_book.book(&event);
             observer.collision(&event);
         }
