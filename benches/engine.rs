@@ -47,14 +47,14 @@ fn measure<C: Calendar>(c: &mut Criterion, name: &str, scene: &Scene) {
     let report = simulate_with::<C>(scene, &Options::default(), &mut Silent);
     println!(
         "{name}: {} events, {} collisions ({:.3} per event), {}",
-        report.counters.total,
-        report.counters.collisions(),
-        report.counters.collisions() as f64 / report.counters.total as f64,
-        report.stop.describe()
+        report.scheme.counters.total,
+        report.scheme.counters.collisions(),
+        report.scheme.counters.collisions() as f64 / report.scheme.counters.total as f64,
+        report.scheme.stop.describe()
     );
     let mut group = c.benchmark_group("engine");
     group.sample_size(10);
-    group.throughput(Throughput::Elements(report.counters.total));
+    group.throughput(Throughput::Elements(report.scheme.counters.total));
     group.bench_function(name, |b| b.iter(|| black_box(simulate_with::<C>(scene, &Options::default(), &mut Silent))));
     group.finish();
 }

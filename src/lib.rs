@@ -11,6 +11,7 @@ pub mod output;
 pub mod physics;
 pub mod plan;
 pub mod predict;
+pub mod report;
 pub mod resumable;
 pub mod scene;
 pub mod stats;

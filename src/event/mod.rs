@@ -11,14 +11,14 @@ pub mod instant;
 pub mod pace;
 pub mod settle;
 
-use crate::math::{Real, Vec2};
+use crate::math::Real;
 use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, dispatch};
-use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::plan::RunPlan;
+use crate::report::{RunReport, SchemePart};
 use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
@@ -37,28 +37,31 @@ pub struct Options<'a> {
     pub progress: Option<&'a dyn Fn(f64)>,
 }
 
-/// What a run did and where it ended.
+/// The event engine's own part of a run's report.
 #[derive(Debug, Clone)]
-pub struct Report {
-    /// Number of disks.
-    pub disks: usize,
-    /// Simulated time reached, in s.
-    pub simulated_time: Real,
-    /// Wall-clock time of the run (without set-up), in s.
-    pub wall_time_s: f64,
+pub struct EventPart {
     /// Events by kind.
     pub counters: Counters,
-    /// The closed energy ledger.
-    pub ledger: Ledger,
-    /// Deepest overlap seen, in diameters.
-    pub max_overlap_d: Real,
     /// Why the run ended.
     pub stop: Stop,
     /// Collapse episodes and TC collisions.
     pub collapse: CollapseLog,
-    /// Position, velocity and spin of every disk at the end.
-    pub final_state: Vec<(Vec2, Vec2, Real)>,
 }
+
+impl SchemePart for EventPart {
+    const NAME: &'static str = "event";
+
+    fn collisions(&self) -> u64 {
+        self.counters.collisions()
+    }
+
+    fn stopped(&self) -> String {
+        self.stop.describe()
+    }
+}
+
+/// What an event-driven run did and where it ended.
+pub type Report = RunReport<EventPart>;
 
 /// Runs `scene` with the production calendar.
 pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
@@ -133,12 +136,10 @@ where
             disks: engine.len(),
             simulated_time: engine.now(),
             wall_time_s,
-            counters: engine.counters,
             ledger,
             max_overlap_d: engine.max_overlap / self.diameter,
-            stop,
-            collapse: engine.collapse.clone(),
             final_state: engine.state_at(engine.now()),
+            scheme: EventPart { counters: engine.counters, stop, collapse: engine.collapse.clone() },
         }
     }
 }

@@ -5,6 +5,7 @@ use crate::event::collapse::{CollapseLog, ContactDuration, Episode, HertzTime};
 use crate::event::counters::Counters;
 use crate::math::{Real, Vec2};
 use crate::physics::energy::Ledger;
+use crate::report::{RunReport, SchemePart};
 use crate::stats::Statistics;
 use crate::step::{OVERLAP_WARNING_D, StepCollisions, StepReport};
 use serde::Serialize;
@@ -154,34 +155,23 @@ fn per_second(count: u64, wall_time_s: f64) -> f64 {
     if wall_time_s > 0.0 { count as f64 / wall_time_s } else { 0.0 }
 }
 
-/// What every run reports, whatever its scheme.
-struct RunFacts<'a> {
-    disks: usize,
-    simulated_time_s: f64,
-    wall_time_s: f64,
-    collisions: u64,
-    max_overlap_d: f64,
-    energy: Ledger,
-    stopped: String,
-    final_state: &'a [(Vec2, Vec2, Real)],
-}
-
 impl Summary {
     /// The scheme-independent part of a summary; the scheme's own keys are left empty.
-    fn of_run(scheme: &'static str, name: &str, facts: RunFacts<'_>, stats: &Statistics) -> Self {
+    fn of_run<S: SchemePart>(name: &str, report: &RunReport<S>, stats: &Statistics) -> Self {
+        let collisions = report.scheme.collisions();
         Summary {
-            scheme,
+            scheme: S::NAME,
             scene: name.to_string(),
-            disks: facts.disks,
-            simulated_time_s: facts.simulated_time_s,
-            wall_time_s: facts.wall_time_s,
+            disks: report.disks,
+            simulated_time_s: report.simulated_time,
+            wall_time_s: report.wall_time_s,
             events: None,
             step: None,
-            collisions: facts.collisions,
+            collisions,
             events_per_second: None,
-            collisions_per_second: per_second(facts.collisions, facts.wall_time_s),
-            max_overlap_d: facts.max_overlap_d,
-            energy: facts.energy,
+            collisions_per_second: per_second(collisions, report.wall_time_s),
+            max_overlap_d: report.max_overlap_d,
+            energy: report.ledger,
             collapse: None,
             frames: stats.frames(),
             wavelength_d: stats.wavelength_d(),
@@ -189,65 +179,47 @@ impl Summary {
             wavelength_above_d: stats.correlation_above().map(|c| c.wavelength_d()),
             onset_cycle: stats.onset().onset_cycle(),
             onset_threshold_d: stats.onset().threshold_d(),
-            stopped: facts.stopped,
-            state_sha256: state_hash(facts.final_state),
+            stopped: report.scheme.stopped(),
+            state_sha256: state_hash(&report.final_state),
             warnings: Vec::new(),
         }
     }
 
     /// The summary of an event-driven run of scene `name`, with its statistics.
     pub fn of_event_run(name: &str, report: &Report, stats: &Statistics) -> Self {
-        let facts = RunFacts {
-            disks: report.disks,
-            simulated_time_s: report.simulated_time,
-            wall_time_s: report.wall_time_s,
-            collisions: report.counters.collisions(),
-            max_overlap_d: report.max_overlap_d,
-            energy: report.ledger,
-            stopped: report.stop.describe(),
-            final_state: &report.final_state,
-        };
+        let part = &report.scheme;
         Summary {
-            events: Some(report.counters),
-            events_per_second: Some(per_second(report.counters.total, report.wall_time_s)),
-            collapse: Some(CollapseSummary::from(&report.collapse)),
-            ..Summary::of_run("event", name, facts, stats)
+            events: Some(part.counters),
+            events_per_second: Some(per_second(part.counters.total, report.wall_time_s)),
+            collapse: Some(CollapseSummary::from(&part.collapse)),
+            ..Summary::of_run(name, report, stats)
         }
     }
 
     /// The summary of a time-driven run of scene `name`, with its statistics.
     pub fn of_step_run(name: &str, report: &StepReport, stats: &Statistics) -> Self {
-        let facts = RunFacts {
-            disks: report.disks,
-            simulated_time_s: report.simulated_time,
-            wall_time_s: report.wall_time_s,
-            collisions: report.collisions.total(),
-            max_overlap_d: report.max_overlap_d,
-            energy: report.ledger,
-            stopped: report.stop.describe(),
-            final_state: &report.final_state,
-        };
+        let part = &report.scheme;
         let mut warnings = Vec::new();
         if report.max_overlap_d > OVERLAP_WARNING_D {
             warnings.push(format!(
                 "the deepest overlap, {:.3e} d, exceeds {OVERLAP_WARNING_D} d: dt = {:e} s is too long for \
                  these collisions (try a shorter one)",
-                report.max_overlap_d, report.dt_s
+                report.max_overlap_d, part.dt_s
             ));
         }
         Summary {
             warnings,
             step: Some(StepSummary {
-                dt_s: report.dt_s,
-                steps: report.steps,
-                steps_per_second: per_second(report.steps, report.wall_time_s),
-                collisions: report.collisions,
-                overlapping_pairs: report.overlapping_pairs,
-                container_overlaps: report.container_overlaps,
-                unprocessed_contacts: report.unprocessed_contacts,
-                receding_contacts: report.receding_contacts,
+                dt_s: part.dt_s,
+                steps: part.steps,
+                steps_per_second: per_second(part.steps, report.wall_time_s),
+                collisions: part.collisions,
+                overlapping_pairs: part.overlapping_pairs,
+                container_overlaps: part.container_overlaps,
+                unprocessed_contacts: part.unprocessed_contacts,
+                receding_contacts: part.receding_contacts,
             }),
-            ..Summary::of_run("step", name, facts, stats)
+            ..Summary::of_run(name, report, stats)
         }
     }
 }

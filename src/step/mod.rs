@@ -92,14 +92,14 @@ mod scheme;
 
 pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
 
-use crate::math::{Real, Vec2};
+use crate::math::Real;
 use crate::observer::Observer;
 use crate::physics::effects::{EffectVisitor, Effects, dispatch};
-use crate::physics::energy::Ledger;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::plan::RunPlan;
+use crate::report::{RunReport, SchemePart};
 use crate::resumable::{Resumable, fraction_of};
 use crate::scene::model::Scene;
 use scheme::{StepSetup, Stepper};
@@ -164,25 +164,15 @@ impl StepStop {
     }
 }
 
-/// What a time-driven run did and what it got wrong.
-#[derive(Debug, Clone, Serialize)]
-pub struct StepReport {
-    /// Number of disks.
-    pub disks: usize,
+/// The time-driven scheme's own part of a run's report: its steps and what it got wrong.
+#[derive(Debug, Clone)]
+pub struct StepPart {
     /// The time step, in s.
     pub dt_s: Real,
     /// Steps taken.
     pub steps: u64,
-    /// Simulated time reached, in s.
-    pub simulated_time: Real,
-    /// Wall-clock time of the run (without set-up), in s.
-    pub wall_time_s: f64,
     /// Collisions processed, by kind.
     pub collisions: StepCollisions,
-    /// The energy ledger, closed as the event engine closes it.
-    pub ledger: Ledger,
-    /// Deepest overlap at any step boundary, disk–disk or disk–container, in diameters.
-    pub max_overlap_d: Real,
     /// Disk pairs overlapping at a step boundary, counted once per pair and step.
     pub overlapping_pairs: u64,
     /// Disks reaching into a wall, the plate or the lid at a step boundary, once per disk and step.
@@ -195,11 +185,23 @@ pub struct StepReport {
     pub frames: u64,
     /// Why the run ended.
     pub stop: StepStop,
-    /// Position, velocity and spin of every disk at the end (not serialised: summary.json
-    /// carries its hash).
-    #[serde(skip)]
-    pub final_state: Vec<(Vec2, Vec2, Real)>,
 }
+
+impl SchemePart for StepPart {
+    const NAME: &'static str = "step";
+
+    fn collisions(&self) -> u64 {
+        self.collisions.total()
+    }
+
+    fn stopped(&self) -> String {
+        self.stop.describe()
+    }
+}
+
+/// What a time-driven run did and what it got wrong (its deepest overlap: at any step
+/// boundary, disk–disk or disk–container).
+pub type StepReport = RunReport<StepPart>;
 
 /// Runs `scene` with the paper's time-driven scheme and fixed step `dt` (s), from the same
 /// initial state as the event scheme, reporting collisions and frames to `observer`.
@@ -268,20 +270,22 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Resumable for Runnin
         let ledger = stepper.finish();
         StepReport {
             disks: stepper.len(),
-            dt_s: self.dt,
-            steps: stepper.steps,
             simulated_time: stepper.now,
             wall_time_s,
-            collisions: stepper.collisions,
             ledger,
             max_overlap_d: stepper.max_overlap / self.diameter,
-            overlapping_pairs: stepper.overlapping_pairs,
-            container_overlaps: stepper.container_overlaps,
-            unprocessed_contacts: stepper.unprocessed_contacts,
-            receding_contacts: stepper.receding_contacts,
-            frames: stepper.frames_taken(),
-            stop,
             final_state: stepper.state(),
+            scheme: StepPart {
+                dt_s: self.dt,
+                steps: stepper.steps,
+                collisions: stepper.collisions,
+                overlapping_pairs: stepper.overlapping_pairs,
+                container_overlaps: stepper.container_overlaps,
+                unprocessed_contacts: stepper.unprocessed_contacts,
+                receding_contacts: stepper.receding_contacts,
+                frames: stepper.frames_taken(),
+                stop,
+            },
         }
     }
 }

@@ -257,16 +257,19 @@ fn check(start: &Start, response: CollapseResponse) -> Result<(), TestCaseError>
     prop_assume!(expected.collapses || expected.resolvable(extent), "beyond double precision: {:?}", expected);
     prop_assert_eq!(validate(&scene), vec![]);
     let report = simulate(&scene, &Options::default(), &mut Silent);
-    let detected = report.collapse.episodes > 0;
-    let context =
-        format!("{start:?}, {response:?}: map {expected:?}; {} after {:?}", report.stop.describe(), report.counters);
+    let detected = report.scheme.collapse.episodes > 0;
+    let context = format!(
+        "{start:?}, {response:?}: map {expected:?}; {} after {:?}",
+        report.scheme.stop.describe(),
+        report.scheme.counters
+    );
     prop_assert_eq!(detected, expected.collapses, "{}", context);
     let stop_expected = response == CollapseResponse::Stop && expected.collapses;
-    prop_assert_eq!(matches!(report.stop, Stop::Collapse(_)), stop_expected, "{}", context);
+    prop_assert_eq!(matches!(report.scheme.stop, Stop::Collapse(_)), stop_expected, "{}", context);
     if !stop_expected {
-        prop_assert_eq!(&report.stop, &Stop::Completed, "{}", context);
+        prop_assert_eq!(&report.scheme.stop, &Stop::Completed, "{}", context);
     }
-    if let Some(episode) = &report.collapse.first {
+    if let Some(episode) = &report.scheme.collapse.first {
         // Round-off completes an episode without TC; with it, either round-off or the rule.
         prop_assert!(response != CollapseResponse::Stop || !episode.regularised, "{}", context);
         // Detected before the accumulation, and the estimate near where the map puts it.
@@ -281,7 +284,7 @@ fn check(start: &Start, response: CollapseResponse) -> Result<(), TestCaseError>
         prop_assert!(episode.time_s <= (1.0 + 1e-6) * at, "{:?} vs {} s: {}", episode, at, context);
     }
     // No wall but the left one (against-the-wall line) was touched.
-    let walls = report.counters.side_wall;
+    let walls = report.scheme.counters.side_wall;
     prop_assert!(start.line == Line::Wall || walls == 0, "{}", context);
     Ok(())
 }
@@ -333,8 +336,8 @@ fn no_episode_in_an_elastic_gas_or_the_paper_scene() {
     let layer = paper(&["run.transient_cycles=0", "run.cycles=1", "collapse.response=Stop"]);
     for (scene, expected) in [(gas, Stop::EventBudget(500_000)), (layer, Stop::Completed)] {
         let report = simulate(&scene, &Options::default(), &mut Silent);
-        assert_eq!(report.stop, expected, "{}: {}", scene.name, report.stop.describe());
-        assert_eq!(report.collapse.episodes, 0, "{}: {:?}", scene.name, report.collapse.first);
-        assert!(report.counters.collisions() > 30_000, "{}: {:?}", scene.name, report.counters);
+        assert_eq!(report.scheme.stop, expected, "{}: {}", scene.name, report.scheme.stop.describe());
+        assert_eq!(report.scheme.collapse.episodes, 0, "{}: {:?}", scene.name, report.scheme.collapse.first);
+        assert!(report.scheme.counters.collisions() > 30_000, "{}: {:?}", scene.name, report.scheme.counters);
     }
 }

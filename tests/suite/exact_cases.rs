@@ -80,7 +80,7 @@ fn disk_dropped_on_a_fixed_floor_bounces_as_the_closed_form() {
         assert!((height - expected_height).abs() <= 1e-12 * expected_height);
         t += 2.0 * speed * e / G;
     }
-    assert_eq!(report.counters.disk_disk, 0);
+    assert_eq!(report.scheme.counters.disk_disk, 0);
     assert!(report.max_overlap_d <= 1e-12, "overlap {}", report.max_overlap_d);
 }
 
@@ -103,12 +103,12 @@ fn elastic_gas_keeps_its_energy_over_a_million_events() {
     scene.restitution = Restitution::Constant(1.0);
     scene.run = Run { transient_cycles: 0.0, cycles: 1e6, max_events: Some(1_000_000), checkpoint_every_cycles: None };
     let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
-    assert_eq!(report.counters.total, 1_000_000);
-    assert!(report.counters.disk_disk > 100_000, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.total, 1_000_000);
+    assert!(report.scheme.counters.disk_disk > 100_000, "{:?}", report.scheme.counters);
     assert_eq!(report.ledger.dissipated_j, 0.0);
     let drift = (report.ledger.final_j - report.ledger.initial_j).abs() / report.ledger.initial_j;
     assert!(drift <= 1e-12, "relative energy drift {drift:e}");
     assert!(report.ledger.ledger_error_rel <= 1e-12);
     assert!(report.max_overlap_d <= 1e-12, "overlap {} d", report.max_overlap_d);
-    assert!(report.counters.sample > 10, "frames checked for overlap: {}", report.counters.sample);
+    assert!(report.scheme.counters.sample > 10, "frames checked for overlap: {}", report.scheme.counters.sample);
 }

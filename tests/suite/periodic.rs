@@ -50,7 +50,7 @@ fn disks_collide_across_the_periodic_face_at_the_closed_form_time() {
     // Centres 2 d apart through the face; contact at distance d; closing speed 0.2 m/s.
     let expected = d / 0.2;
     assert!((first.time - expected).abs() <= 1e-15, "{} vs {expected}", first.time);
-    assert_eq!(report.counters.side_wall + report.counters.plate + report.counters.lid, 0);
+    assert_eq!(report.scheme.counters.side_wall + report.scheme.counters.plate + report.scheme.counters.lid, 0);
     assert!(report.max_overlap_d <= 1e-12);
 }
 
@@ -71,9 +71,9 @@ fn fully_periodic_elastic_gas_conserves_energy_and_momentum() {
     let before = momentum(&mut initial.iter().map(|disk| disk.velocity));
     let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
     let after = momentum(&mut report.final_state.iter().map(|state| state.1));
-    assert_eq!(report.counters.total, 500_000);
-    assert_eq!(report.counters.side_wall + report.counters.plate + report.counters.lid, 0);
-    assert!(report.counters.disk_disk > 100_000);
+    assert_eq!(report.scheme.counters.total, 500_000);
+    assert_eq!(report.scheme.counters.side_wall + report.scheme.counters.plate + report.scheme.counters.lid, 0);
+    assert!(report.scheme.counters.disk_disk > 100_000);
     assert!((after - before).norm() <= 1e-12 * 0.5 * 500.0, "momentum {before:?} → {after:?}");
     assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
     assert!(report.max_overlap_d <= 1e-12, "{}", report.max_overlap_d);
@@ -89,9 +89,9 @@ fn paper_scene_with_periodic_sides_has_no_side_walls() {
     let sets = ["container.sides=Periodic", "disks.count=500", "run.transient_cycles=0", "run.cycles=2"];
     let scene = load_scene(None, &sets.map(String::from)).expect("valid scene");
     let report = simulate(&scene, &Options::default(), &mut vibrobed::observer::Silent);
-    assert_eq!(report.stop.describe(), "completed");
-    assert_eq!(report.counters.side_wall, 0);
-    assert!(report.counters.plate > 500);
+    assert_eq!(report.scheme.stop.describe(), "completed");
+    assert_eq!(report.scheme.counters.side_wall, 0);
+    assert!(report.scheme.counters.plate > 500);
     assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
     assert!(report.ledger.ledger_error_rel <= 1e-10, "{:?}", report.ledger);
 }

@@ -40,17 +40,21 @@ fn below_gamma_one_a_disk_rides_the_plate_forever_at_bounded_cost() {
     let short = simulate(&one_disk(0.8, 10.0), &Options::default(), &mut Takeoffs::default());
     let long = simulate(&one_disk(0.8, 50.0), &Options::default(), &mut Takeoffs::default());
     for report in [&short, &long] {
-        assert_eq!(report.stop.describe(), "completed");
-        assert_eq!(report.counters.landing, 1, "{:?}", report.counters);
-        assert_eq!(report.counters.takeoff, 0);
+        assert_eq!(report.scheme.stop.describe(), "completed");
+        assert_eq!(report.scheme.counters.landing, 1, "{:?}", report.scheme.counters);
+        assert_eq!(report.scheme.counters.takeoff, 0);
         assert!(report.max_overlap_d <= 1e-10, "{}", report.max_overlap_d);
         assert!(report.ledger.ledger_error_rel <= 1e-12, "{:?}", report.ledger);
     }
     // Riding costs cell crossings (the plate carries the centre through rows) and frames only.
-    let per_cycle = (long.counters.total - short.counters.total) as f64 / 40.0;
+    let per_cycle = (long.scheme.counters.total - short.scheme.counters.total) as f64 / 40.0;
     let frames_per_cycle = 25.0;
-    assert!(per_cycle <= frames_per_cycle + 10.0, "{per_cycle} events per cycle while riding: {:?}", long.counters);
-    assert_eq!(long.counters.plate, short.counters.plate, "no more plate collisions while riding");
+    assert!(
+        per_cycle <= frames_per_cycle + 10.0,
+        "{per_cycle} events per cycle while riding: {:?}",
+        long.scheme.counters
+    );
+    assert_eq!(long.scheme.counters.plate, short.scheme.counters.plate, "no more plate collisions while riding");
 }
 
 #[test]
@@ -58,8 +62,8 @@ fn just_above_gamma_one_the_disk_takes_off_at_phase_arcsin_one_over_gamma() {
     let gamma = 1.2;
     let mut takeoffs = Takeoffs::default();
     let report = simulate(&one_disk(gamma, 10.0), &Options::default(), &mut takeoffs);
-    assert_eq!(report.stop.describe(), "completed");
-    assert!(takeoffs.0.len() >= 5, "{} takeoffs: {:?}", takeoffs.0.len(), report.counters);
+    assert_eq!(report.scheme.stop.describe(), "completed");
+    assert!(takeoffs.0.len() >= 5, "{} takeoffs: {:?}", takeoffs.0.len(), report.scheme.counters);
     let omega = TAU * 20.0;
     let expected = (1.0 / gamma).asin();
     for &t in &takeoffs.0 {
@@ -91,11 +95,11 @@ fn a_disk_landing_on_a_resting_disk_rests_on_it() {
     ];
     let scene = load_scene(None, &sets.map(String::from)).expect("valid scene");
     let report = simulate(&scene, &Options::default(), &mut Takeoffs::default());
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
-    assert!(report.counters.total < 10_000, "{:?}", report.counters);
+    assert_eq!(report.scheme.stop.describe(), "completed", "{:?}", report.scheme.counters);
+    assert!(report.scheme.counters.total < 10_000, "{:?}", report.scheme.counters);
     // Each bounce of the top disk knocks the bottom one off the floor, so it lands many times.
-    assert!(report.counters.landing >= 1, "{:?}", report.counters);
-    assert_eq!(report.counters.stacking, 1, "{:?}", report.counters);
+    assert!(report.scheme.counters.landing >= 1, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.stacking, 1, "{:?}", report.scheme.counters);
     let d = 300e-6;
     let [(bottom, v0, _), (top, v1, _)] = report.final_state[..] else { panic!("two disks") };
     assert_eq!((v0, v1), (Vec2::zeros(), Vec2::zeros()), "both at rest");
@@ -139,7 +143,7 @@ fn on_a_fixed_floor(placement: &str) -> (vibrobed::event::Report, Record) {
     let scene = load_scene(None, &sets).expect("valid scene");
     let mut record = Record::default();
     let report = simulate(&scene, &Options::default(), &mut record);
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
+    assert_eq!(report.scheme.stop.describe(), "completed", "{:?}", report.scheme.counters);
     (report, record)
 }
 
@@ -156,7 +160,7 @@ fn a_resting_disk_struck_from_above_stays_resting_and_slides() {
     let (nx, ny) = (-0.4, -(1.0f64 - 0.16).sqrt());
     let top = 2.0;
     let (report, record) = on_a_fixed_floor(&format!("List([(x_d: 5.0, z_d: 0.5), (x_d: {}, z_d: {top})])", 5.0 - nx));
-    assert_eq!(report.counters.pressed, 1, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.pressed, 1, "{:?}", report.scheme.counters);
     let fall = (top - 0.5 + ny) * d;
     let strike = (2.0 * fall / g).sqrt();
     assert!((record.pairs[0] - strike).abs() <= 1e-12, "struck at {} s, not {strike} s", record.pairs[0]);
@@ -195,9 +199,9 @@ fn a_disk_in_a_corner_gets_no_tangential_impulse() {
     ];
     let scene = load_scene(None, &sets).expect("valid scene");
     let report = simulate(&scene, &Options::default(), &mut Record::default());
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
-    assert_eq!(report.counters.corner, 2, "{:?}", report.counters);
-    assert_eq!(report.counters.side_wall + report.counters.lid, 2, "{:?}", report.counters);
+    assert_eq!(report.scheme.stop.describe(), "completed", "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.corner, 2, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.side_wall + report.scheme.counters.lid, 2, "{:?}", report.scheme.counters);
     let (_, velocity, spin) = report.final_state[0];
     assert!((velocity - Vec2::new(e * u, -e * u)).norm() <= 1e-15, "{velocity:?}");
     assert_eq!(spin, 0.0);
@@ -225,7 +229,7 @@ fn a_free_disk_striking_a_stack_sideways_slowly_shares_its_momentum_with_the_sta
         1.5 - ny - rise,
         g * flight
     ));
-    assert_eq!(report.counters.stacking, 1, "only the top disk rests on another: {:?}", report.counters);
+    assert_eq!(report.scheme.counters.stacking, 1, "only the top disk rests on another: {:?}", report.scheme.counters);
     let strike = *record.pairs.iter().find(|&&t| t > 0.5 * flight).expect("the strike");
     assert!((strike - flight).abs() <= 1e-9 * flight, "struck at {strike} s, not {flight} s");
     let kick = (1.0 + e) * u * nx / (1.0 + 0.5 * nx * nx);
@@ -294,13 +298,13 @@ fn a_disk_flung_against_the_lid_rests_against_it_until_the_pull_eases() {
     let leave = (1.0 / gamma).asin();
     for (e, height_d) in [(0.0, 2.0), (0.5, 1.5)] {
         let (report, record) = under_a_low_lid("List([(x_d: 10.0, z_d: 0.5)])", height_d, e);
-        assert_eq!(report.stop.describe(), "completed", "e = {e}: {:?}", report.counters);
-        assert!(report.counters.lid_landing >= 5, "e = {e}: {:?}", report.counters);
+        assert_eq!(report.scheme.stop.describe(), "completed", "e = {e}: {:?}", report.scheme.counters);
+        assert!(report.scheme.counters.lid_landing >= 5, "e = {e}: {:?}", report.scheme.counters);
         let phases: Vec<Real> = record.takeoffs.iter().map(|t| (omega * t).rem_euclid(TAU)).collect();
         let from_lid = phases.iter().filter(|&&p| (p - (PI - leave)).abs() <= 1e-9).count();
         let from_plate = phases.iter().filter(|&&p| (p - leave).abs() <= 1e-9).count();
         assert_eq!(from_lid + from_plate, phases.len(), "e = {e}: takeoffs at other phases: {phases:?}");
-        assert_eq!(from_lid as u64, report.counters.lid_landing, "e = {e}: each rest against the lid ends so");
+        assert_eq!(from_lid as u64, report.scheme.counters.lid_landing, "e = {e}: each rest against the lid ends so");
         let at_lid: Vec<_> = record
             .frames
             .iter()
@@ -324,8 +328,12 @@ fn a_disk_flung_against_the_lid_rests_against_it_until_the_pull_eases() {
 fn two_disks_flung_against_the_lid_hang_from_it_as_a_stack() {
     let d = 300e-6;
     let (report, record) = under_a_low_lid("List([(x_d: 10.0, z_d: 0.5), (x_d: 10.0, z_d: 1.6)])", 3.0, 0.0);
-    assert_eq!(report.stop.describe(), "completed", "{:?}", report.counters);
-    assert!(report.counters.lid_landing >= 5 && report.counters.stacking >= 5, "{:?}", report.counters);
+    assert_eq!(report.scheme.stop.describe(), "completed", "{:?}", report.scheme.counters);
+    assert!(
+        report.scheme.counters.lid_landing >= 5 && report.scheme.counters.stacking >= 5,
+        "{:?}",
+        report.scheme.counters
+    );
     let hanging = record.frames.iter().filter(|(_, plate, _, disks)| {
         (plate + 2.5 * d - disks[1].0).abs() <= 1e-12 * d && (plate + 1.5 * d - disks[0].0).abs() <= 1e-12 * d
     });

@@ -81,7 +81,7 @@ fn dropped_disk_bounces_exactly_and_settles_with_first_order_error() {
     let mut errors = Vec::new();
     for dt in [1e-4, 5e-5, 2.5e-5, 1.25e-5] {
         let (report, log) = run(&scene, dt);
-        assert_eq!(report.stop, StepStop::Completed);
+        assert_eq!(report.scheme.stop, StepStop::Completed);
         assert!((report.simulated_time - end).abs() < 1e-12);
         // (a) Every bounce with a flight longer than two steps, against the closed form.
         let mut t = t1;
@@ -107,12 +107,12 @@ fn dropped_disk_bounces_exactly_and_settles_with_first_order_error() {
             "dt {dt:e}: height error {:.4e} d, sinking model {:.4e} d, {} bounces, deepest overlap {:.3e} d",
             error / D,
             model / D,
-            report.collisions.plate,
+            report.scheme.collisions.plate,
             report.max_overlap_d
         );
         assert!((error - model).abs() <= 0.02 * model, "dt {dt}: error {error:e} vs model {model:e}");
         assert!(z < 0.5 * D, "the settled disk sinks into the floor");
-        assert!(report.container_overlaps > 0 && report.max_overlap_d > 0.0);
+        assert!(report.scheme.container_overlaps > 0 && report.max_overlap_d > 0.0);
         // Round-off of ~4·10⁴ free-flight steps, relative to the initial energy.
         assert!(report.ledger.ledger_error_rel <= 1e-10, "{:?}", report.ledger);
         errors.push(error);
@@ -144,7 +144,7 @@ fn elastic_gas_keeps_energy_and_momentum_changes_only_at_walls() {
     sets.push("rotation=Rough(delta: 0.28, walls: Reverse)");
     let (report, _) = run(&fixed_box(&sets), 2e-5);
     let ledger = report.ledger;
-    assert!(report.collisions.disk_disk > 5_000, "{:?}", report.collisions);
+    assert!(report.scheme.collisions.disk_disk > 5_000, "{:?}", report.scheme.collisions);
     assert_eq!((ledger.dissipated_j, ledger.wall_work_j), (0.0, 0.0));
     let drift = (ledger.final_j - ledger.initial_j).abs() / ledger.initial_j;
     assert!(drift <= 1e-12, "energy drift {drift:e}");
@@ -168,7 +168,9 @@ fn elastic_gas_keeps_energy_and_momentum_changes_only_at_walls() {
             CollisionKind::Pair(_, _) => Vec2::zeros(),
         };
     }
-    assert!(report.collisions.side_wall > 100 && report.collisions.plate + report.collisions.lid > 100);
+    assert!(
+        report.scheme.collisions.side_wall > 100 && report.scheme.collisions.plate + report.scheme.collisions.lid > 100
+    );
     let scale = mass * 0.5 * 400.0;
     assert!((after - before - impulses).norm() <= 1e-12 * scale, "{before:?} + {impulses:?} vs {after:?}");
     let drift = (report.ledger.final_j - report.ledger.initial_j).abs() / report.ledger.initial_j;
@@ -180,7 +182,7 @@ fn elastic_gas_keeps_energy_and_momentum_changes_only_at_walls() {
     let scene = fixed_box(&sets);
     let (report, _) = run(&scene, 2e-5);
     let after: Vec2 = report.final_state.iter().map(|s| s.1 * mass).sum();
-    assert_eq!(report.collisions.total(), report.collisions.disk_disk);
+    assert_eq!(report.scheme.collisions.total(), report.scheme.collisions.disk_disk);
     assert!((after - before).norm() <= 1e-12 * scale, "{before:?} → {after:?}");
     assert!(report.ledger.ledger_error_rel <= 1e-12);
     for (p, _, _) in &report.final_state {
@@ -208,8 +210,8 @@ fn head_on_pair_collides_at_the_closed_form_time_and_frames_follow_it() {
     ]);
     let (report, log) = run(&scene, 1e-3);
     let tc = 3.0 * D / 0.2;
-    assert_eq!(report.collisions.disk_disk, 1);
-    assert_eq!(report.collisions.total(), 1);
+    assert_eq!(report.scheme.collisions.disk_disk, 1);
+    assert_eq!(report.scheme.collisions.total(), 1);
     let hit = log.collisions[0];
     assert_eq!(hit.kind, CollisionKind::Pair(0, 1));
     assert!((hit.time - tc).abs() <= 1e-15, "{} vs {tc}", hit.time);
@@ -227,7 +229,7 @@ fn head_on_pair_collides_at_the_closed_form_time_and_frames_follow_it() {
     }
     let (p, v, _) = report.final_state[0];
     assert!((p.x - x_left(0.01)).abs() <= 1e-15 && (v.x + e * 0.1).abs() <= 1e-15, "{p:?} {v:?}");
-    assert_eq!((report.unprocessed_contacts, report.overlapping_pairs), (0, 0));
+    assert_eq!((report.scheme.unprocessed_contacts, report.scheme.overlapping_pairs), (0, 0));
     assert!(report.max_overlap_d <= 1e-12);
     // The event engine takes its frames at the very same times (bit for bit) and sees the same.
     let mut event_log = Log::default();
@@ -261,17 +263,17 @@ fn a_disk_meeting_two_partners_in_one_step_takes_the_first_and_the_rest_is_count
         "run.cycles=1",
     ]);
     let (fine, log) = run(&scene, 1e-4 * 0.97);
-    assert_eq!(fine.collisions.disk_disk, 3);
-    assert_eq!((fine.unprocessed_contacts, fine.overlapping_pairs), (0, 0));
+    assert_eq!(fine.scheme.collisions.disk_disk, 3);
+    assert_eq!((fine.scheme.unprocessed_contacts, fine.scheme.overlapping_pairs), (0, 0));
     assert!(fine.max_overlap_d <= 1e-12, "{}", fine.max_overlap_d);
     let times: Vec<Real> = log.collisions.iter().map(|c| c.time).collect();
     for (got, want) in times.iter().zip([1.5e-3, 1.8e-3, 2.1e-3]) {
         assert!((got - want).abs() <= 1e-15, "{times:?}");
     }
     let (coarse, log) = run(&scene, 2.5e-3);
-    assert_eq!(coarse.collisions.disk_disk, 3, "{:?}", log.collisions);
-    assert_eq!(coarse.unprocessed_contacts, 1);
-    assert_eq!(coarse.overlapping_pairs, 2);
+    assert_eq!(coarse.scheme.collisions.disk_disk, 3, "{:?}", log.collisions);
+    assert_eq!(coarse.scheme.unprocessed_contacts, 1);
+    assert_eq!(coarse.scheme.overlapping_pairs, 2);
     assert!((coarse.max_overlap_d - 0.5).abs() < 1e-9, "{}", coarse.max_overlap_d);
     let pairs: Vec<CollisionKind> = log.collisions.iter().map(|c| c.kind).collect();
     assert_eq!(pairs, [CollisionKind::Pair(0, 1), CollisionKind::Pair(1, 2), CollisionKind::Pair(0, 1)]);
@@ -297,7 +299,7 @@ fn periodic_box_collides_across_the_face_at_the_closed_form_time() {
         "run.cycles=1",
     ]);
     let (report, log) = run(&scene, 3.3e-4);
-    assert_eq!(report.collisions.total(), 1);
+    assert_eq!(report.scheme.collisions.total(), 1);
     assert!((log.collisions[0].time - D / 0.2).abs() <= 1e-15, "{}", log.collisions[0].time);
     assert_eq!(report.max_overlap_d, 0.0);
 }
@@ -313,18 +315,22 @@ fn periodic_box_collides_across_the_face_at_the_closed_form_time() {
 fn paper_scene_for_one_cycle_closes_its_ledger() {
     let scene = scene(&["run.transient_cycles=0", "run.cycles=1"]);
     let (report, log) = run(&scene, 1e-5);
-    eprintln!("{}", serde_json::to_string_pretty(&report).unwrap());
-    assert_eq!(report.stop, StepStop::Completed);
-    assert_eq!(report.steps, 5000);
+    eprintln!("{:?}", report.scheme);
+    assert_eq!(report.scheme.stop, StepStop::Completed);
+    assert_eq!(report.scheme.steps, 5000);
     assert!(report.ledger.ledger_error_rel < 1e-9, "{:?}", report.ledger);
     assert!(report.ledger.dissipated_j > 0.0 && report.ledger.wall_work_j != 0.0);
-    assert!(report.collisions.disk_disk > 10_000 && report.collisions.plate > 1_000, "{:?}", report.collisions);
-    assert_eq!(report.frames, 25);
+    assert!(
+        report.scheme.collisions.disk_disk > 10_000 && report.scheme.collisions.plate > 1_000,
+        "{:?}",
+        report.scheme.collisions
+    );
+    assert_eq!(report.scheme.frames, 25);
     let period: Real = 0.05;
     for (k, frame) in log.frames.iter().enumerate() {
         assert_eq!(frame.0.to_bits(), (period * 2.0 / 50.0 * k as Real).to_bits());
     }
-    assert!(report.unprocessed_contacts > 0 && report.overlapping_pairs > 0, "the errors are counted");
+    assert!(report.scheme.unprocessed_contacts > 0 && report.scheme.overlapping_pairs > 0, "the errors are counted");
     assert!(report.max_overlap_d < 0.05, "deepest overlap {} d", report.max_overlap_d);
 }
 
@@ -343,12 +349,12 @@ fn frames_of_both_schemes_come_at_the_same_times() {
     let report = simulate_step(&scene, 1e-5, &StepOptions::default(), &mut step_log);
     let mut event_log = Log::default();
     simulate(&scene, &Options::default(), &mut event_log);
-    assert_eq!(report.frames, 50);
+    assert_eq!(report.scheme.frames, 50);
     assert_eq!(step_log.frames.len(), event_log.frames.len());
     for (a, b) in step_log.frames.iter().zip(&event_log.frames) {
         assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()));
     }
     let budget = simulate_step(&scene, 1e-5, &StepOptions { max_steps: Some(100), ..Default::default() }, &mut Silent);
-    assert_eq!((budget.stop, budget.steps), (StepStop::StepBudget(100), 100));
+    assert_eq!((budget.scheme.stop, budget.scheme.steps), (StepStop::StepBudget(100), 100));
     assert!((budget.simulated_time - 1e-3).abs() < 1e-15);
 }

@@ -85,7 +85,7 @@ fn gas(e: f64, walled: bool) -> Class {
 
 /// The events per cycle of a run.
 fn events_per_cycle(report: &Report, scene: &Scene) -> f64 {
-    report.counters.total as f64 / (report.simulated_time / scene.drive.period_s())
+    report.scheme.counters.total as f64 / (report.simulated_time / scene.drive.period_s())
 }
 
 /// Runs the classes against the criteria; returns what each failed (empty: all met them).
@@ -96,8 +96,8 @@ fn check(classes: Vec<Class>) -> Vec<String> {
     for Class { label, scene, paper_variant } in classes {
         let (report, _) = run(scene.clone(), BUDGET);
         let mut problems = Vec::new();
-        if report.stop != Stop::Completed {
-            problems.push(report.stop.describe());
+        if report.scheme.stop != Stop::Completed {
+            problems.push(report.scheme.stop.describe());
         }
         if report.max_overlap_d > OVERLAP_D {
             problems.push(format!("overlap {:e} d", report.max_overlap_d));
@@ -112,11 +112,11 @@ fn check(classes: Vec<Class>) -> Vec<String> {
         eprintln!(
             "{label}: {} in {:.1} s; {ratio:.2} × the paper's events per cycle; {} episodes, {} TC collisions, \
              {} clusters settled",
-            report.stop.describe(),
+            report.scheme.stop.describe(),
             report.wall_time_s,
-            report.collapse.episodes,
-            report.collapse.tc_collisions,
-            report.collapse.clusters
+            report.scheme.collapse.episodes,
+            report.scheme.collapse.tc_collisions,
+            report.scheme.collapse.clusters
         );
         if !problems.is_empty() {
             failures.push(format!("{label}: {}", problems.join("; ")));

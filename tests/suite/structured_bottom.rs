@@ -281,13 +281,17 @@ fn disk_bounces_between_the_faces_of_a_gap() {
     }
     expected.sort_by(Real::total_cmp);
     let times: Vec<Real> = log.collisions.iter().map(|c| c.time).collect();
-    assert_eq!(times.len(), expected.len(), "collisions {:?}", report.counters);
+    assert_eq!(times.len(), expected.len(), "collisions {:?}", report.scheme.counters);
     let worst = times.iter().zip(&expected).map(|(a, b)| (a - b).abs() / b).fold(0.0, Real::max);
     eprintln!("gap bounces: {} collisions, worst relative time error {worst:.2e}", times.len());
     assert!(worst <= 1e-12, "worst relative error {worst:e}");
-    assert!(report.counters.structure_face >= 7 && report.counters.plate >= 7, "{:?}", report.counters);
-    assert_eq!(report.counters.structure_top + report.counters.structure_corner, 0);
-    assert_eq!(report.counters.landing, 0);
+    assert!(
+        report.scheme.counters.structure_face >= 7 && report.scheme.counters.plate >= 7,
+        "{:?}",
+        report.scheme.counters
+    );
+    assert_eq!(report.scheme.counters.structure_top + report.scheme.counters.structure_corner, 0);
+    assert_eq!(report.scheme.counters.landing, 0);
 }
 
 /// Head-on: a disk moving along the corner's diagonal (45°, no gravity) hits the left corner of
@@ -305,7 +309,7 @@ fn corner_hit_head_on_sends_the_disk_straight_back() {
     let hit = log.collisions[0];
     let want = (2f64.sqrt() * (20.0 - x0) * D - R) / speed;
     assert!((hit.time - want).abs() <= 1e-12 * want, "corner hit at {} s, expected {want} s", hit.time);
-    assert_eq!(report.counters.structure_corner, 1, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.structure_corner, 1, "{:?}", report.scheme.counters);
     assert!((hit.normal_speed - speed).abs() < 1e-12, "normal speed {}", hit.normal_speed);
     // Straight back along the diagonal: at a frame after the hit the disk is back on it.
     let &(t, p, _) = log.frames.iter().find(|f| f.0 > hit.time && f.0 < 2.0 * want).expect("a frame");
@@ -327,7 +331,7 @@ fn level_flight_grazes_the_corner() {
     let want = (20.0 - 0.4 - 15.0) * D / speed;
     assert!((hit.time - want).abs() <= 1e-12 * want, "corner at {} s, expected {want} s", hit.time);
     assert!((hit.normal_speed - 0.8 * speed).abs() < 1e-12, "normal speed {}", hit.normal_speed);
-    assert_eq!(report.counters.structure_corner, 1, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.structure_corner, 1, "{:?}", report.scheme.counters);
 }
 
 /// A disk placed on the top of the bump [20, 30] d, sliding left at `speed`: it lands at once
@@ -347,8 +351,8 @@ fn slide_off_a_top(speed: Real) -> (Report, Log, Real) {
 #[test]
 fn disk_sliding_fast_along_a_top_flies_off_its_corner() {
     let (report, log, edge) = slide_off_a_top(0.1);
-    assert_eq!(report.counters.structure_corner, 0, "{:?}", report.counters);
-    assert_eq!(report.counters.takeoff, 1, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.structure_corner, 0, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.takeoff, 1, "{:?}", report.scheme.counters);
     let floor = log.collisions.iter().find(|c| c.time > edge).expect("it lands on the floor");
     let want = edge + (2.0 * HEIGHT_D * D / G).sqrt();
     assert!((floor.time - want).abs() <= 1e-12 * want, "landed at {} s, expected {want} s", floor.time);
@@ -358,7 +362,7 @@ fn disk_sliding_fast_along_a_top_flies_off_its_corner() {
 #[test]
 fn disk_sliding_slowly_along_a_top_stops_at_its_edge() {
     let (report, _, _) = slide_off_a_top(0.01);
-    assert_eq!(report.counters.halt, 1, "{:?}", report.counters);
+    assert_eq!(report.scheme.counters.halt, 1, "{:?}", report.scheme.counters);
     let (p, v, _) = report.final_state[0];
     assert!((p.x - 20.0 * D).abs() < 1e-15, "final x {} d", p.x / D);
     assert!((p.y - (HEIGHT_D + 0.5) * D).abs() < 1e-15 && v.norm() == 0.0, "{p:?} {v:?}");
@@ -372,11 +376,13 @@ fn step_scheme_finds_the_same_structure_contacts() {
     scene.name = "structured, step vs event".into();
     let event = simulate(&scene, &Options::default(), &mut Log::default());
     let step = simulate_step(&scene, 1e-4, &StepOptions::default(), &mut Log::default());
-    eprintln!("event {:?}\nstep {:?}", event.counters, step.collisions);
-    let structure = event.counters.structure_face + event.counters.structure_top + event.counters.structure_corner;
-    assert!(structure >= 5 && step.collisions.structure == structure, "{:?}", step.collisions);
-    assert_eq!(step.collisions.plate, event.counters.plate);
-    assert_eq!(step.collisions.total(), event.counters.collisions());
+    eprintln!("event {:?}\nstep {:?}", event.scheme.counters, step.scheme.collisions);
+    let structure = event.scheme.counters.structure_face
+        + event.scheme.counters.structure_top
+        + event.scheme.counters.structure_corner;
+    assert!(structure >= 5 && step.scheme.collisions.structure == structure, "{:?}", step.scheme.collisions);
+    assert_eq!(step.scheme.collisions.plate, event.scheme.counters.plate);
+    assert_eq!(step.scheme.collisions.total(), event.scheme.counters.collisions());
     for (a, b) in event.final_state.iter().zip(&step.final_state) {
         assert!((a.0 - b.0).norm() < 1e-9 * D, "event {:?} step {:?}", a.0, b.0);
     }
@@ -405,7 +411,7 @@ fn corner_hits_head_on_and_the_slot_at_the_wall_on_a_vibrating_plate() {
     let budget = 3_000_000;
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    let c = &report.counters;
+    let c = &report.scheme.counters;
     assert!(c.structure_corner > 0 && c.structure_face > 0 && c.structure_top > 0, "{c:?}");
 }
 
@@ -421,7 +427,7 @@ fn paper_model_on_the_structured_bottom_with_200_disks() {
     let budget = 5_000_000;
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    let c = &report.counters;
+    let c = &report.scheme.counters;
     assert!(c.structure_top > 0 && c.structure_face > 0 && c.structure_corner > 0, "{c:?}");
 }
 
@@ -435,7 +441,7 @@ fn paper_structured_scene_two_cycles() {
     let budget = 50_000_000;
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    let c = &report.counters;
+    let c = &report.scheme.counters;
     let per = |n: u64| n as Real / (2500.0 * 2.0);
     eprintln!(
         "per disk per cycle: disk–disk {:.1}, floor {:.2}, top {:.2}, face {:.2}, corner {:.3}, wall {:.3}; \

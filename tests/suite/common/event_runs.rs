@@ -61,7 +61,7 @@ pub fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
     scene.run.max_events = Some(budget);
     let mut log = Log::default();
     let report = simulate(&scene, &Options::default(), &mut log);
-    let c = &report.counters;
+    let c = &report.scheme.counters;
     eprintln!(
         "{}: {} events ({} collisions) to t = {:.6e} s in {:.2} s, stop: {}, overlap {:.2e} d, ledger {:.2e}, \
          episodes {}, TC collisions {}\n  {:?}",
@@ -70,11 +70,11 @@ pub fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
         c.collisions(),
         report.simulated_time,
         report.wall_time_s,
-        report.stop.describe(),
+        report.scheme.stop.describe(),
         report.max_overlap_d,
         report.ledger.ledger_error_rel,
-        report.collapse.episodes,
-        report.collapse.tc_collisions,
+        report.scheme.collapse.episodes,
+        report.scheme.collapse.tc_collisions,
         c
     );
     (report, log)
@@ -84,9 +84,9 @@ pub fn run(mut scene: Scene, budget: u64) -> (Report, Log) {
 /// deeper than 1e-10 d, the ledger closed to `ledger_bound`.
 pub fn assert_sound(report: &Report, budget: u64, ledger_bound: Real) {
     assert!(
-        report.counters.total < budget && !matches!(report.stop, Stop::EventBudget(_)),
+        report.scheme.counters.total < budget && !matches!(report.scheme.stop, Stop::EventBudget(_)),
         "event budget {budget} reached: {}",
-        report.stop.describe()
+        report.scheme.stop.describe()
     );
     assert!(report.max_overlap_d <= MAX_OVERLAP_D, "overlap {:e} d", report.max_overlap_d);
     assert!(report.ledger.ledger_error_rel <= ledger_bound, "ledger error {:e}", report.ledger.ledger_error_rel);
@@ -95,5 +95,5 @@ pub fn assert_sound(report: &Report, budget: u64, ledger_bound: Real) {
 /// `assert_sound` with the default ledger bound, and the run completed.
 pub fn assert_completed(report: &Report, budget: u64) {
     assert_sound(report, budget, MAX_LEDGER_ERROR);
-    assert_eq!(report.stop, Stop::Completed, "{}", report.stop.describe());
+    assert_eq!(report.scheme.stop, Stop::Completed, "{}", report.scheme.stop.describe());
 }
