@@ -30,6 +30,7 @@ pub mod fig1;
 pub mod fig2;
 pub mod fig3;
 pub mod input;
+pub mod panels;
 
 use std::path::{Path, PathBuf};
 
