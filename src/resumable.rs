@@ -5,6 +5,7 @@
 
 use crate::math::Real;
 use crate::observer::Observer;
+use std::time::Instant;
 
 /// A run that can pause, be saved and continue exactly.
 pub trait Resumable {
@@ -44,4 +45,15 @@ pub fn fraction_of(progress: Option<&dyn Fn(f64)>, end: Real) -> impl FnMut(Real
             report(t / end);
         }
     }
+}
+
+/// Runs `run` to its end without pauses or checkpoints and reports, timing the run loop alone.
+pub fn run_to_end<S: Resumable + ?Sized>(
+    mut run: Box<S>,
+    observer: &mut dyn Observer,
+    progress: Option<&dyn Fn(f64)>,
+) -> S::Report {
+    let started = Instant::now();
+    let stop = run.advance(observer, Real::INFINITY, &|| false, progress).expect("no pause was asked for");
+    run.finish(stop, started.elapsed().as_secs_f64())
 }

@@ -19,14 +19,13 @@ use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::plan::RunPlan;
 use crate::report::{RunReport, SchemePart};
-use crate::resumable::{Resumable, fraction_of};
+use crate::resumable::{Resumable, fraction_of, run_to_end};
 use crate::scene::model::{self, Scene};
 use calendar::{Calendar, TreeCalendar};
 use collapse::{CollapseLog, CollapseRules, ContactDuration, HertzTime};
 use counters::Counters;
 use engine::{Engine, EngineSetup, EngineState, Stop};
 use std::marker::PhantomData;
-use std::time::Instant;
 
 /// Run options that are not part of the physics.
 #[derive(Clone, Copy, Default)]
@@ -71,10 +70,8 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
 pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
     let plan = RunPlan::of(scene);
-    let mut run = dispatch(scene, Start::<C> { scene, plan: &plan, options, calendar: PhantomData });
-    let started = Instant::now();
-    let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
-    run.finish(stop, started.elapsed().as_secs_f64())
+    let run = dispatch(scene, Start::<C> { scene, plan: &plan, options, calendar: PhantomData });
+    run_to_end(run, observer, options.progress)
 }
 
 /// An event-driven run in progress (pauses before the first event at or after `pause_at`).

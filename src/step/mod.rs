@@ -100,11 +100,10 @@ use crate::physics::surfaces::SurfacePredictor;
 use crate::physics::tangential::Tangential;
 use crate::plan::RunPlan;
 use crate::report::{RunReport, SchemePart};
-use crate::resumable::{Resumable, fraction_of};
+use crate::resumable::{Resumable, fraction_of, run_to_end};
 use crate::scene::model::Scene;
 use scheme::{StepSetup, Stepper};
 use serde::{Deserialize, Serialize};
-use std::time::Instant;
 
 /// Deepest overlap of a run, in d, above which it warns (stderr and summary.json `warnings`):
 /// its disks then collide at places hard disks never reach, a sign that dt is too long.
@@ -208,10 +207,7 @@ pub type StepReport = RunReport<StepPart>;
 ///
 /// Panics if `dt` is not a positive finite number.
 pub fn simulate_step(scene: &Scene, dt: Real, options: &StepOptions<'_>, observer: &mut dyn Observer) -> StepReport {
-    let mut run = start_step(scene, &RunPlan::of(scene), dt, options);
-    let started = Instant::now();
-    let stop = run.advance(observer, Real::INFINITY, &|| false, options.progress).expect("no pause was asked for");
-    run.finish(stop, started.elapsed().as_secs_f64())
+    run_to_end(start_step(scene, &RunPlan::of(scene), dt, options), observer, options.progress)
 }
 
 /// A time-driven run in progress (pauses between steps, at the first step end at or after
