@@ -18,7 +18,7 @@ use crate::common;
 
 use common::cli::{Limited, ron_files, scratch, vibrobed_limited};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// One corpus file and what its header asks for.
 struct Case {
@@ -70,7 +70,6 @@ fn every_bad_scene_is_refused_by_check_and_run_before_any_work() {
     let cases = corpus();
     assert!(cases.len() >= 60, "only {} bad scenes", cases.len());
     let mut failures = Vec::new();
-    let started = Instant::now();
     for case in &cases {
         let file = case.path.display().to_string();
         let name = case.path.file_stem().unwrap().to_string_lossy().into_owned();
@@ -82,7 +81,7 @@ fn every_bad_scene_is_refused_by_check_and_run_before_any_work() {
                 args.push(dir.join("x").display().to_string());
             }
             args.extend(case.args.iter().cloned());
-            let Limited { code, stderr, elapsed, .. } = vibrobed_limited(&dir, &args, Duration::from_secs(60));
+            let Limited { code, stderr, elapsed, killed } = vibrobed_limited(&dir, &args, Duration::from_secs(60));
             let written: Vec<String> = std::fs::read_dir(&dir)
                 .unwrap()
                 .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -93,7 +92,11 @@ fn every_bad_scene_is_refused_by_check_and_run_before_any_work() {
                 None => names_a_position(&stderr, &file),
             };
             let problems: Vec<String> = [
-                (code != Some(2)).then(|| format!("exit code {code:?}, not 2 ({elapsed:.1?})")),
+                (code != Some(2)).then(|| {
+                    let hang =
+                        if killed { format!(" (killed at the limit, after {elapsed:.1?})") } else { String::new() };
+                    format!("exit code {code:?}, not 2{hang}")
+                }),
                 stderr.contains("panicked").then(|| "panicked".to_string()),
                 (!stderr.contains(&case.expect)).then(|| format!("`{}` not in the message", case.expect)),
                 (!position)
@@ -108,7 +111,7 @@ fn every_bad_scene_is_refused_by_check_and_run_before_any_work() {
             }
         }
     }
-    eprintln!("{} bad scenes, check and run, in {:.1?}", cases.len(), started.elapsed());
+    eprintln!("{} bad scenes, check and run", cases.len());
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
 }
 

@@ -4,10 +4,12 @@
 //! start exactly touching, a disk travelling along a cell boundary, a violently shaken layer and
 //! the paper's bottom corner.
 //!
-//! Every case must finish in a bounded number of events (a budget well above what it needs,
-//! which the run must not reach; no wall-clock assertion), with no overlap deeper than 1e-10 d
+//! Every case must finish in a bounded number of events, with no overlap deeper than 1e-10 d
 //! and with the energy ledger (initial + wall work − dissipated = final) closed to 1e-10 of the
-//! energies in play.
+//! energies in play. The bound is a runaway guard, not a wall-clock limit nor a count copied
+//! from an earlier run: `common::budget::event_budget` derives it from the case's scene (its
+//! frames and re-plans, and an allowance of events per disk per drive cycle that each case
+//! argues from its physics and sets at least ten times what that physics needs).
 //!
 //! The structured-bottom cases (a corner hit head-on, the slot between a bump and a side wall,
 //! the paper's model on the square-wave bottom) live beside the structure's other tests, in
@@ -16,7 +18,9 @@
 
 use crate::common;
 
+use common::budget::event_budget;
 use common::event_runs::{Log, MAX_LEDGER_ERROR, assert_completed, assert_sound, disk, paper, run};
+use common::reference::reference_for;
 use vibrobed::event::Report;
 use vibrobed::event::engine::Stop;
 use vibrobed::math::{Real, Vec2};
@@ -60,20 +64,29 @@ fn list_scene(list: Vec<DiskStart>, width_d: f64, height_d: f64, cycles: f64) ->
 /// that sum to a finite time: the bounces accumulate at t_∞ = t_1 (1 + e)/(1 − e) = 3 t_1 =
 /// 0.072 s (inelastic collapse onto the floor), after which the disk rests on it. The run goes
 /// on to 1 s: the engine must get past t_∞ in a bounded number of events and leave the disk at
-/// rest on the floor.
+/// rest on the floor. It arrives at its k-th contact at e^k v_1 (v_1 = g t_1 = 0.24 m/s) and
+/// rests once that is below the resting speed (1e-4 m/s): 12 bounces and the landing, each at
+/// its closed-form time.
+///
+/// Budget: those 13 collisions and ~15 cell crossings (a fall of 9.5 d, then bounces lower
+/// than that) are 0.3 events per cycle over the 100 cycles; the allowance is 5.
 #[test]
 fn disk_collapses_onto_a_fixed_floor() {
     let e = 0.5;
     let mut scene = list_scene(vec![disk(5.0, 10.0, 0.0, 0.0)], 10.0, 20.0, 100.0);
     scene.name = "floor collapse e = 0.5".into();
     scene.restitution = Restitution::Constant(e);
-    // Measured: 1 121 events (13 bounces, then resting contact; 1 000 frames, 93 re-plans).
-    let budget = 15_000;
+    let resting = scene.resting.speed_m_s;
+    let budget = event_budget(&scene, 5);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
     let h = 9.5 * D;
     let t1 = (2.0 * h / G).sqrt();
     let bounces: Vec<_> = log.collisions.iter().filter(|c| matches!(c.kind, CollisionKind::Bottom(0))).collect();
+    // Contacts k = 0, 1, ... at e^k v_1 until the first below the resting speed, which lands.
+    let contacts = ((resting / (G * t1)).ln() / e.ln()).ceil() as usize + 1;
+    assert_eq!(bounces.len(), contacts, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.landing, 1, "{:?}", report.scheme.counters);
     let mut t = t1;
     for (k, bounce) in bounces.iter().take(20).enumerate() {
         assert!((bounce.time - t).abs() <= 1e-12 * t, "bounce {k} at {} s, expected {t} s", bounce.time);
@@ -91,7 +104,14 @@ fn disk_collapses_onto_a_fixed_floor() {
 /// (e(v) → 1 as v → 0) and rough walls: the plate's acceleration never exceeds g, so a
 /// perfectly inelastic disk would ride it; this one is knocked up by the plate's first push
 /// (the plate moves up at its peak speed A ω = 6.2 cm/s at t = 0), then chatters on the plate
-/// with bounces that must stay small. 20 cycles (1 s).
+/// with bounces that must stay small, and comes to rest on it (resting contact). 20 cycles
+/// (1 s).
+///
+/// Budget: below v_0 = sqrt(g d) the law is e(v) = 1 − B v^α (B = 2.2, α = 0.75), so a bounce
+/// sequence adds α B to v^(−α) per bounce: from the first bounce (~0.1 m/s) down to the
+/// resting speed (1e-4 m/s, v^(−α) = 1000) it takes ~1000 / (α B) ≈ 600 bounces, with a few
+/// cell crossings for the first, high ones: ~35 events per cycle over 20 cycles; the
+/// allowance is 400.
 #[test]
 fn disk_rides_a_plate_below_takeoff() {
     let mut scene = paper(&[
@@ -104,10 +124,10 @@ fn disk_rides_a_plate_below_takeoff() {
     ]);
     scene.name = "plate below takeoff".into();
     scene.disks.placement = Placement::List(vec![disk(5.0, 0.5, 0.0, 0.0)]);
-    // Measured: 1 280 events (658 plate collisions, then resting contact).
-    let budget = 13_000;
+    let budget = event_budget(&scene, 400);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
+    assert!(report.scheme.counters.landing > 0, "never came to rest: {:?}", report.scheme.counters);
     // The highest bounce: relative speed at most A ω (1 + e) ≈ 0.11 m/s, i.e. < 3 d.
     let highest = log.frames.iter().map(|f| f.1.y - f.2).fold(0.0, Real::max);
     assert!(highest / D < 3.0, "the disk rose {} d above the plate", highest / D);
@@ -125,14 +145,18 @@ fn disk_rides_a_plate_below_takeoff() {
 /// as one body and bounces off the walls as one until it is slower than the resting speed).
 /// Regression: before stacks slid as one, the run stopped `pinned` at t = 5.57e-3 s (disk 1
 /// leaning on disk 0 while disk 0 still slid into the wall).
+///
+/// Budget: each contact (with the floor, the disk below, a wall) runs bounce sequences that
+/// end at the resting speed after ln(0.1 m/s / 1e-4 m/s) / ln(1/e) ≈ 10 collisions, again as
+/// the column compacts: of order 100 collisions per disk, then resting contact, under 0.5
+/// events per disk per cycle over the 200 cycles; the allowance is 5.
 #[test]
 fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
     let list = (0..30).map(|k| disk(if k % 2 == 0 { 0.55 } else { 0.95 }, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
     let mut scene = list_scene(list, 1.5, 40.0, 200.0);
     scene.name = "column of 30, e = 0.5".into();
     scene.restitution = Restitution::Constant(0.5);
-    // A few thousand collisions to compact, then resting contact: far below this.
-    let budget = 10_000_000;
+    let budget = event_budget(&scene, 5);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
     let kinetic: Real = report.final_state.iter().map(|s| s.1.norm_squared()).sum();
@@ -143,17 +167,22 @@ fn column_of_thirty_disks_collapses_on_a_fixed_floor() {
 /// fixed floor with e = 0.5. The contacts are all vertical, so the column is a 1D system: it
 /// collapses inelastically, the bottom disk comes to rest on the floor and each disk above
 /// comes to rest on the one below (a stack), all at rest, each exactly one diameter above the
-/// previous, within a bounded number of events.
+/// previous, within a bounded number of events (the allowance of the oblique column, which
+/// has the walls' contacts besides: 5 events per disk per cycle).
 #[test]
 fn upright_column_of_thirty_comes_to_rest_as_a_stack() {
     let list = (0..30).map(|k| disk(5.0, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
     let mut scene = list_scene(list, 10.0, 40.0, 200.0);
     scene.name = "upright column of 30, e = 0.5".into();
     scene.restitution = Restitution::Constant(0.5);
-    let budget = 10_000_000;
+    let budget = event_budget(&scene, 5);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    assert!(report.counters.stacking >= 29, "every disk but the lowest rests on another: {:?}", report.counters);
+    assert!(
+        report.scheme.counters.stacking >= 29,
+        "every disk but the lowest rests on another: {:?}",
+        report.scheme.counters
+    );
     for (k, (position, velocity, _)) in report.final_state.iter().enumerate() {
         assert_eq!(*velocity, Vec2::zeros(), "disk {k} still moves");
         let expected = (0.5 + k as Real) * D;
@@ -164,6 +193,11 @@ fn upright_column_of_thirty_comes_to_rest_as_a_stack() {
 /// The same upright column on a plate vibrating with Γ = 2 and e = 0.5: the stack rests on
 /// the plate while it pushes up and the whole stack takes off when the plate's acceleration
 /// falls below −g (every disk resting on another is set free with its support).
+///
+/// Budget: the cells are fixed in the lab, about d high; each cycle a disk rides the plate's
+/// stroke 2A = 8.3 d up and down and flies ~3 d above it (takeoff at A ω cos 30° = 0.14 m/s),
+/// ~25 cell crossings, and the landing stack compacts again in a few collisions per disk:
+/// ~30 events per disk per cycle; the allowance is 300.
 #[test]
 fn upright_column_on_a_vibrating_plate_takes_off_as_a_whole() {
     let list = (0..30).map(|k| disk(5.0, 0.55 + 1.05 * k as f64, 0.0, 0.0)).collect();
@@ -172,10 +206,10 @@ fn upright_column_on_a_vibrating_plate_takes_off_as_a_whole() {
     scene.restitution = Restitution::Constant(0.5);
     scene.drive = Drive::Sine { frequency_hz: 20.0, gamma: 2.0 };
     scene.sampling = Sampling { frames_per_period: 10, period_cycles: 1 };
-    let budget = 10_000_000;
+    let budget = event_budget(&scene, 300);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    assert!(report.counters.stacking > 0 && report.counters.release > 0, "{:?}", report.counters);
+    assert!(report.scheme.counters.stacking > 0 && report.scheme.counters.release > 0, "{:?}", report.scheme.counters);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -222,8 +256,13 @@ fn line_of_three(x: [f64; 3], v: [f64; 3], e: f64, max: usize) -> (Vec<f64>, [f6
 /// and trace (1 − 6e + e²)/4, whose eigenvalues are complex (the sequence ends after finitely
 /// many collisions, more as e comes down to the threshold) above e_c = 7 − 4√3 ≈ 0.0718 and
 /// real below it, where this start collapses: the relative speeds shrink by λ ≈ 0.16 per two
-/// collisions (e = 0.05) at collision times converging to a finite t*.
-fn three_on_a_line(e: f64, response: CollapseResponse) -> (Report, Log) {
+/// collisions (e = 0.05) at collision times converging to a finite t*. Returns the run and
+/// its event budget.
+///
+/// Budget: at most ~20 collisions (17 at e = 0.075 just above the threshold, 20 below it
+/// before round-off ends the sequence) and a cell crossing per d a disk moves (each moves less
+/// than 3 d): ~3 events per disk per cycle over the 3 cycles; the allowance is 30.
+fn three_on_a_line(e: f64, response: CollapseResponse) -> (Report, Log, u64) {
     let u = 0.1;
     let list = vec![disk(50.0, 1.5, u, 0.0), disk(51.2, 1.5, 0.0, 0.0), disk(52.5, 1.5, -u, 0.0)];
     // Three collision-free "cycles" of d/u: the disks separate long before they reach a wall.
@@ -233,7 +272,9 @@ fn three_on_a_line(e: f64, response: CollapseResponse) -> (Report, Log) {
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(e);
     scene.collapse = Collapse { response: Some(response) };
-    run(scene, 1_000)
+    let budget = event_budget(&scene, 30);
+    let (report, log) = run(scene, budget);
+    (report, log, budget)
 }
 
 /// Above the threshold: exactly the finite sequence of the 1D iteration, with its times and
@@ -246,10 +287,10 @@ fn three_on_a_line_separate_above_the_collapse_threshold() {
         assert!(e > e_c);
         let (times, v) = line_of_three([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, 10_000);
         assert_eq!(times.len(), expected, "1D iteration at e = {e}");
-        let (report, log) = three_on_a_line(e, CollapseResponse::Stop);
-        assert_completed(&report, 1_000);
-        assert_eq!(report.counters.side_wall, 0);
-        assert_eq!(log.pairs(), expected, "e = {e}: {:?}", report.counters);
+        let (report, log, budget) = three_on_a_line(e, CollapseResponse::Stop);
+        assert_completed(&report, budget);
+        assert_eq!(report.scheme.counters.side_wall, 0);
+        assert_eq!(log.pairs(), expected, "e = {e}: {:?}", report.scheme.counters);
         // Times agree to round-off: a position error of a few ulps of 50 d (1e-13 d, the
         // engine works in metres from x0 + v t, the iteration in d from its own steps) over the
         // closing speed, which falls to 1e-6 u in the late collisions near the threshold.
@@ -282,10 +323,12 @@ fn three_on_a_line_collapse_below_the_threshold() {
     assert!((t_star - 0.2714286).abs() < 1e-7, "t* = {t_star}");
     let t_star = t_star * D / 0.1;
 
-    let (report, log) = three_on_a_line(e, CollapseResponse::Stop);
-    assert_sound(&report, 1_000, MAX_LEDGER_ERROR);
-    eprintln!("{} {:?} {:?}", report.stop.describe(), report.counters, report.collapse.episodes);
-    let Stop::Collapse(episode) = &report.stop else { panic!("expected a collapse stop: {}", report.stop.describe()) };
+    let (report, log, budget) = three_on_a_line(e, CollapseResponse::Stop);
+    assert_sound(&report, budget, MAX_LEDGER_ERROR);
+    eprintln!("{} {:?} {:?}", report.scheme.stop.describe(), report.scheme.counters, report.scheme.collapse.episodes);
+    let Stop::Collapse(episode) = &report.scheme.stop else {
+        panic!("expected a collapse stop: {}", report.scheme.stop.describe())
+    };
     assert!(episode.disks[0] < 3 && !episode.regularised, "{episode:?}");
     assert!((episode.x_d - 51.0).abs() < 2.0, "{episode:?}");
     // Detected when the gaps reach the round-off of the positions (2e-8 of t* before it), and
@@ -299,16 +342,19 @@ fn three_on_a_line_collapse_below_the_threshold() {
     // With the default response the collapse, once at one instant, is settled at once: the
     // three move on together at their centre of mass velocity (0 here), where the sequence
     // left them 1e-7 u apart in speed.
-    let (report, _) = three_on_a_line(e, CollapseResponse::UNIT_FREE_TC);
-    assert_completed(&report, 1_000);
+    let (report, _, budget) = three_on_a_line(e, CollapseResponse::UNIT_FREE_TC);
+    assert_completed(&report, budget);
     // One episode, the one round-off ends, which one settling then takes over: the collapse is
     // filed once.
-    assert_eq!((report.collapse.episodes, report.collapse.clusters, report.collapse.unsettled_clusters), (1, 1, 0));
-    let first = report.collapse.first.as_ref().expect("the episode is reported");
+    assert_eq!(
+        (report.scheme.collapse.episodes, report.scheme.collapse.clusters, report.scheme.collapse.unsettled_clusters),
+        (1, 1, 0)
+    );
+    let first = report.scheme.collapse.first.as_ref().expect("the episode is reported");
     assert!((first.accumulation_s - t_star).abs() < 1e-8 * t_star, "{first:?}");
     let v: Vec<Real> = report.final_state.iter().map(|s| s.1.x).collect();
     assert!(v.iter().all(|v| v.abs() <= 1e-15), "not moving together: {v:?}");
-    assert_eq!(report.counters.side_wall, 0);
+    assert_eq!(report.scheme.counters.side_wall, 0);
 }
 
 /// The 1D iteration of `line_of_three` (positions in d, speeds in u, times in d/u) with the
@@ -347,12 +393,12 @@ fn three_on_a_line_below_the_threshold_with_the_hertz_contact_time() {
     let (elastic, v) = line_of_three_hertz([0.0, 1.2, 2.5], [1.0, 0.0, -1.0], e, prefactor);
     let inelastic = elastic.iter().filter(|&&tc| !tc).count();
     assert!(elastic.len() < 40 && inelastic >= 2 && inelastic < elastic.len(), "the iteration: {elastic:?}");
-    let (report, log) = three_on_a_line(e, CollapseResponse::Hertz { young_pa: young, poisson });
-    assert_completed(&report, 1_000);
-    eprintln!("{} {:?} {:?}", report.stop.describe(), report.counters, report.collapse);
+    let (report, log, budget) = three_on_a_line(e, CollapseResponse::Hertz { young_pa: young, poisson });
+    assert_completed(&report, budget);
+    eprintln!("{} {:?} {:?}", report.scheme.stop.describe(), report.scheme.counters, report.scheme.collapse);
     assert_eq!(log.pairs(), elastic.len(), "collisions");
-    assert_eq!(report.collapse.tc_collisions as usize, elastic.len() - inelastic, "elastic collisions");
-    assert_eq!(report.collapse.clusters, 0, "no settling");
+    assert_eq!(report.scheme.collapse.tc_collisions as usize, elastic.len() - inelastic, "elastic collisions");
+    assert_eq!(report.scheme.collapse.clusters, 0, "no settling");
     for (k, (s, v)) in report.final_state.iter().zip(v).enumerate() {
         assert!((s.1.x - v * u).abs() <= 1e-12 * u && s.1.y == 0.0, "disk {k}: {:?} vs {}", s.1, v * u);
     }
@@ -367,6 +413,12 @@ fn three_on_a_line_below_the_threshold_with_the_hertz_contact_time() {
 /// filling the container, started in random directions: every collision conserves kinetic
 /// energy exactly up to round-off, so after 1e6 events (mostly collisions, at a mean free
 /// path of a few hundredths of d) the energy must not have drifted by more than 1e-10.
+///
+/// Budget: at area fraction φ = 0.85 the gap between lattice neighbours is
+/// ℓ = d (sqrt(φ_max / φ) − 1) = 0.033 d (φ_max = π / (2√3)), the free path, so a disk at
+/// 0.1 m/s collides at a rate of order v / ℓ = 1e4 per second, 10 per 1 ms cycle; with the
+/// calendar entries each collision makes stale and the rare cell crossings, ~20 events per
+/// disk per cycle; the allowance is 200.
 #[test]
 fn dense_elastic_packing_keeps_its_energy() {
     // 32 rows of 31 sites (spacing a = 1.0329 d, rows 0.8945 d apart) fill 32.52 d × 28.74 d.
@@ -379,18 +431,17 @@ fn dense_elastic_packing_keeps_its_energy() {
     scene.disks.velocities = InitialVelocities::RandomDirection(0.1);
     scene.drive = Drive::Fixed { period_s: 1e-3 };
     scene.run.cycles = 90.0;
-    // Measured: 1 088 781 events (722 257 disk–disk collisions) in the 90 ms.
     let fraction = n as f64 * std::f64::consts::FRAC_PI_4 / (width_d * height_d);
-    let budget = 10_000_000;
+    let budget = event_budget(&scene, 200);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
     eprintln!("container fraction {fraction:.3}");
-    assert!(report.counters.total >= 1_000_000, "{:?}", report.counters);
+    assert!(report.scheme.counters.total >= 1_000_000, "{:?}", report.scheme.counters);
     assert_eq!(report.ledger.dissipated_j, 0.0);
     let drift = (report.ledger.final_j - report.ledger.initial_j).abs() / report.ledger.initial_j;
     assert!(drift <= 1e-10, "relative energy drift {drift:e}");
     // Elastic: nothing collapses, and the collapse watch must not say otherwise.
-    assert_eq!((report.collapse.episodes, report.collapse.tc_collisions), (0, 0));
+    assert_eq!((report.scheme.collapse.episodes, report.scheme.collapse.tc_collisions), (0, 0));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -399,17 +450,22 @@ fn dense_elastic_packing_keeps_its_energy() {
 /// Disk 0 moves along x at speed u past disk 1 at rest, its path offset by b (centre line to
 /// centre line): they touch if and only if b < d, with normal n = (sqrt(d² − b²), b)/d at
 /// contact, normal speed g_n = u sqrt(1 − b²/d²) and, smooth disks with restitution e,
-/// Δv_0 = −(1 + e) g_n n / 2 = −Δv_1. Returns the offset actually represented (in m).
-fn grazing(offset_d: f64, e: f64) -> (Report, Log, f64) {
+/// Δv_0 = −(1 + e) g_n n / 2 = −Δv_1. Returns the run, the offset actually represented (in
+/// m) and the event budget.
+///
+/// Budget: one collision at most, and a cell crossing per d a disk moves (u = 0.1 m/s is
+/// 3.3 d per 10 ms cycle): ~4 events per disk per cycle; the allowance is 40.
+fn grazing(offset_d: f64, e: f64) -> (Report, Log, f64, u64) {
     let u = 0.1;
     let (z0, z1) = (5.0, 5.0 + offset_d);
     let mut scene = list_scene(vec![disk(2.0, z0, u, 0.0), disk(6.0, z1, 0.0, 0.0)], 20.0, 10.0, 4.0);
     scene.name = format!("grazing at offset {offset_d} d");
     scene.gravity_m_s2 = 0.0;
     scene.restitution = Restitution::Constant(e);
-    let (report, log) = run(scene, 1_000);
+    let budget = event_budget(&scene, 40);
+    let (report, log) = run(scene, budget);
     // Both heights are near 1.5e-3 m: their difference is exact (Sterbenz).
-    (report, log, z1 * D - z0 * D)
+    (report, log, z1 * D - z0 * D, budget)
 }
 
 /// Offsets of d (1 ∓ 1e-12): a contact at a normal speed of 1.4e-6 u, or none. The engine's
@@ -418,10 +474,10 @@ fn grazing(offset_d: f64, e: f64) -> (Report, Log, f64) {
 fn grazing_paths_touch_or_miss_as_the_geometry_says() {
     let u = 0.1;
     for (offset_d, touch) in [(1.0 - 1e-12, true), (1.0 + 1e-12, false)] {
-        let (report, log, b) = grazing(offset_d, 0.5);
-        assert_completed(&report, 1_000);
-        assert_eq!(report.counters.side_wall, 0);
-        assert_eq!(log.pairs(), touch as usize, "offset {offset_d} d: {:?}", report.counters);
+        let (report, log, b, budget) = grazing(offset_d, 0.5);
+        assert_completed(&report, budget);
+        assert_eq!(report.scheme.counters.side_wall, 0);
+        assert_eq!(log.pairs(), touch as usize, "offset {offset_d} d: {:?}", report.scheme.counters);
         if touch {
             // d² − b² = (d − b)(d + b), d − b exact.
             let expected = u * ((D - b) * (D + b)).sqrt() / D;
@@ -439,8 +495,8 @@ fn grazing_paths_touch_or_miss_as_the_geometry_says() {
 #[test]
 fn near_tangent_approach_deflects_as_the_closed_form() {
     let (u, e) = (0.1, 0.5);
-    let (report, log, b) = grazing(1.0 - 1e-6, e);
-    assert_completed(&report, 1_000);
+    let (report, log, b, budget) = grazing(1.0 - 1e-6, e);
+    assert_completed(&report, budget);
     assert_eq!(log.pairs(), 1);
     let n_x = ((D - b) * (D + b)).sqrt() / D;
     let n_z = b / D;
@@ -459,6 +515,9 @@ fn near_tangent_approach_deflects_as_the_closed_form() {
 /// exactly d apart on a horizontal line, e = 1, smooth, g = 0). Hard disks resolve it as a chain
 /// of binary collisions at one instant, each exchanging velocities: the last disk leaves with
 /// u, every other one is left at rest; momentum m u and energy m u²/2 are unchanged.
+///
+/// Budget: five collisions at one instant, and a cell crossing per d the one moving disk
+/// covers (3.3 d per cycle): under one event per disk per cycle; the allowance is 10.
 #[test]
 fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
     let u = 0.1;
@@ -467,12 +526,11 @@ fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
     let mut scene = list_scene(list, 30.0, 10.0, 3.0);
     scene.name = "Newton's cradle".into();
     scene.gravity_m_s2 = 0.0;
-    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
-    let budget = 1_000;
+    let budget = event_budget(&scene, 10);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
-    assert_eq!(log.pairs(), 5, "{:?}", report.counters);
-    assert_eq!(report.counters.side_wall, 0);
+    assert_eq!(log.pairs(), 5, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.side_wall, 0);
     let hit = 2.0 * D / u;
     assert!(log.collisions.iter().all(|c| (c.time - hit).abs() <= 1e-12 * hit));
     let momentum: Real = report.final_state.iter().map(|s| s.1.x).sum();
@@ -490,6 +548,9 @@ fn newtons_cradle_passes_the_striker_velocity_to_the_last_disk() {
 /// the symmetric result of the simultaneous one, −u, 0, +u. With e = 0.5 the outcome of the
 /// pure model (`Stop`: no TC) depends on the order, but momentum (zero) and the ledger must
 /// hold and the disks must separate, and the default TC rule changes nothing.
+///
+/// Budget: three collisions, and a cell crossing per d the two moving disks cover (3.3 d in
+/// the cycle): ~3 events per disk per cycle; the allowance is 40.
 #[test]
 fn disk_struck_from_both_sides_at_once() {
     let u = 0.1;
@@ -502,25 +563,24 @@ fn disk_struck_from_both_sides_at_once() {
         scene.gravity_m_s2 = 0.0;
         scene.restitution = Restitution::Constant(e);
         scene.collapse.response = Some(response);
-        // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
-        let budget = 1_000;
+        let budget = event_budget(&scene, 40);
         let (report, log) = run(scene, budget);
         assert_completed(&report, budget);
-        assert_eq!(report.counters.side_wall, 0);
+        assert_eq!(report.scheme.counters.side_wall, 0);
         let momentum: Real = report.final_state.iter().map(|s| s.1.x).sum();
         assert!(momentum.abs() <= 1e-15, "e = {e}: momentum / m = {momentum}");
         let v: Vec<Real> = report.final_state.iter().map(|s| s.1.x).collect();
         assert!(v[0] <= v[1] && v[1] <= v[2], "e = {e}: not separating: {v:?}");
         assert!(log.collisions.iter().all(|c| (c.time - D / u).abs() <= 1e-12 * D / u));
         if e == 1.0 {
-            assert_eq!(log.pairs(), 3, "{:?}", report.counters);
+            assert_eq!(log.pairs(), 3, "{:?}", report.scheme.counters);
             for (k, expected) in [-u, 0.0, u].into_iter().enumerate() {
                 assert!((v[k] - expected).abs() <= 1e-12 * u, "disk {k}: {v:?}");
             }
         }
         // Three collisions at one instant are a finite sequence, not a collapse: the TC rule,
         // for collapse in progress only, leaves them alone.
-        assert_eq!((log.pairs(), report.collapse.tc_collisions, report.collapse.episodes), (3, 0, 0));
+        assert_eq!((log.pairs(), report.scheme.collapse.tc_collisions, report.scheme.collapse.episodes), (3, 0, 0));
     }
 }
 
@@ -533,6 +593,9 @@ fn disk_struck_from_both_sides_at_once() {
 /// moving along the common tangent they separate (the distance grows as sqrt(d² + (u t)²))
 /// with at most a round-off contact. A disk touching the left wall and moving into it
 /// bounces at t = 0.
+///
+/// Budget: four collisions at t = 0, and a cell crossing per d a disk moves (3.3 d in the
+/// cycle): ~4 events per disk per cycle; the allowance is 40.
 #[test]
 fn disks_started_exactly_touching() {
     let u = 0.1;
@@ -553,8 +616,7 @@ fn disks_started_exactly_touching() {
     let mut scene = list_scene(list.clone(), 60.0, 10.0, 1.0);
     scene.name = "started touching".into();
     scene.gravity_m_s2 = 0.0;
-    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
-    let budget = 1_000;
+    let budget = event_budget(&scene, 40);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
     let pair = |a: usize| {
@@ -567,7 +629,7 @@ fn disks_started_exactly_touching() {
     assert!(pair(8) <= 1);
     // At once: "exactly d apart" is d up to one rounding of k·d, a gap closed in < 1e-17 s.
     assert!(log.collisions.iter().all(|c| c.time <= 1e-15), "{:?}", log.collisions);
-    assert_eq!(report.counters.side_wall, 1);
+    assert_eq!(report.scheme.counters.side_wall, 1);
     let v: Vec<_> = report.final_state.iter().map(|s| s.1).collect();
     let expected = [
         (0.0, 0.0),
@@ -597,6 +659,9 @@ fn disks_started_exactly_touching() {
 /// lie exactly on cell faces. Disk 0 moves up along the face x = 4.5 d, disk 1 right along
 /// z = 4.5 d, both at u, g = 0, e = 1: they meet when u t = (3.5 − 1/√2) d, with the normal
 /// along (−1, 1)/√2, and exchange velocities; neither may be missed by the neighbour search.
+///
+/// Budget: one collision, and a crossing per 9/8 d cell a disk enters (d per cycle): about
+/// one event per disk per cycle; the allowance is 10.
 #[test]
 fn disks_moving_along_cell_faces() {
     let d = (-12f64).exp2();
@@ -608,12 +673,11 @@ fn disks_moving_along_cell_faces() {
     scene.drive = Drive::Fixed { period_s: d / u };
     let columns = (9.0 * d / (d * (1.0 + 1e-6))).floor();
     assert_eq!((columns, 9.0 * d / columns / d), (8.0, 1.125), "cells are 9/8 d");
-    // Measured: at most 79 events (frames, crossings, re-plans and a few collisions).
-    let budget = 1_000;
+    let budget = event_budget(&scene, 10);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
-    assert_eq!(log.pairs(), 1, "{:?}", report.counters);
-    assert_eq!(report.counters.collisions(), 1);
+    assert_eq!(log.pairs(), 1, "{:?}", report.scheme.counters);
+    assert_eq!(report.scheme.counters.collisions(), 1);
     let hit = (3.5 - std::f64::consts::FRAC_1_SQRT_2) * d / u;
     assert!((log.collisions[0].time - hit).abs() <= 1e-12 * hit, "hit at {}, expected {hit}", log.collisions[0].time);
     let (a, b) = (report.final_state[0].1, report.final_state[1].1);
@@ -623,7 +687,12 @@ fn disks_moving_along_cell_faces() {
 
 /// The same grid with gravity: a disk released at rest on the cell corner (4.5 d, 3.375 d)
 /// falls along the face x = 4.5 d and bounces elastically on the fixed floor; it keeps to the
-/// face, never rises above its start, and energy is conserved.
+/// face, never rises above its start, and energy is conserved. It falls h = 2.875 d = 0.70 mm
+/// in t_1 = sqrt(2h/g) = 12.0 ms and, elastic, meets the floor at t_1, 3 t_1, 5 t_1, ...: 4
+/// times in the 0.1 s.
+///
+/// Budget: those bounces, and a crossing per 9/8 d cell on the way down and up (~6 a
+/// bounce): ~3 events per cycle over the 10 cycles; the allowance is 30.
 #[test]
 fn disk_bouncing_along_a_cell_face() {
     let d = (-12f64).exp2();
@@ -631,12 +700,13 @@ fn disk_bouncing_along_a_cell_face() {
     scene.name = "bouncing along a cell face".into();
     scene.disks.diameter_m = d;
     scene.sampling.frames_per_period = 100;
-    // Measured: 1 029 events (1 000 frames, 25 crossings, 4 bounces).
-    let budget = 10_000;
+    let duration = scene.run.cycles * scene.drive.period_s();
+    let budget = event_budget(&scene, 30);
     let (report, log) = run(scene, budget);
     assert_completed(&report, budget);
-    // Fall of 2.875 d = 7.0 mm: 37.8 ms per bounce, so 2 or 3 bounces in 0.1 s.
-    assert!(report.counters.plate >= 2, "{:?}", report.counters);
+    let t1 = (2.0 * 2.875 * d / G).sqrt();
+    let bounces = ((duration / t1 + 1.0) / 2.0).floor() as u64;
+    assert_eq!(report.scheme.counters.plate, bounces, "{:?}", report.scheme.counters);
     assert_eq!(report.final_state[0].0.x, 4.5 * d);
     let highest = log.frames.iter().map(|f| f.1.y - f.2).fold(0.0, Real::max);
     assert!(highest <= 3.375 * d * (1.0 + 1e-12), "rose to {} d", highest / d);
@@ -650,59 +720,115 @@ fn disk_bouncing_along_a_cell_face() {
 /// disks, 2 cycles: the layer is thrown against the lid and slammed back onto the plate every
 /// cycle, at impact speeds far above those of Γ = 4; the plate root finder, the lid and the
 /// collapse rules must all hold up.
+///
+/// Budget: the cells are fixed in the lab, about d high; each cycle a disk travels with the
+/// container's stroke 2A = 83 d up and down and across its height (100 d) to the lid and back,
+/// at most ~2 (83 + 100) ≈ 370 cell crossings, and makes some tens of collisions (lid, plate,
+/// neighbours): ~400 events per disk per cycle; the allowance is 4000.
 #[test]
 fn paper_model_at_gamma_twenty() {
     let mut scene = paper(&["disks.count=200", "drive.gamma=20", "run.transient_cycles=0", "run.cycles=2"]);
     scene.name = "paper, Γ = 20".into();
-    // Measured: 127 645 events (2 834 collisions, 124 749 cell crossings).
-    let budget = 1_300_000;
+    let budget = event_budget(&scene, 4000);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    assert!(report.counters.lid > 0 && report.counters.plate > 0, "{:?}", report.counters);
+    assert!(report.scheme.counters.lid > 0 && report.scheme.counters.plate > 0, "{:?}", report.scheme.counters);
 }
 
 // ---------------------------------------------------------------------------------------------
 // 11. The corner.
 
-/// The paper's scene with 200 disks (seed 1, at rest) used to run into the corner trap: a disk
-/// wedged between the plate and a side wall alternated wall and Bottom collisions at one
-/// instant (e_w = 1 reversed its surface velocity into the other surface, and e(v) → 1 as
-/// v → 0 kept the normal speed); with `collapse.response: Stop` the run stopped there at
-/// t = 0.67376 s (disk 31, bottom-left corner). A disk touching a second surface now gets no
-/// tangential impulse from the one it hits (counted as `corner`): even with `Stop` the run
-/// completes its 30 cycles with no collapse episode. Measured: 434 969 events, 5 corner
-/// collisions.
+/// The paper's physics with one disk started in the bottom-left corner, touching the plate
+/// and the left wall and moving into the wall at 5 cm/s: the paper's restitution law, rough
+/// disks (δ = 0.28), walls that reverse the tangential velocity (e_w = 1), resting contact and
+/// drive (Γ = 4, 20 Hz), in a box 10 d wide, 20 cycles, with `collapse.response: Stop`.
+///
+/// The model as written traps such a disk: each surface's tangential reversal sends it back
+/// into the other surface at once, and e(v) → 1 as v → 0 keeps its normal speed, so it
+/// alternates between the wall and the plate at one instant for ever. The all-pairs reference
+/// (`common::reference`, which applies the model as written) does so from this start: it
+/// stalls, its last collisions the left wall and the plate in turn. The engine gives a disk
+/// touching a second surface no tangential impulse from the one it hits (counted as
+/// `corner`): it must apply that rule here, complete the 20 cycles and report no collapse
+/// episode.
+///
+/// Budget: each cycle the disk is thrown ~15 d up (takeoff at A ω cos(arcsin 1/4) = 0.30 m/s)
+/// while the plate moves its stroke 2A = 17 d, ~60 cell crossings, and each landing runs the
+/// law's bounce sequence down to the resting speed, ~1000 / (α B) ≈ 600 bounces (see
+/// `disk_rides_a_plate_below_takeoff`): ~700 events per cycle; the allowance is 7000.
 #[test]
-fn corner_trap_is_gone() {
-    let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
-    scene.name = "paper corner, Stop".into();
-    scene.disks.velocities = InitialVelocities::Rest;
+fn disk_in_the_corner_of_plate_and_wall_is_not_trapped() {
+    let mut scene = paper(&["disks.count=1", "container.width_d=10", "run.transient_cycles=0", "run.cycles=20"]);
+    scene.name = "one disk in the corner, Stop".into();
+    scene.disks.placement = Placement::List(vec![disk(0.5, 0.5, -0.05, 0.0)]);
     scene.collapse.response = Some(CollapseResponse::Stop);
-    let budget = 2_000_000;
-    let (report, _) = run(scene, budget);
+    assert_eq!(scene.rotation, Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse });
+    let budget = event_budget(&scene, 7000);
+    let (report, _) = run(scene.clone(), budget);
     assert_completed(&report, budget);
-    assert_eq!(report.collapse.episodes, 0, "{:?}", report.collapse);
-    assert!(report.counters.corner > 0, "{:?}", report.counters);
+    assert!(report.scheme.counters.corner > 0, "the corner rule was not used: {:?}", report.scheme.counters);
+    assert_eq!(report.scheme.collapse.episodes, 0, "{:?}", report.scheme.collapse);
+
+    // The model without the corner rule: trapped in this corner.
+    let mut reference = reference_for(&scene);
+    let mut executed = Vec::new();
+    reference.run(scene.run.cycles * scene.drive.period_s(), usize::MAX, &[], &mut executed, &mut Vec::new());
+    let stalled_at = reference.stats().stalled_at.expect("the reference is trapped in the corner");
+    let last = &executed[executed.len() - 4..];
+    eprintln!("reference stalled at t = {stalled_at:.9} s; its last collisions: {last:?}");
+    assert!(
+        last.iter().all(|c| matches!(c.kind, CollisionKind::LeftWall(0) | CollisionKind::Bottom(0)))
+            && last.windows(2).all(|w| w[0].kind != w[1].kind),
+        "not the corner trap: {last:?}"
+    );
 }
 
-/// The same run with the default TC response (once the way through the corner trap) also
-/// completes its 30 cycles (1.5 s) with the overlap and ledger bounds.
-// Regression: this case once completed with a 0.33 d overlap. A free disk's contact with a
-// disk riding the plate was searched only up to the free disk's next cell crossing, and after
-// the crossing only the newly adjacent cells are scanned, so the rider (in a cell adjacent
-// before and after) was never checked again. Rider contacts are now searched up to the next
-// contact or re-planning time, whatever the crossings.
-#[test]
-fn corner_trap_is_resolved_by_tc() {
+/// The paper's scene with 200 disks, seed 1, from rest, 30 cycles, with `collapse.response`
+/// set to `response`.
+fn paper_200_seed_1(response: CollapseResponse) -> Scene {
     let mut scene = paper(&["disks.count=200", "seed=1", "run.transient_cycles=0", "run.cycles=30"]);
-    scene.name = "paper corner, TC".into();
+    scene.name = format!("paper, 200 disks, seed 1, {response:?}");
     scene.disks.velocities = InitialVelocities::Rest;
-    // Measured: 432 593 events.
-    let budget = 5_000_000;
+    scene.collapse.response = Some(response);
+    scene
+}
+
+/// Budget of `paper_200_seed_1`: each cycle a disk is thrown ~15 d up (takeoff at
+/// A ω cos(arcsin 1/4) = 0.30 m/s) while the plate moves its stroke 2A = 17 d, ~60 crossings of
+/// cells fixed in the lab, and the single layer makes a few collisions per disk: ~70 events per
+/// disk per cycle; the allowance is 1000.
+const PAPER_200_ALLOWANCE: u64 = 1000;
+
+/// Regression: the paper's scene with 200 disks (seed 1, at rest) ran into the corner trap
+/// (see `disk_in_the_corner_of_plate_and_wall_is_not_trapped`): with `collapse.response: Stop`
+/// it stopped at t = 0.67376 s, disk 31 alternating between the left wall and the plate at one
+/// instant. With the corner rule it completes its 30 cycles with no collapse episode, passing
+/// through corners (`corner` collisions) on the way.
+#[test]
+fn paper_200_disks_no_longer_stop_in_the_bottom_left_corner() {
+    let scene = paper_200_seed_1(CollapseResponse::Stop);
+    let budget = event_budget(&scene, PAPER_200_ALLOWANCE);
+    let (report, _) = run(scene, budget);
+    assert_completed(&report, budget);
+    assert_eq!(report.scheme.collapse.episodes, 0, "{:?}", report.scheme.collapse);
+    assert!(report.scheme.counters.corner > 0, "{:?}", report.scheme.counters);
+}
+
+/// Regression: the same run with the default TC response completed with a 0.33 d overlap. A
+/// free disk's contact with a disk riding the plate was searched only up to the free disk's
+/// next cell crossing, and after the crossing only the newly adjacent cells are scanned, so
+/// the rider (in a cell adjacent before and after) was never checked again. Rider contacts are
+/// now searched up to the next contact or re-planning time, whatever the crossings: the run
+/// completes its 30 cycles (1.5 s) with the overlap and ledger bounds.
+#[test]
+fn rider_contact_is_not_lost_after_a_cell_crossing() {
+    let scene = paper_200_seed_1(CollapseResponse::UNIT_FREE_TC);
+    let budget = event_budget(&scene, PAPER_200_ALLOWANCE);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
 }
 
+// ---------------------------------------------------------------------------------------------
 // 12. The structured-bottom corner cases: see the module doc (tests/suite/structured_bottom.rs).
 
 // ---------------------------------------------------------------------------------------------
@@ -717,6 +843,12 @@ fn corner_trap_is_resolved_by_tc() {
 /// only reduced, until the impulse rounded away and the same null collision repeated forever
 /// (a slow free disk now bounces off a resting one, and a contact whose impulse rounds away
 /// is not searched again at that instant).
+///
+/// Budget: the layer is 12.5 rows deep; at each landing every contact in it (about 3 per disk)
+/// runs the law's bounce sequence down to the resting speed, ~(1e-3)^(−α) / (α B) ≈ 110
+/// collisions (see `disk_rides_a_plate_below_takeoff`), and each disk crosses ~60 cells
+/// riding the stroke 2A = 17 d and flying ~15 d: ~400 events per disk per cycle; the allowance
+/// is 4000.
 #[test]
 fn stacks_meeting_at_one_instant_do_not_stall() {
     let mut scene = paper(&[
@@ -728,11 +860,10 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
         "run.cycles=2",
     ]);
     scene.name = "paper, 10 d wide, resting 1e-3 m per s".into();
-    // Measured: 169 379 events, with stacks (stacking, halt) and slow contacts with them.
-    let budget = 1_000_000;
+    let budget = event_budget(&scene, 4000);
     let (report, _) = run(scene, budget);
     assert_completed(&report, budget);
-    assert!(report.counters.stacking > 0 && report.counters.halt > 0, "{:?}", report.counters);
+    assert!(report.scheme.counters.stacking > 0 && report.scheme.counters.halt > 0, "{:?}", report.scheme.counters);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -744,6 +875,11 @@ fn stacks_meeting_at_one_instant_do_not_stall() {
 /// millions of events while simulated time barely moves. It stops `Crawling` within 8 windows
 /// of 2²⁰ events of the crawl, naming the disks, at the place they are. (Until the strike from above kept resting disks resting,
 /// the structured bottom with smooth walls crawled so; it now runs.)
+///
+/// Budget: only the crawl watch may end this run. The paper scene makes ~240 events per disk
+/// per cycle (6e5 per cycle, validation/hard-cases); the allowance, 3000, is more than ten
+/// times that, and the budget it gives (3.8e7 events) more than twice the bound the watch must
+/// stop within (asserted below), so reaching it would mean the watch failed.
 #[test]
 fn a_crawl_is_reported_not_run_forever() {
     let overrides: Vec<String> = [
@@ -756,13 +892,15 @@ fn a_crawl_is_reported_not_run_forever() {
     .map(|s| s.to_string())
     .collect();
     let mut scene = vibrobed::scene::load_scene(None, &overrides).unwrap();
-    let budget = 40_000_000;
+    let budget = event_budget(&scene, 3000);
     scene.run.max_events = Some(budget);
     let report = vibrobed::event::simulate(&scene, &Default::default(), &mut vibrobed::observer::Silent);
-    eprintln!("{} after {} events", report.stop.describe(), report.counters.total);
-    let Stop::Crawling { disks, slowdown, x_d, .. } = &report.stop else { panic!("{}", report.stop.describe()) };
+    eprintln!("{} after {} events", report.scheme.stop.describe(), report.scheme.counters.total);
+    let Stop::Crawling { disks, slowdown, x_d, .. } = &report.scheme.stop else {
+        panic!("{}", report.scheme.stop.describe())
+    };
     assert!(*slowdown > 50.0 && !disks.is_empty());
     assert!((0.0..=200.0).contains(x_d));
-    assert!(report.counters.total < 16_000_000, "stopped within its windows: {}", report.counters.total);
+    assert!(report.scheme.counters.total < 16_000_000, "stopped within its windows: {}", report.scheme.counters.total);
     assert!(report.max_overlap_d <= 1e-10, "overlap {:e} d", report.max_overlap_d);
 }

@@ -22,36 +22,54 @@
 //! same time to round-off) and so is the state at the next frame. Chaos has no room to grow
 //! over ~10 collisions.
 //!
-//! # The corner collapse, and seed 8
+//! # Corners, and the seed of the Reverse-walls comparison
 //!
 //! With these physics a disk pressed into a corner by the plate's upward acceleration (the
 //! plate and a side wall, or the lid and a side wall) collides with the two surfaces in turn,
 //! with no free flight in between: each wall contact's tangential reversal (e_w = 1) drives
 //! it back into the other surface, and e(v) → 1 as v → 0 (eq. 2) lets the normal speed decay
-//! only like n^(-4/3). The sequence never ends; the engine detects it and stops with
-//! `Stop::Stalled` (it does not regularise it). Restarted from the engine's last frame before
-//! such a stall, the reference enters the same loop with the same disk at the same time, so it
-//! is the model, not the scheduling (`corner_collapse_is_in_the_model_too` reproduces it). In
-//! this scene it happens early: for seeds 1–12, started at rest or at 0.3 m/s in random
-//! directions, every run stalled after 0.09–1.6 s (1 000–15 000 collisions); the paper's own
-//! scene (2500 disks, seed 1) stalls the same way at 0.69 s. Seed 8 from rest runs 1.58 s
-//! (15 200 collisions) first, so it is the one used here; with smooth walls (tangential motion
-//! untouched at the container) none of 7 runs stalled in 230 cycles. Should a change of the
-//! engine's round-off move that stall before 1e4 collisions, the one-by-one test says so.
+//! only like n^(-4/3). In the model as written the sequence never ends. The engine used to
+//! follow it until it stopped (`Stop::Stalled`): for seeds 1–12 of this scene, at rest or at
+//! 0.3 m/s in random directions, every run did so after 0.09–1.6 s, and seed 8 from rest,
+//! 1.58 s (15 200 collisions) first, was chosen for the comparison. The engine now gives a
+//! disk touching a second surface no tangential impulse from the one it hits (counted as
+//! `corner`; `disk_in_the_corner_of_plate_and_wall_is_not_trapped` in `hard_cases.rs`).
+//!
+//! The reference implements the model as written, without that rule: it is still trapped, and
+//! at a corner collision the two differ by design. So the Reverse-walls comparison needs a run
+//! with no corner collision in its ≥ 1e4 collisions, which most seeds do not give. With the
+//! current engine, seeds 1, 2 and 3 (from rest, 31 cycles) fail it with "the reference stalled
+//! in frame interval 673" (seed 1, at t = 0.6738 s), 572 (seed 2, 0.5725 s) and 681 (seed 3,
+//! 0.6820 s). In each, after 6 200, 5 400 and 6 400 collisions compared, one disk (169, 196,
+//! 120) chatters into the bottom-left corner; the two agree on its 4 200, 4 000 and 3 300
+//! collisions with the wall and the plate until it touches both, where the engine applies its
+//! corner rule and the reference, trapped, alternates between them at one instant. The engine
+//! itself, with resting contact off as the comparison needs (the reference has none), ends
+//! `pinned` in that corner soon after (the same disk, at t = 0.6869 s, 0.5991 s and 0.6882 s):
+//! the corner rule takes the trap's tangential loop away, but a disk the plate presses into the
+//! corner is freed by resting contact, not by impulses alone.
+//! `corner_trap_is_in_the_reference_where_the_engine_uses_its_corner_rule` (ignored)
+//! reproduces this. Seed 8 meets no corner in its 31 cycles (14 759 collisions), so the
+//! Reverse-walls comparison keeps it and checks that its run has no corner collision: should a
+//! change of the engine's round-off bring one in, the test says so instead of reporting a
+//! disagreement.
+//!
+//! With smooth walls (tangential motion untouched at the container) there is no trap and no
+//! corner rule, and any seed will do: that comparison runs seeds 1, 2 and 3 (~14 000 collisions
+//! compared each), and the statistics below use the paper's seed 1.
 //!
 //! # Statistics and the reference calendar
 //!
 //! Beyond the one-by-one comparison, the engine and the reference, run free from the same
 //! start, are compared by their statistics (collision rate per kind, energy) over 1e5 more
-//! collisions. That takes ~220 cycles, which no Reverse-walls run survives (see above), so
-//! those runs use smooth walls, the one change; the scheduling under test is the same, and the
-//! smooth-walls scene is also checked one by one. Finally the engine with its reference
+//! collisions. That takes ~220 cycles, in which a Reverse-walls run meets corners (see above),
+//! so those runs use smooth walls, the one change; the scheduling under test is the same, and
+//! the smooth-walls scene is also checked one by one. Finally the engine with its reference
 //! calendar (`ScanCalendar`) must reproduce the production one bit for bit.
 
 use crate::common;
 
 use common::reference::{DiskState, Recorded, reference_at, reference_for};
-use std::time::Instant;
 use vibrobed::event::calendar::{HeapCalendar, ScanCalendar};
 use vibrobed::event::engine::Stop;
 use vibrobed::event::{Options, Report, simulate, simulate_with};
@@ -68,11 +86,12 @@ const N: usize = 200;
 const COMPARED: usize = 10_000;
 /// Frames per drive cycle for the re-synchronised comparison (1 ms apart).
 const FRAMES_PER_CYCLE: u32 = 50;
-/// Drive cycles of the re-synchronised comparison: ~470 collisions per cycle, so ~14 700 (the
-/// Reverse-walls run stalls at 31.6 cycles, see the module doc).
+/// Drive cycles of the re-synchronised comparison: ~470 collisions per cycle, so ~14 700.
 const CYCLES_EXACT: Real = 31.0;
-/// Seed of the initial state (see the module doc).
-const SEED: u64 = 8;
+/// Seed of the Reverse-walls comparison: its run meets no corner (see the module doc).
+const REVERSE_WALLS_SEED: u64 = 8;
+/// Seeds of the smooth-walls comparison: any will do (see the module doc).
+const SMOOTH_WALLS_SEEDS: [u64; 3] = [1, 2, 3];
 /// Largest gap disagreement allowed between the engine and the reference at an event, in d.
 ///
 /// A time difference δt at a contact approached with normal speed v_n is a disagreement of
@@ -84,7 +103,8 @@ const SEED: u64 = 8;
 const GAP_TOLERANCE_D: Real = 1e-10;
 
 /// The oracle's scene: the paper's container, physics and initial state (at rest, spread
-/// uniformly) with 200 disks, frames at `frames_per_cycle` per cycle from t = 0.
+/// uniformly, the paper's seed 1) with 200 disks, frames at `frames_per_cycle` per cycle from
+/// t = 0.
 fn oracle_scene(cycles: Real, frames_per_cycle: u32) -> Scene {
     let mut s = load_scene_str(BUILTIN_ORIGIN, PAPER_SCENE, &[]).expect("the built-in scene loads");
     assert_eq!((s.container.width_d, s.container.height_d), (200.0, 100.0));
@@ -92,8 +112,7 @@ fn oracle_scene(cycles: Real, frames_per_cycle: u32) -> Scene {
     assert_eq!(s.restitution, model::Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None });
     assert_eq!(s.rotation, model::Rotation::Rough { delta: 0.28, walls: model::WallTangential::Reverse });
     s.name = "oracle".into();
-    assert_eq!(s.disks.velocities, InitialVelocities::Rest);
-    s.seed = SEED;
+    assert_eq!((s.disks.velocities, s.seed), (InitialVelocities::Rest, 1));
     s.disks.count = N;
     s.run = model::Run { transient_cycles: 0.0, cycles, max_events: None, checkpoint_every_cycles: None };
     s.sampling = model::Sampling { frames_per_period: frames_per_cycle, period_cycles: 1 };
@@ -155,6 +174,13 @@ impl Observer for Recorder {
 /// The oracle's scene with smooth walls.
 fn smooth_walls(mut scene: Scene) -> Scene {
     scene.rotation = model::Rotation::Rough { delta: 0.28, walls: model::WallTangential::Smooth };
+    scene
+}
+
+/// The scene of the Reverse-walls comparison, with its seed.
+fn reverse_walls_comparison() -> Scene {
+    let mut scene = oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE);
+    scene.seed = REVERSE_WALLS_SEED;
     scene
 }
 
@@ -284,12 +310,20 @@ fn plate_speed(scene: &Scene) -> Real {
 /// States must agree to 10 × the per-event gap tolerance in position (1e-9 d) and to 1e-9 of
 /// the peak plate speed in velocity and surface speed: an interval holds ~10 collisions, each
 /// allowed that disagreement, passed on through impulses of the order of the approach speed.
+///
+/// The run must not use the engine's corner rule, which the reference does not have (see the
+/// module doc).
 fn check_collision_by_collision(scene: &Scene) -> usize {
     let d = scene.disks.diameter_m;
-    let started = Instant::now();
+    let seed = scene.seed;
     let (report, engine) = run_engine(scene, true);
-    let engine_time = started.elapsed();
-    let started = Instant::now();
+    assert_eq!(
+        report.scheme.counters.corner,
+        0,
+        "seed {seed}: the engine used its corner rule, which the reference does not have, so this run cannot be \
+         compared one by one (see the module doc); it ended with: {}",
+        report.scheme.stop.describe()
+    );
     let mut found = Agreement::default();
     let mut max_state: (Real, Real) = (0.0, 0.0);
     let mut reference_totals = (0, 0);
@@ -301,30 +335,28 @@ fn check_collision_by_collision(scene: &Scene) -> usize {
         let mut executed = Vec::new();
         reference.run(t1, usize::MAX, &[], &mut executed, &mut Vec::new());
         let stats = reference.stats();
-        assert_eq!(stats.stalled_at, None, "the reference stalled in frame interval {k}");
+        assert_eq!(stats.stalled_at, None, "seed {seed}: the reference stalled in frame interval {k}");
         reference_totals = (reference_totals.0 + stats.receding, reference_totals.1 + stats.rechecks);
         if let Err(e) = compare(&engine.events[first..end], &executed, d, first, &mut found) {
-            failures.push(format!("frame interval {k} ({t0:.6} s to {t1:.6} s): {e}"));
+            failures.push(format!("seed {seed}, frame interval {k} ({t0:.6} s to {t1:.6} s): {e}"));
         }
         let (dp, dv) = state_difference(&reference.state(), &engine.states[k + 1], d);
         if dp > 10.0 * GAP_TOLERANCE_D || dv > 1e-9 * plate_speed(scene) {
             failures.push(format!(
-                "frame interval {k} ({t0:.6} s to {t1:.6} s): states at the end differ by {dp:.3e} d in position, \
-                 {dv:.3e} m/s in velocity"
+                "seed {seed}, frame interval {k} ({t0:.6} s to {t1:.6} s): states at the end differ by {dp:.3e} d in \
+                 position, {dv:.3e} m/s in velocity"
             ));
         }
         max_state = (dp.max(max_state.0), dv.max(max_state.1));
     }
     eprintln!(
-        "{:?}: engine {} collisions, {} ({:?}) in {:.2?}; reference over {} frame intervals in {:.2?} \
-         (receding {}, re-checks {})",
+        "{:?}, seed {seed}: engine {} collisions, {} ({:?}); reference over {} frame intervals (receding {}, \
+         re-checks {})",
         scene.rotation,
-        report.counters.collisions(),
-        report.stop.describe(),
-        report.counters,
-        engine_time,
+        report.scheme.counters.collisions(),
+        report.scheme.stop.describe(),
+        report.scheme.counters,
         engine.frames.len() - 1,
-        started.elapsed(),
         reference_totals.0,
         reference_totals.1
     );
@@ -335,28 +367,34 @@ fn check_collision_by_collision(scene: &Scene) -> usize {
     );
     assert!(
         failures.is_empty(),
-        "{} disagreements over {} frame intervals; the first ones:\n{}",
+        "seed {seed}: {} disagreements over {} frame intervals; the first ones:\n{}",
         failures.len(),
         engine.frames.len() - 1,
         failures[..failures.len().min(3)].join("\n")
     );
     assert!(
         found.compared >= COMPARED,
-        "only {} collisions compared; the engine run ended with: {}",
+        "seed {seed}: only {} collisions compared; the engine run ended with: {}",
         found.compared,
-        report.stop.describe()
+        report.scheme.stop.describe()
     );
     found.compared
 }
 
+/// Walls Reverse, with the seed whose run meets no corner (see the module doc).
 #[test]
 fn engine_matches_the_all_pairs_reference_collision_by_collision() {
-    check_collision_by_collision(&oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE));
+    check_collision_by_collision(&reverse_walls_comparison());
 }
 
+/// Smooth walls, where no seed is special: three of them.
 #[test]
 fn engine_matches_the_all_pairs_reference_collision_by_collision_smooth_walls() {
-    check_collision_by_collision(&smooth_walls(oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE)));
+    for seed in SMOOTH_WALLS_SEEDS {
+        let mut scene = smooth_walls(oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE));
+        scene.seed = seed;
+        check_collision_by_collision(&scene);
+    }
 }
 
 /// Drive cycles before the statistics window: ≥ 1e4 collisions, the one-by-one span.
@@ -419,27 +457,22 @@ fn engine_and_reference_statistics_agree_over_1e5_collisions() {
     let d = scene.disks.diameter_m;
     let period = scene.drive.period_s();
     let end_time = cycles as Real * period;
-    let started = Instant::now();
     let (report, engine) = run_engine(&scene, false);
-    let engine_time = started.elapsed();
-    assert_eq!(report.stop, Stop::Completed);
-    let started = Instant::now();
+    assert_eq!(report.scheme.stop, Stop::Completed);
     let mut reference = reference_for(&scene);
     let frame_times: Vec<Real> = engine.frames.iter().map(|f| f.0).collect();
     let (mut events, mut energies) = (Vec::new(), Vec::new());
     reference.run(end_time, usize::MAX, &frame_times, &mut events, &mut energies);
-    let reference_time = started.elapsed();
     let stats = reference.stats();
     assert_eq!(stats.stalled_at, None);
     assert_eq!(reference.now(), end_time);
     assert_eq!(energies.len(), engine.energies.len());
     eprintln!(
-        "engine: {} collisions in {:.2?}; reference: {} collisions in {:.2?} ({stats:?}); \
-         the free runs agree one by one for the first {} collisions",
+        "seed {}: engine {} collisions; reference {} collisions ({stats:?}); the free runs agree one by one for \
+         the first {} collisions",
+        scene.seed,
         engine.events.len(),
-        engine_time,
         events.len(),
-        reference_time,
         agreeing_prefix(&engine.events, &events, d)
     );
 
@@ -531,9 +564,9 @@ fn fingerprint(report: &Report, recorder: &Recorder) -> Fingerprint {
         .collect();
     let summary = format!(
         "{:?} {:?} {:?} {:?} {:?}",
-        report.stop,
+        report.scheme.stop,
         report.simulated_time.to_bits(),
-        report.counters,
+        report.scheme.counters,
         report.ledger,
         report.max_overlap_d.to_bits()
     );
@@ -544,25 +577,18 @@ fn fingerprint(report: &Report, recorder: &Recorder) -> Fingerprint {
 /// same collisions (bit-identical times and speeds), the same final state, the same report.
 #[test]
 fn scan_calendar_reproduces_the_production_calendar_bit_for_bit() {
-    let scenes = [
-        oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE),
-        smooth_walls(oracle_scene((STATS_START_CYCLES + STATS_CYCLES) as Real, 1)),
-    ];
+    let scenes =
+        [reverse_walls_comparison(), smooth_walls(oracle_scene((STATS_START_CYCLES + STATS_CYCLES) as Real, 1))];
     for scene in &scenes {
-        let started = Instant::now();
         let (production, production_recorder) = run_engine(scene, false);
-        let production_time = started.elapsed();
-        assert!(production.counters.total >= 100_000);
+        assert!(production.scheme.counters.total >= 100_000);
         let expected = fingerprint(&production, &production_recorder);
-        let mut timings = Vec::new();
         for (name, run) in [
             ("scan", simulate_with::<ScanCalendar> as fn(&Scene, &Options<'_>, &mut dyn Observer) -> Report),
             ("heap", simulate_with::<HeapCalendar>),
         ] {
-            let started = Instant::now();
             let mut recorder = Recorder::new(scene, false);
             let report = run(scene, &Options::default(), &mut recorder);
-            timings.push(format!("{name} {:.2?}", started.elapsed()));
             let got = fingerprint(&report, &recorder);
             assert_eq!(got.0.len(), expected.0.len(), "{name}: collision counts differ");
             if let Some(k) = (0..got.0.len()).find(|&k| got.0[k] != expected.0[k]) {
@@ -576,43 +602,89 @@ fn scan_calendar_reproduces_the_production_calendar_bit_for_bit() {
             assert!(recorder.energies == production_recorder.energies, "{name}: frame energies differ");
         }
         eprintln!(
-            "{:?}: {} events ({} collisions), {}: production {production_time:.2?}, {}",
+            "{:?}, seed {}: {} events ({} collisions), {}: the same with scan and heap",
             scene.rotation,
-            production.counters.total,
-            production.counters.collisions(),
-            production.stop.describe(),
-            timings.join(", ")
+            scene.seed,
+            production.scheme.counters.total,
+            production.scheme.counters.collisions(),
+            production.scheme.stop.describe()
         );
     }
 }
 
-/// Reproduces the corner collapse of the module doc: the Reverse-walls scene with seed 1 (the
-/// paper's) stalls at t = 0.9476 s, disk 125 alternating between the right wall and the plate
-/// at one time; the reference, restarted from the engine's last frame before it, does the
-/// same. Ignored because it documents the model, not a regression (it takes ~6 s).
+/// Reproduces the module doc's account of seeds 1, 2 and 3 in the Reverse-walls scene: before
+/// 1e4 collisions the engine uses its corner rule, and the reference, restarted from the
+/// engine's frame before that, agrees with it one by one up to a disk's collision with a
+/// corner's surface (where the engine's corner rule and the reference's tangential reversal
+/// part them), then is trapped: that disk alternating between a side wall and the plate (or
+/// the lid) at one instant, while the engine goes on. Ignored because it documents why the
+/// Reverse-walls comparison keeps seed 8, not a regression.
 #[test]
 #[ignore]
-fn corner_collapse_is_in_the_model_too() {
-    let mut scene = oracle_scene(25.0, FRAMES_PER_CYCLE);
-    scene.seed = 1;
-    scene.disks.velocities = InitialVelocities::RandomDirection(0.3);
-    let (report, engine) = run_engine(&scene, true);
-    let Stop::Stalled { time, disk, .. } = report.stop else { panic!("no stall: {:?}", report.stop) };
-    eprintln!("engine: {}", report.stop.describe());
-    let k = engine.frames.len() - 1;
-    let (t0, first) = engine.frames[k];
-    let mut reference = reference_at(&scene, t0, &engine.states[k]);
-    let mut executed = Vec::new();
-    reference.run(t0 + 1e-3, usize::MAX, &[], &mut executed, &mut Vec::new());
-    let stalled_at = reference.stats().stalled_at.expect("the reference stalls too");
-    eprintln!("reference stalled at t = {stalled_at:.9} s; its last collisions:");
-    for e in &executed[executed.len() - 4..] {
-        eprintln!("  {e:?}");
-        assert!(matches!(e.kind, CollisionKind::RightWall(i) | CollisionKind::Bottom(i) if i == disk));
+fn corner_trap_is_in_the_reference_where_the_engine_uses_its_corner_rule() {
+    for seed in [1, 2, 3] {
+        let mut scene = oracle_scene(CYCLES_EXACT, FRAMES_PER_CYCLE);
+        scene.seed = seed;
+        let d = scene.disks.diameter_m;
+        let (report, engine) = run_engine(&scene, true);
+        assert!(report.scheme.counters.corner > 0, "seed {seed}: {:?}", report.scheme.counters);
+        let mut found = Agreement::default();
+        let (k, executed) = (0..engine.frames.len() - 1)
+            .find_map(|k| {
+                let ((t0, first), (t1, end)) = (engine.frames[k], engine.frames[k + 1]);
+                let mut reference = reference_at(&scene, t0, &engine.states[k]);
+                let mut executed = Vec::new();
+                reference.run(t1, usize::MAX, &[], &mut executed, &mut Vec::new());
+                if reference.stats().stalled_at.is_some() {
+                    return Some((k, executed));
+                }
+                let agree = compare(&engine.events[first..end], &executed, d, first, &mut found);
+                agree.unwrap_or_else(|e| panic!("seed {seed}, frame interval {k}: {e}"));
+                None
+            })
+            .unwrap_or_else(|| {
+                panic!("seed {seed}: the reference was never trapped: {}", report.scheme.stop.describe())
+            });
+        let last = &executed[executed.len() - 4..];
+        let (disk, _) = disks(last[0].kind);
+        let wall =
+            |kind: CollisionKind| matches!(kind, CollisionKind::LeftWall(i) | CollisionKind::RightWall(i) if i == disk);
+        let surface =
+            |kind: CollisionKind| matches!(kind, CollisionKind::Bottom(i) | CollisionKind::Lid(i) if i == disk);
+        assert!(
+            last.iter().all(|e| wall(e.kind) || surface(e.kind))
+                && last.windows(2).all(|w| wall(w[0].kind) != wall(w[1].kind)),
+            "seed {seed}: not a corner trap: {last:?}"
+        );
+        let trapped_at = last[3].time;
+        // In that interval the two agree up to the trapped disk's corner collision, the
+        // engine's corner rule and the reference's tangential reversal part them there.
+        let ((_, first), (_, end)) = (engine.frames[k], engine.frames[k + 1]);
+        let ours = &engine.events[first..end];
+        let agreed = agreeing_prefix(ours, &executed, d);
+        let of_disk = |e: &&Recorded| disks(e.kind).0 == disk || disks(e.kind).1 == Some(disk);
+        let corner = ours[..agreed].iter().rev().find(of_disk).copied();
+        assert!(
+            corner.is_some_and(|c| (wall(c.kind) || surface(c.kind)) && c.time <= trapped_at),
+            "seed {seed}: the last agreed collision of disk {disk} is {corner:?}, not one with the corner"
+        );
+        let next: Vec<Recorded> = ours[agreed..].iter().filter(of_disk).take(2).copied().collect();
+        assert!(engine.events.last().is_some_and(|e| e.time > trapped_at), "seed {seed}: the engine stopped there");
+        let at = |i: usize| report.final_state[i].0 / d;
+        let stop = match report.scheme.stop {
+            Stop::Pinned { disk, .. } => {
+                format!("{} (disk {disk} at {:.3?} d)", report.scheme.stop.describe(), at(disk))
+            }
+            _ => report.scheme.stop.describe(),
+        };
+        eprintln!(
+            "seed {seed}: {} collisions agree up to frame interval {k}, and {agreed} in it, the last of disk {disk} \
+             (at {:.3?} d) {corner:?}; the engine goes on with {next:?}, the reference is trapped at \
+             t = {trapped_at:.9} s ({:?}); the engine used its corner rule {} times and ended with: {stop}",
+            found.compared,
+            engine.states[k][disk].0 / d,
+            last.iter().map(|e| e.kind).collect::<Vec<_>>(),
+            report.scheme.counters.corner,
+        );
     }
-    assert!((stalled_at - time).abs() < 1e-8, "{stalled_at} vs {time}");
-    // Up to the loop, and well into it, the two agree one by one.
-    let agreed = agreeing_prefix(&engine.events[first..], &executed, scene.disks.diameter_m);
-    eprintln!("the two agree one by one on the {agreed} collisions after the last frame");
-    assert!(agreed > 100);
 }
