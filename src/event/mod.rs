@@ -134,7 +134,7 @@ where
             simulated_time: engine.now(),
             wall_time_s,
             ledger,
-            max_overlap_d: engine.max_overlap / self.diameter,
+            max_overlap_d: engine.max_overlap() / self.diameter,
             final_state: engine.state_at(engine.now()),
             scheme: EventPart { counters: engine.counters, stop, collapse: engine.collapse.clone() },
         }

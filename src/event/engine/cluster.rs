@@ -214,7 +214,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         let body = cluster.bodies.len();
         if self.disks[k].riding() {
-            let stack = self.stack_of(k);
+            let stack = self.chains().stack_of(k);
             for &j in &stack {
                 self.bring_to_now(j);
                 cluster.place.insert(j, (body, cluster.members.len()));

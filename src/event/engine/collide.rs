@@ -127,7 +127,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             self.predict(i);
             return true;
         }
-        let stack = self.stack_of(i);
+        let stack = self.chains().stack_of(i);
         for &j in &stack {
             self.bring_to_now(j);
             let vx = self.disks[j].velocity.x;
@@ -156,7 +156,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let (p, q) = (self.position_of(&self.disks[i], t), self.position_of(&self.disks[j], t));
         let dr = self.nearest_image(q - p);
         let distance = dr.norm();
-        self.record_overlap(2.0 * self.setup.world.disk.radius - distance);
+        self.overlaps.record(2.0 * self.setup.world.disk.radius - distance);
         let n = dr / distance;
         let velocities = [a.velocity, b.velocity];
         if self.grazes(i, j, n, a.velocity, b.velocity, positions_round_off([p, q])) {
@@ -176,7 +176,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         if self.disks[i].riding() && self.disks[j].riding() {
             let approach = (a.velocity - b.velocity).dot(&n);
-            let (first, second) = (self.stack_of(i), self.stack_of(j));
+            let (first, second) = (self.chains().stack_of(i), self.chains().stack_of(j));
             let closing = approach > round_off(a.velocity, b.velocity);
             if closing && first[0] != second[0] && (first.len() > 1 || second.len() > 1) {
                 self.collide_stacks(first, second, approach, (i, j), observer);
@@ -231,7 +231,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let height = self.structure.as_ref().map_or(0.0, |s| s.profile.shape.height);
         let contact = self.container().contact(surface, p, self.setup.world.disk.radius, &self.drive, t);
         let kind = surface.collision_kind(i);
-        self.record_overlap(-contact.touch.gap);
+        self.overlaps.record(-contact.touch.gap);
         let wall_velocity = contact.wall_velocity;
         let approach = contact.approach(a.velocity);
         // Landing slowly (or touching with no normal speed, pushed by the bottom's acceleration),
@@ -249,7 +249,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             return settled;
         }
         if self.disks[i].riding() && surface.is_sideways() {
-            let stack = self.stack_of(i);
+            let stack = self.chains().stack_of(i);
             let slow = approach.abs() < self.setup.resting_speed;
             if slow || (stack.len() > 1 && approach > 0.0) {
                 self.bounce_stack(&stack, approach, slow, kind, observer);

@@ -11,6 +11,7 @@
 //! clusters settled at once, `watch` the receding, pinned, collapse and null-pair watch,
 //! `diagnostics` frames and overlap checks, and `stop` why a run ends.
 
+mod chains;
 mod cluster;
 mod collide;
 mod diagnostics;
@@ -40,6 +41,7 @@ use crate::physics::tangential::Tangential;
 use crate::plan::World;
 use crate::predict::cell_crossing::Face;
 use crate::scene::initial::InitialDisk;
+use diagnostics::OverlapCheck;
 use disk::{Disk, FREE, x_spacing};
 use groups::SlidingGroups;
 use predict::{Contact, Plan, Structure};
@@ -118,8 +120,8 @@ pub struct Engine<R, T, D, C> {
     pub counters: Counters,
     /// The energy book (closed into a ledger by `finish`).
     pub energy_book: EnergyBook,
-    /// Deepest overlap seen, in metres (0 if none).
-    pub max_overlap: Real,
+    /// The overlap check: the deepest overlap seen, at collisions and in frames.
+    overlaps: OverlapCheck,
     /// Collapse episodes and TC collisions.
     pub collapse: CollapseLog,
     /// The structured bottom (None: flat).
@@ -205,7 +207,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             merged: SlidingGroups::default(),
             counters: Counters::default(),
             energy_book: EnergyBook::default(),
-            max_overlap: 0.0,
+            overlaps: OverlapCheck::new(&setup.world, structure.as_ref().map(|s: &Structure| s.profile.clone())),
             collapse: CollapseLog::new(setup.collapse, n, positions_round_off([container_corner])),
             structure,
             progress: Progress::new(n),
@@ -271,7 +273,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             merged: self.merged.clone(),
             counters: self.counters,
             energy_book: self.energy_book,
-            max_overlap: self.max_overlap,
+            max_overlap: self.overlaps.deepest,
             collapse: self.collapse.clone(),
             progress: self.progress.clone(),
         }
@@ -297,7 +299,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.merged = state.merged;
         self.counters = state.counters;
         self.energy_book = state.energy_book;
-        self.max_overlap = state.max_overlap;
+        self.overlaps.deepest = state.max_overlap;
         self.collapse = state.collapse;
         self.progress = state.progress;
         Ok(())
@@ -390,6 +392,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         } else {
             disk.velocity_at(t, self.setup.world.gravity)
         }
+    }
+
+    /// Deepest overlap seen so far, in m (0 if none): at collisions and in frames.
+    pub fn max_overlap(&self) -> Real {
+        self.overlaps.deepest
     }
 
     /// The nearest periodic image of a separation shorter than one period (the separation

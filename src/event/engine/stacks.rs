@@ -1,6 +1,7 @@
 //! Resting contact and stacks: disks landing on the bottom or on resting disks, stacks sliding,
 //! meeting each other, the walls and free disks, and disks leaving their supports.
 
+use super::chains::SupportChains;
 use super::disk::{BOTTOM, FREE, LID, on_x_grid};
 use super::{Engine, Stop, round_off};
 use crate::event::calendar::Calendar;
@@ -51,7 +52,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let slow = approach < self.setup.resting_speed;
         let groups: Vec<(Vec<usize>, Real)> = if slow {
             let feet = self.slide_together(first[0], second[0]);
-            let disks: Vec<usize> = feet.into_iter().flat_map(|foot| self.stack_of(foot)).collect();
+            let disks: Vec<usize> = feet.into_iter().flat_map(|foot| self.chains().stack_of(foot)).collect();
             let mean = disks.iter().map(|&k| self.disks[k].velocity.x).sum::<Real>() / disks.len() as Real;
             // Sliding slower than the resting speed, the group stops, as a disk landing so does.
             let mean = if mean.abs() < self.setup.resting_speed { 0.0 } else { mean };
@@ -105,7 +106,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// container pushes up (acceleration above −g); on one pressed against the lid, from below
     /// while the container pulls down faster than gravity.
     pub(super) fn presses_into_support(&self, towards: Vec2, struck: usize) -> bool {
-        let support = self.disks[self.foot_of(struck)].support;
+        let support = self.disks[self.chains().foot_of(struck)].support;
         let towards_support = if support == LID { towards.y > 0.0 } else { towards.y < 0.0 };
         towards_support && self.pressed_onto(support)
     }
@@ -142,7 +143,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let approach = (motion.velocity - support.velocity).dot(&towards);
         let tc = self.collapse.tc_applies(&[i, j], self.now);
         let e = if tc { 1.0 } else { self.law.coefficient(approach) };
-        let stack = self.stack_of(struck);
+        let stack = self.chains().stack_of(struck);
         let m = self.setup.world.disk.mass;
         let stack_mass = m * stack.len() as Real;
         let inverse_mass = 1.0 / m + towards.x * towards.x / stack_mass;
@@ -239,39 +240,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         disk.booked = self.now;
     }
 
-    /// The disk at the foot of resting disk `i`'s support chain (resting on the bottom or
-    /// against the lid).
-    fn foot_of(&self, i: usize) -> usize {
-        let mut foot = i;
-        while !self.disks[foot].is_foot() {
-            foot = self.disks[foot].support as usize;
-        }
-        foot
-    }
-
-    /// The resting disks that slide as one body with the resting disk `i`: the disk at the foot
-    /// of its support chain and every disk resting on it, transitively.
-    pub(super) fn stack_of(&self, i: usize) -> Vec<usize> {
-        let mut stack = vec![self.foot_of(i)];
-        let mut k = 0;
-        while k < stack.len() {
-            let dependents = self.dependents_of(stack[k]);
-            stack.extend(dependents.iter().map(|&j| j as usize));
-            k += 1;
-        }
-        stack
-    }
-
-    /// The disks resting directly on disk `i` (all within its cell block: they touch it).
-    fn dependents_of(&self, i: usize) -> Vec<u32> {
-        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
-        let (c, r) = (column as isize, row as isize);
-        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
-        let mut dependents = Vec::new();
-        for &cell in &cells[..count] {
-            dependents.extend(self.grid.members(cell).iter().filter(|&&j| self.disks[j as usize].support == i as u32));
-        }
-        dependents
+    /// The support chains of the resting disks, as the records and the grid hold them now.
+    #[inline]
+    pub(super) fn chains(&self) -> SupportChains<'_> {
+        SupportChains { disks: &self.disks, grid: &self.grid }
     }
 
     /// A stack of resting disks (all sliding with one horizontal velocity, a single resting
@@ -352,7 +324,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// resting motion (and so, in turn, do the disks resting on them).
     #[inline(never)]
     fn release_dependents(&mut self, i: usize) {
-        for j in self.dependents_of(i) {
+        for j in self.chains().dependents_of(i) {
             let motion = self.bring_to_now(j as usize);
             self.set_motion(j as usize, motion);
             self.counters.release += 1;
