@@ -29,9 +29,11 @@ pub(super) struct OverlapCheck {
     periods: Periods,
     /// The structured bottom, in m (None: flat).
     profile: Option<Profile>,
-    /// The binning of the latest frame: the first disk of each cell and the next of each disk.
+    /// The binning of the latest frame: the first disk of each cell, the next of each disk and
+    /// each disk's (column, row).
     head: Vec<u32>,
     next: Vec<u32>,
+    cells: Vec<(usize, usize)>,
 }
 
 impl OverlapCheck {
@@ -47,6 +49,7 @@ impl OverlapCheck {
             profile,
             head: Vec::new(),
             next: Vec::new(),
+            cells: Vec::new(),
         }
     }
 
@@ -116,15 +119,17 @@ impl Observer for OverlapCheck {
         self.head.resize(shape.0 * shape.1, NONE);
         self.next.clear();
         self.next.resize(positions.len(), NONE);
+        self.cells.clear();
         for (i, &p) in positions.iter().enumerate() {
             let (column, row) = Self::cell(p, low, size, shape);
             let cell = row * shape.0 + column;
             self.next[i] = self.head[cell];
             self.head[cell] = i as u32;
+            self.cells.push((column, row));
         }
         let mut deepest: Real = 0.0;
         for (i, &p) in positions.iter().enumerate() {
-            let (column, row) = Self::cell(p, low, size, shape);
+            let (column, row) = self.cells[i];
             let (c, r) = (column as isize, row as isize);
             let (cells, cell_count) = cell_block((c - 1, c + 1), (r - 1, r + 1), shape, self.periodic);
             for &cell in &cells[..cell_count] {

@@ -29,6 +29,23 @@ pub fn plot_error<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("plotting failed: {e:?}")
 }
 
+/// Draws the legend of `chart`'s labelled series at `position`: a white box with a black
+/// border, text in the embedded font of `size` px.
+pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    size: u32,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, size))
+        .draw()
+        .map_err(plot_error)
+}
+
 /// Something drawn the same way on any backend.
 pub trait Figure {
     /// Size in pixels.

@@ -2,7 +2,7 @@
 //! overlaid, for 0 < L ≤ W/2, with each run's λ (summary.json `wavelength_d`), 2λ and 3λ dashed;
 //! a structured-bottom run adds the C_xx of its disks above the bumps, in a lighter shade.
 
-use super::draw::{FONT, Figure, SERIES_COLORS, plot_error};
+use super::draw::{FONT, Figure, SERIES_COLORS, draw_legend, plot_error};
 use super::input::RunData;
 use anyhow::Result;
 use plotters::coord::Shift;
@@ -122,15 +122,7 @@ impl<'a> Fig3<'a> {
                 Self::multiples(&mut chart, curve.wavelength_d, (lo, hi, max_lag), color)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 14))
-            .draw()
-            .map_err(plot_error)?;
-        Ok(())
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 14)
     }
 }
 

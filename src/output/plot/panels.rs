@@ -1,7 +1,7 @@
 //! A grid of line and scatter panels on linear or logarithmic axes, saved as PNG and SVG with
 //! the embedded font: for studies whose figures are curves and markers (the collapse studies).
 
-use super::draw::{FONT, Figure, plot_error};
+use super::draw::{FONT, Figure, draw_legend, plot_error};
 use anyhow::Result;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
@@ -247,14 +247,7 @@ where
         }
     }
     if labelled {
-        chart
-            .configure_series_labels()
-            .position(p.legend.clone())
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FONT, 13))
-            .draw()
-            .map_err(plot_error)?;
+        draw_legend(&mut chart, p.legend.clone(), 13)?;
     }
     Ok(())
 }
