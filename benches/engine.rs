@@ -40,6 +40,7 @@ fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
         collapse: Collapse::default(),
         resting: Resting::default(),
         statistics: Statistics::default(),
+        output: Default::default(),
     }
 }
 

@@ -2,8 +2,8 @@
 //!
 //! A checkpoint holds the scene that runs (as the RON text of scene.ron), the scheme, the
 //! scheme's exact state (the disks' bits, the event calendar's times, the cell lists, the
-//! counters, the ledger, the collapse log), the statistics' accumulators and the wall time
-//! spent so far. The initial state's random generator is not needed: the generator is used only
+//! counters, the ledger, the collapse log), the statistics' accumulators, the trajectory files'
+//! lengths and the wall time spent so far. The initial state's random generator is not needed: the generator is used only
 //! to place the disks at t = 0. The file is `MAGIC`, the format version (u32, little-endian),
 //! the SHA-256 of the payload and the payload in postcard; it is written to a temporary file,
 //! synced and renamed into place, so a checkpoint on disk is always whole.
@@ -11,6 +11,7 @@
 use crate::event::engine::EngineState;
 use crate::stats::SavedStatistics;
 use crate::step::StepperState;
+use crate::trajectory::SavedTrajectory;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::fs;
@@ -24,7 +25,7 @@ pub const FILE_NAME: &str = "checkpoint.bin";
 /// The first bytes of a checkpoint file.
 const MAGIC: &[u8; 8] = b"vibrobed";
 /// The format version this program writes and reads; any change of a saved type bumps it.
-pub const VERSION: u32 = 11;
+pub const VERSION: u32 = 12;
 
 /// Which scheme runs, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -80,6 +81,8 @@ pub struct Checkpoint {
     pub state: SchemeState,
     /// The statistics' accumulators.
     pub statistics: SavedStatistics,
+    /// How far the trajectory files reach (None: the scene writes none).
+    pub trajectory: Option<SavedTrajectory>,
 }
 
 /// This program's name and version, as checkpoints record it.

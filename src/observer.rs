@@ -64,3 +64,21 @@ pub trait Observer {
 pub struct Silent;
 
 impl Observer for Silent {}
+
+/// Two observers fed the same collisions and frames, in order.
+pub struct Tee<'a, A: Observer + ?Sized, B: Observer + ?Sized>(pub &'a mut A, pub &'a mut B);
+
+impl<A: Observer + ?Sized, B: Observer + ?Sized> Observer for Tee<'_, A, B> {
+    fn collision(&mut self, event: &CollisionEvent) {
+        self.0.collision(event);
+        self.1.collision(event);
+    }
+    fn frame(&mut self, frame: &Frame<'_>) {
+        self.0.frame(frame);
+        self.1.frame(frame);
+    }
+    fn takeoff(&mut self, disk: usize, time: Real) {
+        self.0.takeoff(disk, time);
+        self.1.takeoff(disk, time);
+    }
+}

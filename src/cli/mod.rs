@@ -3,6 +3,7 @@
 //! (file:line:col and the field), 1 anything else. A closed stdout is not a failure.
 
 pub mod check;
+pub mod movie;
 pub mod plot;
 pub mod resume;
 pub mod run;
@@ -38,6 +39,9 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Continue an interrupted run into its output directory from its last checkpoint.
     Resume(resume::ResumeArgs),
+    /// Draw a run's trajectory.xyz into an animated GIF (DIR/movie.gif): the container at the
+    /// plate's height and the disks coloured by speed or spin.
+    Movie(movie::MovieArgs),
 }
 
 /// Where a scene comes from, what to override in it and the resources a run of it may use;
@@ -136,6 +140,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Validate(args) => validate::validate(&args),
         Command::Plot(args) => plot::plot_command(&args),
         Command::Resume(args) => resume::resume(&args),
+        Command::Movie(args) => movie::movie(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

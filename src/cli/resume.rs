@@ -4,7 +4,7 @@
 //! bit, but the wall-clock times.
 
 use super::run::finish;
-use super::session::{self, Checkpoints, Scheme};
+use super::session::{self, Checkpoints, Resumed, Scheme};
 use super::{CliError, ResourceArgs};
 use crate::checkpoint::FILE_NAME as CHECKPOINT;
 use crate::checkpoint::{Checkpoint, SavedScheme, program};
@@ -49,5 +49,6 @@ pub fn resume(args: &ResumeArgs) -> Result<(), CliError> {
         results_bytes: valid.estimate.output_bytes(),
     };
     let plan = RunPlan::new(&scene, valid.initial);
-    finish(directory, &scene, &plan, scheme, checkpoints, Some(checkpoint), &args.dir)
+    let dir = from.parent().map_or_else(|| PathBuf::from("."), PathBuf::from);
+    finish(directory, &scene, &plan, scheme, checkpoints, Some(Resumed { checkpoint, dir }), &args.dir)
 }

@@ -2,10 +2,10 @@
 //! statistics files (fields.csv, correlation.csv, shocks.csv, mach_profile.csv, onset.csv,
 //! snapshot.csv) and scene.ron.
 
-use super::session::{self, Checkpoints, Scheme};
+use super::session::{self, Checkpoints, Resumed, Scheme};
 use super::{CliError, SceneArgs, say};
+use crate::checkpoint::Cadence;
 use crate::checkpoint::FILE_NAME as CHECKPOINT;
-use crate::checkpoint::{Cadence, Checkpoint};
 use crate::output::directory::PendingDirectory;
 use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
@@ -162,7 +162,7 @@ pub fn finish(
     plan: &RunPlan,
     scheme: Scheme,
     checkpoints: Checkpoints,
-    resume: Option<Checkpoint>,
+    resume: Option<Resumed>,
     shown: &Path,
 ) -> Result<(), CliError> {
     let outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {

@@ -6,12 +6,14 @@
 
 use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
 use crate::event::{self, Options};
+use crate::observer::Tee;
 use crate::output::summary::Summary;
 use crate::plan::RunPlan;
 use crate::resumable::Resumable;
 use crate::scene::model::Scene;
 use crate::stats::Statistics;
 use crate::step::{self, StepOptions};
+use crate::trajectory::{Recorder, Selection};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::cell::Cell;
@@ -74,6 +76,15 @@ pub struct Checkpoints {
     pub results_bytes: f64,
 }
 
+/// An interrupted run to continue: its checkpoint and the directory it was read from (where
+/// that run's trajectory files are).
+pub struct Resumed {
+    /// The checkpoint.
+    pub checkpoint: Checkpoint,
+    /// The directory holding it.
+    pub dir: PathBuf,
+}
+
 /// How a run ended.
 pub struct Outcome {
     /// Its summary (partial when interrupted).
@@ -85,14 +96,15 @@ pub struct Outcome {
 }
 
 /// Runs `scene`, planned as `plan`, with `scheme` from t = 0, or from `resume`, saving
-/// `checkpoints` if given; shows progress on a terminal, labelled `label`.
+/// `checkpoints` if given, and with them the trajectory the scene asks for (beside the
+/// checkpoint); shows progress on a terminal, labelled `label`.
 pub fn simulate(
     scene: &Scene,
     plan: &RunPlan,
     scheme: Scheme,
     label: &str,
     checkpoints: Option<Checkpoints>,
-    resume: Option<Checkpoint>,
+    resume: Option<Resumed>,
 ) -> anyhow::Result<Outcome> {
     let bar = ProgressBar::new(1000);
     bar.set_style(
@@ -102,15 +114,30 @@ pub fn simulate(
     bar.set_message(label.to_string());
     let progress = |fraction: f64| bar.set_position((fraction * 1000.0) as u64);
     let mut statistics = Statistics::new(plan.statistics.clone());
+    let recorder = match checkpoints.as_ref().and_then(|c| c.path.parent()) {
+        Some(dir) => {
+            let mark = resume.as_ref().map(|r| (r.checkpoint.trajectory.as_ref(), r.dir.as_path()));
+            let mark = match mark {
+                Some((Some(saved), from)) => Some((saved, from)),
+                Some((None, _)) if Selection::of(scene).is_on() => {
+                    anyhow::bail!("the checkpoint holds no trajectory, but its scene writes one")
+                }
+                _ => None,
+            };
+            Recorder::start(scene, dir, mark).context("starting the trajectory")?
+        }
+        None => None,
+    };
     let (wall_before, state) = match resume {
-        Some(checkpoint) => {
+        Some(Resumed { checkpoint, .. }) => {
             statistics.restore(checkpoint.statistics).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
             (checkpoint.wall_time_s, Some(checkpoint.state))
         }
         None => (0.0, None),
     };
     let fresh = state.is_none();
-    let mut driver = Driver { scene, checkpoints, fresh, wall_before, started: Instant::now(), progress: &progress };
+    let mut driver =
+        Driver { scene, checkpoints, recorder, fresh, wall_before, started: Instant::now(), progress: &progress };
     let (summary, interrupted) = match (scheme, state) {
         (Scheme::Event { full_checks }, state) => {
             let mut run = event::start(scene, plan, &Options { full_checks, progress: None });
@@ -134,6 +161,8 @@ pub fn simulate(
             (Summary::of_step_run(&scene.name, &report, &statistics), interrupted)
         }
     };
+    let mut summary = summary;
+    summary.trajectory = driver.recorder.take().map(Recorder::finish).transpose().context("writing the trajectory")?;
     bar.finish_and_clear();
     Ok(Outcome { summary, statistics, interrupted })
 }
@@ -142,6 +171,8 @@ pub fn simulate(
 struct Driver<'a> {
     scene: &'a Scene,
     checkpoints: Option<Checkpoints>,
+    /// The trajectory being written, if any.
+    recorder: Option<Recorder>,
     /// A run from t = 0 saves a checkpoint before it starts: the output directory is then
     /// known to take one before any work is done.
     fresh: bool,
@@ -155,14 +186,16 @@ impl Driver<'_> {
         self.wall_before + self.started.elapsed().as_secs_f64()
     }
 
-    /// Saves a checkpoint of `run` and `statistics` now, if checkpoints are kept.
+    /// Saves a checkpoint of `run`, `statistics` and the trajectory's place now, if
+    /// checkpoints are kept (the trajectory's files flushed first).
     fn save<S: Resumable + ?Sized>(
-        &self,
+        &mut self,
         run: &S,
         statistics: &Statistics,
         scheme: SavedScheme,
         wrap: fn(S::State) -> SchemeState,
     ) -> anyhow::Result<()> {
+        let trajectory = self.recorder.as_mut().map(Recorder::sync).transpose().context("writing the trajectory")?;
         let Some(checkpoints) = &self.checkpoints else { return Ok(()) };
         let checkpoint = Checkpoint {
             program: program(),
@@ -173,6 +206,7 @@ impl Driver<'_> {
             wall_time_s: self.wall_time(),
             state: wrap(run.save()),
             statistics: statistics.save(),
+            trajectory,
         };
         checkpoint.write(&checkpoints.path).with_context(|| {
             format!("writing the checkpoint {} (the previous one, if any, is kept)", checkpoints.path.display())
@@ -216,6 +250,7 @@ impl Driver<'_> {
             self.check_space()?;
         }
         let mut last_save = Instant::now();
+        let writer_failed = self.recorder.as_ref().map(Recorder::failure_flag);
         loop {
             let cadence = self.checkpoints.as_ref().map(|c| c.cadence);
             let pause_at =
@@ -223,11 +258,17 @@ impl Driver<'_> {
             let wall_interval = cadence.map_or(f64::INFINITY, |c| c.wall_interval_s);
             let asked = Cell::new(false);
             let due = || {
-                let yes = flag.load(Ordering::Relaxed) || last_save.elapsed().as_secs_f64() >= wall_interval;
+                let yes = flag.load(Ordering::Relaxed)
+                    || last_save.elapsed().as_secs_f64() >= wall_interval
+                    || writer_failed.as_ref().is_some_and(|f| f.load(Ordering::Relaxed));
                 asked.set(asked.get() || yes);
                 yes
             };
-            if let Some(stop) = run.advance(statistics, pause_at, &due, Some(self.progress)) {
+            let stopped = match &mut self.recorder {
+                Some(recorder) => run.advance(&mut Tee(statistics, recorder), pause_at, &due, Some(self.progress)),
+                None => run.advance(statistics, pause_at, &due, Some(self.progress)),
+            };
+            if let Some(stop) = stopped {
                 let wall = self.wall_time();
                 return Ok((run.finish(stop, wall), false));
             }

@@ -8,3 +8,4 @@ pub mod run_files;
 pub mod summary;
 pub mod tables;
 pub mod target;
+pub mod vtk;

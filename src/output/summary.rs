@@ -148,6 +148,9 @@ pub struct Summary {
     /// What a user should know about the results' quality (absent when nothing).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
+    /// The trajectory files written (absent when the scene asks for none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<crate::trajectory::TrajectorySummary>,
 }
 
 /// Count per wall-clock second (0 for an instant run).
@@ -182,6 +185,7 @@ impl Summary {
             stopped: report.scheme.stopped(),
             state_sha256: state_hash(&report.final_state),
             warnings: Vec::new(),
+            trajectory: None,
         }
     }
 

@@ -12,6 +12,9 @@
 
 use super::error::Issue;
 use super::model::{Bottom, Disks, Drive, Placement, Scene};
+use crate::physics::effects::Schedule;
+use crate::trajectory::Selection;
+use crate::trajectory::format::frame_bytes_bound;
 use std::f64::consts::PI;
 use std::fmt;
 
@@ -309,6 +312,23 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     part("onset.csv", Kind::Output, periods * 80.0);
     part("snapshot.csv", Kind::Output, n * 200.0);
     part("summary.json, scene.ron", Kind::Output, 8192.0 + if list { n * 120.0 } else { 0.0 });
+    part(
+        "fields.pvd, fields/ (output/vtk)",
+        Kind::Output,
+        crate::output::vtk::estimated_bytes(phases as usize, stat_columns as usize, layers as usize),
+    );
+    // trajectory/format.rs: the selected frames (at most `frames`) in each format asked for.
+    let selection = Selection::of(scene);
+    if selection.is_on() {
+        let schedule = Schedule::of(scene);
+        let written =
+            selection.count_bound(frames as u64, schedule.first_frame, schedule.frame_spacing, phases as usize);
+        let (xyz, lammps) = frame_bytes_bound(n);
+        part("trajectory.xyz (output.trajectory_*)", Kind::Output, written as f64 * xyz);
+        if scene.output.lammps_dump {
+            part("trajectory.lammpstrj (output.lammps_dump)", Kind::Output, written as f64 * lammps);
+        }
+    }
     Estimate { parts }
 }
 
@@ -346,6 +366,7 @@ fn candidates(scene: &Scene) -> Vec<(&'static str, Change)> {
         Box::new(|s| s.statistics.correlation_bin_d = s.statistics.correlation_bin_d.max(1.0)),
     ));
     out.push(("run.cycles", Box::new(|s| s.run.cycles = s.run.cycles.min(200.0))));
+    out.push(("output.trajectory_every", Box::new(|s| s.output = Default::default())));
     out
 }
 
@@ -382,6 +403,7 @@ fn driver(scene: &Scene, measure: fn(&Estimate) -> f64, fallback: &'static str) 
         collapse: scene.collapse,
         resting: scene.resting,
         statistics: scene.statistics,
+        output: scene.output.clone(),
     };
     let mut tried: Vec<(&'static str, f64)> = Vec::new();
     for (path, change) in candidates(scene) {

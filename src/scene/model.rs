@@ -43,6 +43,32 @@ pub struct Scene {
     /// How the statistics measure fields, correlation and wavelength.
     #[serde(default)]
     pub statistics: Statistics,
+    /// What a run writes beyond its statistics: trajectories (off by default).
+    #[serde(default)]
+    pub output: Output,
+}
+
+/// Trajectory files (`trajectory.xyz`, optionally `trajectory.lammpstrj`), drawn from the
+/// statistics frames. Off unless one of `trajectory_every`, `trajectory_phases` or a window is
+/// given; frames are counted from 0 at the end of the transient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Write every K-th frame (frame k with k mod K = 0).
+    #[serde(default)]
+    pub trajectory_every: Option<u32>,
+    /// Write the frames at these phases (indices 0 … frames_per_period − 1, as in fields.csv).
+    #[serde(default)]
+    pub trajectory_phases: Vec<u32>,
+    /// Write only frames at or after this many drive cycles of simulated time (t·f).
+    #[serde(default)]
+    pub trajectory_from_cycle: Option<f64>,
+    /// Write only frames at or before this many drive cycles of simulated time.
+    #[serde(default)]
+    pub trajectory_to_cycle: Option<f64>,
+    /// Also write the frames as a LAMMPS `dump custom` file, `trajectory.lammpstrj`.
+    #[serde(default)]
+    pub lammps_dump: bool,
 }
 
 /// Options of the statistics (MODEL.md, "Statistics"); every field has a default.

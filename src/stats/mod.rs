@@ -190,6 +190,17 @@ impl Statistics {
         (0..self.phases.count()).map(|k| self.moments.frames(k)).sum()
     }
 
+    /// The cell grid of the fields.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The plate velocity v_p (m/s) at `phase` that the Mach numbers use: the mean over the
+    /// phase's frames (0 before any).
+    pub fn plate_velocity_m_s(&self, phase: usize) -> f64 {
+        self.moments.plate_velocity(phase)
+    }
+
     /// The phase-resolved fields.
     pub fn fields(&self) -> Fields {
         let options = FieldOptions { temperature: self.config.temperature, mach_min_count: self.config.mach_min_count };

@@ -25,6 +25,7 @@ fn base_scene(disks: Disks, width_d: f64, height_d: f64) -> Scene {
         collapse: Collapse::default(),
         resting: Resting::default(),
         statistics: Default::default(),
+        output: Default::default(),
     }
 }
 

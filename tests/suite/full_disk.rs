@@ -67,7 +67,7 @@ fn results_that_cannot_fit_are_refused_before_the_run() {
 
 #[test]
 fn a_disk_that_fills_up_stops_the_run_at_a_checkpoint_and_resume_finishes_it() {
-    let Some(disk) = Tmpfs::mount("fills", "24m") else { return };
+    let Some(disk) = Tmpfs::mount("fills", "48m") else { return };
     let reference = scratch("full-disk", "reference");
     let done = vibrobed(&reference, &[&["run", "--out", "r"][..], &SCENE[..]].concat());
     assert_eq!(done.status.code(), Some(0), "{}", String::from_utf8_lossy(&done.stderr));

@@ -20,12 +20,18 @@ fn stderr(out: &Output) -> String {
 
 /// The paper's scene, shortened to a few seconds of computing with a checkpoint every cycle.
 fn paper(cycles: u32) -> Vec<String> {
+    paper_with(cycles, &[])
+}
+
+/// [`paper`] with more arguments.
+fn paper_with(cycles: u32, more: &[&str]) -> Vec<String> {
     let mut args: Vec<String> =
         ["--set", "run.transient_cycles=1", "--set", "disks.count=1500", "--checkpoint-every", "1"]
             .iter()
             .map(|s| s.to_string())
             .collect();
     args.extend(["--set".into(), format!("run.cycles={cycles}")]);
+    args.extend(more.iter().map(|s| s.to_string()));
     args
 }
 
@@ -81,8 +87,8 @@ fn summary_without_wall_clock(dir: &Path) -> serde_json::Value {
     value
 }
 
-/// Asserts that two run directories hold the same files, byte for byte but summary.json's
-/// wall-clock keys.
+/// Asserts that two run directories hold the same files (and folders, e.g. the VTK fields),
+/// byte for byte but summary.json's wall-clock keys.
 fn same_results(expected: &Path, actual: &Path) {
     let names = |dir: &Path| {
         let mut names: Vec<String> =
@@ -94,6 +100,8 @@ fn same_results(expected: &Path, actual: &Path) {
     for name in names(expected) {
         if name == "summary.json" {
             assert_eq!(summary_without_wall_clock(expected), summary_without_wall_clock(actual));
+        } else if expected.join(&name).is_dir() {
+            same_results(&expected.join(&name), &actual.join(&name));
         } else {
             let (a, b) = (fs::read(expected.join(&name)).unwrap(), fs::read(actual.join(&name)).unwrap());
             assert!(a == b, "{name} differs between {} and {}", expected.display(), actual.display());
@@ -142,9 +150,12 @@ fn resume_and_stop(dir: &Path, out: &str, signal_name: &str) -> Option<i32> {
     out.status.code()
 }
 
+/// With trajectories in both formats (every 2nd frame): a killed run's files are cut back to its
+/// checkpoint, an interrupted run's are copied from its output directory, and each ends
+/// byte for byte as the uninterrupted run's.
 #[test]
 fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
-    let args = paper(6);
+    let args = paper_with(6, &["--set", "output.trajectory_every=2", "--set", "output.lammps_dump=true"]);
     let dir = killed_and_resumed_matches("paper", &args);
     // SIGINT: exit 3, a partial summary; resumed, interrupted again, resumed again.
     let mut run = start(&dir, &[&args[..], &["--out".into(), "int".into()]].concat());
@@ -170,6 +181,7 @@ fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
     let out = resume(&dir, "int");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     same_results(&dir.join("reference"), &dir.join("int"));
+    assert!(fs::metadata(dir.join("int/trajectory.xyz")).unwrap().len() > 1_000_000, "the trajectory was written");
     let _ = fs::remove_dir_all(&dir);
 }
 

@@ -445,7 +445,54 @@ pub fn ranges(scene: &Scene) -> Vec<Issue> {
         }
     }
     v.within("statistics.mach_min_count", stats.mach_min_count, MACH_MIN_COUNT, "disks per frame");
+    output_ranges(&mut v, scene);
     v.issues
+}
+
+/// The trajectory options: a positive stride, phases that exist, a window that is not empty.
+fn output_ranges(v: &mut Checker, scene: &Scene) {
+    let output = &scene.output;
+    if output.trajectory_every == Some(0) {
+        v.issue("output.trajectory_every", "must be at least 1 (every K-th frame; leave it out for no trajectory)");
+    }
+    let phases = scene.sampling.frames_per_period;
+    for (i, &phase) in output.trajectory_phases.iter().enumerate() {
+        if phase >= phases {
+            v.related(
+                &format!("output.trajectory_phases[{i}]"),
+                &["sampling.frames_per_period"],
+                format!(
+                    "phase {phase} does not exist: the phases are 0 … {} (frames_per_period − 1)",
+                    phases.saturating_sub(1)
+                ),
+            );
+        }
+    }
+    let window = [
+        ("output.trajectory_from_cycle", output.trajectory_from_cycle),
+        ("output.trajectory_to_cycle", output.trajectory_to_cycle),
+    ];
+    let mut ok = true;
+    for (path, cycle) in window {
+        if let Some(cycle) = cycle {
+            ok &= v.within(path, cycle, (0.0, MAX_CYCLES), "cycles");
+        }
+    }
+    if let (true, Some(from), Some(to)) = (ok, output.trajectory_from_cycle, output.trajectory_to_cycle)
+        && from > to
+    {
+        v.related(
+            "output.trajectory_to_cycle",
+            &["output.trajectory_from_cycle"],
+            format!("must not be before output.trajectory_from_cycle ({}), not {}", num(from), num(to)),
+        );
+    }
+    if output.lammps_dump && !crate::trajectory::Selection::of(scene).is_on() {
+        v.issue(
+            "output.lammps_dump",
+            "writes the trajectory's frames: choose them with output.trajectory_every, trajectory_phases or a window",
+        );
+    }
 }
 
 struct Checker {
