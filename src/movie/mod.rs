@@ -78,8 +78,9 @@ pub struct Scan {
 /// Relative difference allowed between the scene's container and the trajectory's.
 const SAME: f64 = 1e-9;
 
-/// The first pass over `path`: checks every frame (and that its container is `scene`'s),
-/// counts those `options` select and finds their colour range and extent. No frame selected
+/// The first pass over `path`: checks every frame's header (and that its container is
+/// `scene`'s), counts the frames `options` select and, reading only their disks, finds their
+/// colour range and extent. No frame selected
 /// is bad input.
 pub fn scan(path: &Path, scene: &Scene, options: &Options) -> Result<Scan, MovieError> {
     let d = scene.disks.diameter_m;
@@ -90,7 +91,7 @@ pub fn scan(path: &Path, scene: &Scene, options: &Options) -> Result<Scan, Movie
     let mut range = RangeScan::new(options.color);
     let (mut frames, mut all, mut span, mut ys) =
         (0, 0, (f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
-    while reader.next_frame(&mut frame)? {
+    while let Some(taken) = reader.next_frame_where(&mut frame, &mut |f| selector.takes(f.time))? {
         all += 1;
         span = (span.0.min(frame.time), span.1.max(frame.time));
         if (frame.width - w).abs() > SAME * w || (frame.height - h).abs() > SAME * h {
@@ -103,7 +104,7 @@ pub fn scan(path: &Path, scene: &Scene, options: &Options) -> Result<Scan, Movie
                 frame.height
             )));
         }
-        if selector.takes(frame.time) {
+        if taken {
             frames += 1;
             range.add(&frame);
             ys = (ys.0.min(frame.origin_y), ys.1.max(frame.origin_y + frame.height));
@@ -152,8 +153,8 @@ pub fn render(
     let mut frame = TrajectoryFrame::default();
     let mut selector = options.window.selector();
     let mut drawn = 0;
-    while reader.next_frame(&mut frame)? {
-        if selector.takes(frame.time) {
+    while let Some(taken) = reader.next_frame_where(&mut frame, &mut |f| selector.takes(f.time))? {
+        if taken {
             let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
             scenery.draw(&root, &frame).map_err(|e| MovieError::Other(anyhow::anyhow!(e)))?;
             drop(root);

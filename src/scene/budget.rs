@@ -494,8 +494,8 @@ mod tests {
     fn the_paper_scene_is_small() {
         let e = check(&paper(), &limits()).unwrap();
         assert!(e.memory_bytes() < 200e6, "{e}");
-        // fields.csv: 50 phases × 100 columns × 100 layers of ~120 B.
-        assert!(e.output_bytes() > 50e6 && e.output_bytes() < 100e6, "{e}");
+        // fields.csv and the VTK fields: 50 phases × 100 columns × 100 layers of ~120 B each.
+        assert!(e.output_bytes() > 100e6 && e.output_bytes() < 200e6, "{e}");
     }
 
     #[test]

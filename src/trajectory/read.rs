@@ -124,8 +124,19 @@ impl<R: BufRead> XyzReader<R> {
     /// Reads the next frame into `frame` (its buffers reused): true, or false at the end of the
     /// file (which must fall between frames).
     pub fn next_frame(&mut self, frame: &mut TrajectoryFrame) -> Result<bool, TrajectoryError> {
+        Ok(self.next_frame_where(frame, &mut |_| true)?.is_some())
+    }
+
+    /// Reads the next frame's header into `frame`, and its disks only if `keep(frame)` (they are
+    /// skipped unread otherwise, and `frame`'s disk lists left empty): Some(kept), or None at the
+    /// end of the file. Skipping is what makes a late window of a long trajectory cheap.
+    pub fn next_frame_where(
+        &mut self,
+        frame: &mut TrajectoryFrame,
+        keep: &mut dyn FnMut(&TrajectoryFrame) -> bool,
+    ) -> Result<Option<bool>, TrajectoryError> {
         if !self.next_line()? {
-            return Ok(false);
+            return Ok(None);
         }
         let count = self.text.trim();
         let count: usize =
@@ -147,13 +158,25 @@ impl<R: BufRead> XyzReader<R> {
         frame.velocities.clear();
         frame.spins.clear();
         frame.ids.clear();
+        let kept = keep(frame);
         for k in 0..count {
-            if !self.next_line()? {
+            let more = if kept { self.next_line()? } else { self.skip_line()? };
+            if !more {
                 return Err(self.error(format!("the file ends after {k} of the frame's {count} disks")));
             }
-            self.disk(&header.columns, k, frame).map_err(|e| self.error(e))?;
+            if kept {
+                self.disk(&header.columns, k, frame).map_err(|e| self.error(e))?;
+            }
         }
-        Ok(true)
+        Ok(Some(kept))
+    }
+
+    /// Skips the next line unread; false at the end of input.
+    fn skip_line(&mut self) -> Result<bool, TrajectoryError> {
+        let read = self.input.skip_until(b'\n');
+        let read = read.map_err(|e| TrajectoryError::Io { file: self.file.clone(), message: e.to_string() })?;
+        self.line += u64::from(read > 0);
+        Ok(read > 0)
     }
 
     /// Reads the atom line of disk `k` (in `self.text`) into `frame`.
@@ -222,6 +245,20 @@ mod tests {
 
     fn error_of(text: &str) -> String {
         read_all(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_skipped_frame_is_not_parsed_and_the_lines_still_count() {
+        // The first frame's disk lines are not numbers: skipping them must not read them.
+        let text = sample().replacen("X 0.0015 0.00042", "X junk junk", 1) + "2\n";
+        let mut reader = XyzReader::new(text.as_bytes(), "trajectory.xyz");
+        let mut frame = TrajectoryFrame::default();
+        assert_eq!(reader.next_frame_where(&mut frame, &mut |f| f.frame == 18).unwrap(), Some(false));
+        assert!(frame.positions.is_empty() && frame.frame == 17);
+        assert_eq!(reader.next_frame_where(&mut frame, &mut |f| f.frame == 18).unwrap(), Some(true));
+        assert_eq!(frame.positions[0], Vec2::new(0.0016, 0.0004));
+        let error = reader.next_frame_where(&mut frame, &mut |_| false).unwrap_err().to_string();
+        assert!(error.contains("trajectory.xyz:9:"), "{error}");
     }
 
     #[test]

@@ -10,8 +10,8 @@
 //!   y the height above the plate surface; `WholeExtent="0 C 0 L 0 0"` for C columns and the L
 //!   layers the fields keep (`Fields::layers`), so there are cells + 1 points per axis. When every
 //!   column and kept layer has the cell size it is ImageData (`.vti`, Origin 0 0 0, Spacing = cell
-//!   width, cell height, 1), as in every scene of `scenarios/` but `collapse-column.ron` and the
-//!   built-in one. A last column (or kept layer) narrower than the others cannot be drawn by
+//!   width, cell height, 1), as in the built-in scene and every scene of `scenarios/` but
+//!   `collapse-column.ron`. A last column (or kept layer) narrower than the others cannot be drawn by
 //!   ImageData: then the file is a RectilinearGrid (`.vtr`) with the exact cell edges, e.g. for
 //!   a box 41 d wide with 2 d columns or the 1.5 d wide column of `collapse-column.ron`. Not
 //!   always RectilinearGrid: ImageData is the lighter type for ParaView's filters, and ParaView
