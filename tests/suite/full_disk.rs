@@ -67,13 +67,30 @@ fn results_that_cannot_fit_are_refused_before_the_run() {
 
 #[test]
 fn a_disk_that_fills_up_stops_the_run_at_a_checkpoint_and_resume_finishes_it() {
-    let Some(disk) = Tmpfs::mount("fills", "48m") else { return };
-    let reference = scratch("full-disk", "reference");
-    let done = vibrobed(&reference, &[&["run", "--out", "r"][..], &SCENE[..]].concat());
+    fills_up_and_resumes("fills", "48m", &[], "writing the checkpoint");
+}
+
+/// With a trajectory the writer thread meets the full disk first: the run pauses, fails with
+/// exit 1 naming the trajectory and keeps its previous checkpoint; resumed, its trajectory is
+/// cut back to that checkpoint and ends byte for byte as the uninterrupted run's.
+#[test]
+fn a_disk_that_fills_up_under_a_trajectory_stops_the_run_and_resume_finishes_it() {
+    let trajectory = ["--set", "output.trajectory_every=1"];
+    fills_up_and_resumes("fills-trajectory", "96m", &trajectory, "writing the trajectory");
+}
+
+/// Runs SCENE (with `more`) on a tmpfs of `size`, fills the disk after its second checkpoint,
+/// expects exit 1 with `error` in the message and the previous checkpoint kept, then resumes and
+/// compares every file with a run that never stopped.
+fn fills_up_and_resumes(name: &str, size: &str, more: &[&str], error: &str) {
+    let Some(disk) = Tmpfs::mount(name, size) else { return };
+    let args = [&["run", "--out", "r"][..], &SCENE[..], more].concat();
+    let reference = scratch("full-disk", name);
+    let done = vibrobed(&reference, &args);
     assert_eq!(done.status.code(), Some(0), "{}", String::from_utf8_lossy(&done.stderr));
 
     let mut run = Command::new(BIN)
-        .args([&["run", "--out", "r"][..], &SCENE[..]].concat())
+        .args(&args)
         .current_dir(&disk.0)
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -105,17 +122,18 @@ fn a_disk_that_fills_up_stops_the_run_at_a_checkpoint_and_resume_finishes_it() {
     let out = run.wait_with_output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("writing the checkpoint") && err.contains("vibrobed resume"), "{err}");
+    assert!(err.contains(error) && err.contains("vibrobed resume"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(fs::read(&checkpoint).unwrap(), saved, "the previous checkpoint is kept, whole");
 
     fs::remove_file(&filler).unwrap();
     let resumed = vibrobed(&disk.0, &["resume", "r"]);
     assert_eq!(resumed.status.code(), Some(0), "{}", String::from_utf8_lossy(&resumed.stderr));
-    for name in ["fields.csv", "correlation.csv", "shocks.csv", "mach_profile.csv", "onset.csv", "snapshot.csv"] {
+    let files = ["fields.csv", "correlation.csv", "shocks.csv", "mach_profile.csv", "onset.csv", "snapshot.csv"];
+    for file in files.iter().chain(if more.is_empty() { &[][..] } else { &["trajectory.xyz"][..] }) {
         assert!(
-            fs::read(reference.join("r").join(name)).unwrap() == fs::read(disk.0.join("r").join(name)).unwrap(),
-            "{name} differs"
+            fs::read(reference.join("r").join(file)).unwrap() == fs::read(disk.0.join("r").join(file)).unwrap(),
+            "{file} differs"
         );
     }
     let hash = |dir: &Path| {
