@@ -23,9 +23,10 @@
 //!   `Ma` (Float64) and `jammed` (UInt8 0/1). FieldData: `phase` (Int64), `phase_pi`, `plate_z_d`
 //!   (the plate's height above its mean position at the phase, d) and `plate_v_m_s` (v_p). Unknown
 //!   values (fields.csv's empty fields) are NaN, which VTK's ascii parser cannot read: every array
-//!   is base64 `format="binary"`, `header_type="UInt64"`, `byte_order="LittleEndian"`.
-//! - **Size:** 89 bytes per cell and phase, 119 in base64 (`estimated_bytes` bounds it): the
-//!   paper's 100 × 100 cells and 50 phases take 59 MB. `fields/` gets its own marker
+//!   is base64 `format="binary"`, `header_type="UInt64"`, `byte_order="LittleEndian"`, compressed.
+//! - **Size:** 89 bytes per cell and phase before compression, zlib-compressed (every array,
+//!   one block, `compressor="vtkZLibDataCompressor"`: empty cells are NaN runs) and base64;
+//!   `estimated_bytes` bounds it by the uncompressed size. `fields/` gets its own marker
 //!   (`target::write_marker`), as every folder of a run directory must for `--force`.
 //!
 //! `tests/readers/check_fields.py` reads a run's files back with ParaView (`pvbatch`) and
@@ -130,10 +131,12 @@ const HEAD_BYTES: f64 = 512.0;
 /// `layers` cells (the grid's layers bound the kept ones).
 pub fn estimated_bytes(phases: usize, columns: usize, layers: usize) -> f64 {
     let (p, c, l) = (phases as f64, columns as f64, layers as f64);
-    // Raw payload: the cells, the coordinates (c + 1, l + 1, 1), 4 field data values, and a
-    // UInt64 header per array; base64 takes 4 bytes per 3, plus at most 4 of padding per array.
-    let raw = CELL_BYTES * c * l + 8.0 * (c + l + 3.0) + 8.0 * 4.0 + 8.0 * ARRAYS;
-    let per_file = FILE_TEXT_BYTES + raw * 4.0 / 3.0 + 4.0 * ARRAYS;
+    // Raw payload: the cells, the coordinates (c + 1, l + 1, 1) and 4 field data values; zlib
+    // never grows data by more than 0.1 % + 64 bytes (a stored block's overhead); each array adds
+    // its 4 × UInt64 header; base64 takes 4 bytes per 3, plus at most 8 of padding per array.
+    let raw = CELL_BYTES * c * l + 8.0 * (c + l + 3.0) + 8.0 * 4.0;
+    let compressed = raw * 1.001 + ARRAYS * (64.0 + 32.0);
+    let per_file = FILE_TEXT_BYTES + compressed * 4.0 / 3.0 + 8.0 * ARRAYS;
     p * (per_file + LISTING_BYTES) + HEAD_BYTES
 }
 

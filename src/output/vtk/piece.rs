@@ -1,10 +1,12 @@
 //! One phase of the fields as one VTK XML file: the geometry (ImageData or RectilinearGrid), the
-//! plate state as FieldData and the cell arrays, every array base64 `binary` with a UInt64 header.
+//! plate state as FieldData and the cell arrays, every array zlib-compressed, base64 `binary` with a UInt64 header.
 
 use crate::stats::fields::{CellField, Fields};
 use crate::stats::grid::Grid;
 use base64::engine::general_purpose::STANDARD;
 use base64::write::EncoderWriter;
+use flate2::Compression;
+use flate2::write::ZlibEncoder;
 use std::io::{self, Write};
 
 /// Where the cells' corners lie, in d, in the plate frame (x from the left wall, z from the plate
@@ -100,16 +102,20 @@ impl Data {
     }
 }
 
-/// Writes a `DataArray` element: `attributes` (each with a leading space) and the values as
-/// base64 of a UInt64 byte count followed by the little-endian values.
+/// Writes a `DataArray` element: `attributes` (each with a leading space) and the values,
+/// zlib-compressed as one block (the file's `vtkZLibDataCompressor`): the base64 of the UInt64
+/// header (1 block, its size, 0 for no partial block, the compressed size), then the base64 of
+/// the compressed little-endian values (VTK encodes the two separately).
 fn data_array(out: &mut impl Write, indent: &str, name: &str, attributes: &str, data: &Data) -> io::Result<()> {
     let kind = data.vtk_type();
     write!(out, r#"{indent}<DataArray type="{kind}" Name="{name}"{attributes} format="binary">"#)?;
     let bytes = data.le_bytes();
-    {
+    let mut zlib = ZlibEncoder::new(Vec::with_capacity(bytes.len() / 4), Compression::default());
+    zlib.write_all(&bytes)?;
+    let compressed = zlib.finish()?;
+    for chunk in [[1, bytes.len() as u64, 0, compressed.len() as u64].map(u64::to_le_bytes).concat(), compressed] {
         let mut encoder = EncoderWriter::new(&mut *out, &STANDARD);
-        encoder.write_all(&(bytes.len() as u64).to_le_bytes())?;
-        encoder.write_all(&bytes)?;
+        encoder.write_all(&chunk)?;
         encoder.finish()?;
     }
     writeln!(out, "</DataArray>")
@@ -156,7 +162,10 @@ pub fn write_piece(
     let kind = geometry.kind();
     let extent = format!("0 {} 0 {} 0 0", fields.columns, fields.layers);
     writeln!(out, r#"<?xml version="1.0"?>"#)?;
-    writeln!(out, r#"<VTKFile type="{kind}" version="1.0" byte_order="LittleEndian" header_type="UInt64">"#)?;
+    writeln!(
+        out,
+        r#"<VTKFile type="{kind}" version="1.0" byte_order="LittleEndian" header_type="UInt64" compressor="vtkZLibDataCompressor">"#
+    )?;
     match geometry {
         Geometry::Image { width_d, height_d } => {
             writeln!(out, r#"  <{kind} WholeExtent="{extent}" Origin="0 0 0" Spacing="{width_d} {height_d} 1">"#)?

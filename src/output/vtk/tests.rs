@@ -46,15 +46,21 @@ fn piece(fields: &Fields, phase: usize, geometry: &Geometry) -> String {
     String::from_utf8(out).unwrap()
 }
 
-/// The payload of the array `name` in `xml`, checking its UInt64 byte count.
+/// The payload of the array `name` in `xml`: the base64 of a zlib header of one block (4 UInt64:
+/// 44 characters) and of the block, checked against each other.
 fn payload(xml: &str, name: &str) -> Vec<u8> {
     let start = xml.find(&format!(r#"Name="{name}""#)).unwrap_or_else(|| panic!("no array {name}"));
     let open = start + xml[start..].find('>').unwrap() + 1;
     let close = open + xml[open..].find("</DataArray>").unwrap();
-    let bytes = STANDARD.decode(&xml[open..close]).unwrap();
-    let (header, data) = bytes.split_at(8);
-    assert_eq!(u64::from_le_bytes(header.try_into().unwrap()), data.len() as u64, "{name}: header");
-    data.to_vec()
+    let (header, block) = xml[open..close].split_at(44);
+    let header: Vec<u64> =
+        STANDARD.decode(header).unwrap().chunks(8).map(|b| u64::from_le_bytes(b.try_into().unwrap())).collect();
+    let compressed = STANDARD.decode(block).unwrap();
+    assert_eq!((header[0], header[2], header[3]), (1, 0, compressed.len() as u64), "{name}: header");
+    let mut data = Vec::new();
+    std::io::Read::read_to_end(&mut flate2::read::ZlibDecoder::new(compressed.as_slice()), &mut data).unwrap();
+    assert_eq!(header[1], data.len() as u64, "{name}: header");
+    data
 }
 
 /// The Float64 array `name` of `xml`.
@@ -168,10 +174,8 @@ fn estimate_bounds_the_files() {
         assert_eq!(geometry.extension() == "vtr", partial);
         write_collection(&dir, &table(phases, columns, layers), &geometry, &vec![PLATE; phases]).unwrap();
         let (actual, bound) = (bytes_under(&dir) as f64, estimated_bytes(phases, columns, layers));
+        // A bound (compression only shrinks what it bounds), not an estimate of the compressed size.
         assert!(actual <= bound, "{phases} × {columns} × {layers}: {actual} > {bound}");
-        if columns * layers > 1000 {
-            assert!(bound < 1.05 * actual, "{phases} × {columns} × {layers}: {bound} ≫ {actual}");
-        }
         fs::remove_dir_all(&dir).unwrap();
     }
 }
