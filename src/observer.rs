@@ -50,6 +50,19 @@ pub struct Frame<'a> {
     pub spins: &'a [Real],
 }
 
+impl Frame<'_> {
+    /// Copies the disks' positions, velocities and spins into buffers an observer keeps (their
+    /// allocations reused).
+    pub fn copy_disks_into(&self, positions: &mut Vec<Vec2>, velocities: &mut Vec<Vec2>, spins: &mut Vec<Real>) {
+        positions.clear();
+        positions.extend_from_slice(self.positions);
+        velocities.clear();
+        velocities.extend_from_slice(self.velocities);
+        spins.clear();
+        spins.extend_from_slice(self.spins);
+    }
+}
+
 /// Receives collisions and frames; both default to doing nothing.
 pub trait Observer {
     /// Called after each collision.

@@ -57,14 +57,6 @@ impl From<MovieError> for CliError {
     }
 }
 
-/// Bytes as kB or MB (10³, 10⁶).
-fn size(bytes: u64) -> String {
-    match bytes as f64 {
-        b if b >= 1e6 => format!("{:.1} MB", b / 1e6),
-        b => format!("{:.1} kB", b / 1e3),
-    }
-}
-
 /// Reads the run's scene.ron (its bottom and drive).
 fn scene_of(dir: &Path) -> Result<crate::scene::Scene, CliError> {
     let path = dir.join("scene.ron");
@@ -122,7 +114,7 @@ pub fn movie(args: &MovieArgs) -> Result<(), CliError> {
         "rendered {drawn} frames in {seconds:.2} s ({:.1} ms/frame) into {} ({})",
         1e3 * seconds / drawn as f64,
         out.display(),
-        size(bytes)
+        crate::scene::budget::format_bytes(bytes as f64)
     ));
     super::say(format!(
         "colours: {} from {} to {} (the largest 99th percentile of a frame), {} fps",
@@ -132,15 +124,4 @@ pub fn movie(args: &MovieArgs) -> Result<(), CliError> {
         100.0 / f64::from(make::delay_hundredths(args.fps))
     ));
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::size;
-
-    #[test]
-    fn sizes_are_readable() {
-        assert_eq!(size(14_234_567), "14.2 MB");
-        assert_eq!(size(52_300), "52.3 kB");
-    }
 }

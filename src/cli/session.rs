@@ -138,7 +138,7 @@ pub fn simulate(
     let fresh = state.is_none();
     let mut driver =
         Driver { scene, checkpoints, recorder, fresh, wall_before, started: Instant::now(), progress: &progress };
-    let (summary, interrupted) = match (scheme, state) {
+    let (mut summary, interrupted) = match (scheme, state) {
         (Scheme::Event { full_checks }, state) => {
             let mut run = event::start(scene, plan, &Options { full_checks, progress: None });
             if let Some(state) = state {
@@ -161,7 +161,6 @@ pub fn simulate(
             (Summary::of_step_run(&scene.name, &report, &statistics), interrupted)
         }
     };
-    let mut summary = summary;
     summary.trajectory = driver.recorder.take().map(Recorder::finish).transpose().context("writing the trajectory")?;
     bar.finish_and_clear();
     Ok(Outcome { summary, statistics, interrupted })

@@ -85,12 +85,7 @@ impl Snapshot {
         keep.phase_pi = if hit { self.target_pi } else { phase_pi };
         keep.plate_height_m = frame.plate_height;
         keep.plate_velocity_m_s = frame.plate_velocity;
-        keep.positions.clear();
-        keep.positions.extend_from_slice(frame.positions);
-        keep.velocities.clear();
-        keep.velocities.extend_from_slice(frame.velocities);
-        keep.spins.clear();
-        keep.spins.extend_from_slice(frame.spins);
+        frame.copy_disks_into(&mut keep.positions, &mut keep.velocities, &mut keep.spins);
     }
 
     /// The frame kept, if any frame came.

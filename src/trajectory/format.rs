@@ -69,6 +69,16 @@ impl Numbers {
             out.extend_from_slice(self.0.format(x).as_bytes());
         }
     }
+
+    /// Appends `values` separated by single spaces.
+    fn row(&mut self, out: &mut Vec<u8>, values: &[Real]) {
+        for (k, &x) in values.iter().enumerate() {
+            if k > 0 {
+                out.push(b' ');
+            }
+            self.put(out, x);
+        }
+    }
 }
 
 fn flag(periodic: bool) -> char {
@@ -83,12 +93,7 @@ pub fn xyz(out: &mut Vec<u8>, layout: &Layout, frame: &FrameCopy) {
     let (plate_height, plate_velocity) = frame.plate;
     let origin_y = if layout.periodic[1] { 0.0 } else { plate_height };
     let _ = write!(out, "{}\nLattice=\"", frame.positions.len());
-    for (k, x) in [layout.width, 0.0, 0.0, 0.0, layout.height, 0.0, 0.0, 0.0, layout.diameter].into_iter().enumerate() {
-        if k > 0 {
-            out.push(b' ');
-        }
-        n.put(out, x);
-    }
+    n.row(out, &[layout.width, 0.0, 0.0, 0.0, layout.height, 0.0, 0.0, 0.0, layout.diameter]);
     out.extend_from_slice(b"\" Origin=\"0 ");
     n.put(out, origin_y);
     let _ = write!(out, " 0\" Properties={XYZ_PROPERTIES} Time=");
@@ -104,17 +109,7 @@ pub fn xyz(out: &mut Vec<u8>, layout: &Layout, frame: &FrameCopy) {
     let radius = layout.diameter / 2.0;
     for (i, ((p, v), &w)) in frame.positions.iter().zip(&frame.velocities).zip(&frame.spins).enumerate() {
         out.extend_from_slice(b"X ");
-        n.put(out, p.x);
-        out.push(b' ');
-        n.put(out, p.y);
-        out.extend_from_slice(b" 0 ");
-        n.put(out, radius);
-        out.push(b' ');
-        n.put(out, v.x);
-        out.push(b' ');
-        n.put(out, v.y);
-        out.extend_from_slice(b" 0 0 0 ");
-        n.put(out, w);
+        n.row(out, &[p.x, p.y, 0.0, radius, v.x, v.y, 0.0, 0.0, 0.0, w]);
         let _ = writeln!(out, " {}", i + 1);
     }
 }
@@ -137,28 +132,14 @@ pub fn lammps(out: &mut Vec<u8>, layout: &Layout, frame: &FrameCopy) {
     );
     n.put(out, layout.width);
     out.push(b'\n');
-    n.put(out, bottom);
-    out.push(b' ');
-    n.put(out, bottom + layout.height);
+    n.row(out, &[bottom, bottom + layout.height]);
     let radius = layout.diameter / 2.0;
     out.push(b'\n');
-    n.put(out, -radius);
-    out.push(b' ');
-    n.put(out, radius);
+    n.row(out, &[-radius, radius]);
     let _ = writeln!(out, "\nITEM: ATOMS {LAMMPS_COLUMNS}");
     for (i, ((p, v), &w)) in frame.positions.iter().zip(&frame.velocities).zip(&frame.spins).enumerate() {
         let _ = write!(out, "{} 1 ", i + 1);
-        n.put(out, p.x);
-        out.push(b' ');
-        n.put(out, p.y);
-        out.extend_from_slice(b" 0 ");
-        n.put(out, v.x);
-        out.push(b' ');
-        n.put(out, v.y);
-        out.extend_from_slice(b" 0 0 0 ");
-        n.put(out, w);
-        out.push(b' ');
-        n.put(out, radius);
+        n.row(out, &[p.x, p.y, 0.0, v.x, v.y, 0.0, 0.0, 0.0, w, radius]);
         out.push(b'\n');
     }
 }

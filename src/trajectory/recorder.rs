@@ -70,9 +70,16 @@ pub struct Recorder {
     writer: Option<JoinHandle<io::Result<()>>>,
 }
 
-/// The files `scene` asks for.
-fn files_of(scene: &Scene) -> Vec<&'static str> {
-    if scene.output.lammps_dump { vec![XYZ_FILE, LAMMPS_FILE] } else { vec![XYZ_FILE] }
+/// Appends one frame's text in a file's format.
+type Formatter = fn(&mut Vec<u8>, &Layout, &FrameCopy);
+
+/// The files `scene` asks for, each with its format.
+fn files_of(scene: &Scene) -> Vec<(&'static str, Formatter)> {
+    let mut files: Vec<(&'static str, Formatter)> = vec![(XYZ_FILE, format::xyz)];
+    if scene.output.lammps_dump {
+        files.push((LAMMPS_FILE, format::lammps));
+    }
+    files
 }
 
 /// Opens `name` in `dir` for appending after `mark` bytes: fresh (mark None), cut back to the
@@ -116,9 +123,9 @@ impl Recorder {
         if !selection.is_on() {
             return Ok(None);
         }
-        let names = files_of(scene);
-        let mut outputs = Vec::with_capacity(names.len());
-        for (k, name) in names.iter().enumerate() {
+        let files = files_of(scene);
+        let mut outputs = Vec::with_capacity(files.len());
+        for (k, &(name, formatter)) in files.iter().enumerate() {
             let mark = match resume {
                 Some((saved, from)) => Some((
                     *saved.bytes.get(k).ok_or_else(|| io::Error::other("the checkpoint's trajectory lacks a file"))?,
@@ -127,7 +134,7 @@ impl Recorder {
                 None => None,
             };
             let file = open_at(dir, name, mark)?;
-            outputs.push((BufWriter::with_capacity(WRITE_BUFFER, file), mark.map_or(0, |m| m.0)));
+            outputs.push((formatter, BufWriter::with_capacity(WRITE_BUFFER, file), mark.map_or(0, |m| m.0)));
         }
         let (to_writer, inbox) = mpsc::sync_channel(FRAMES_IN_FLIGHT);
         let (give_back, recycled) = mpsc::channel();
@@ -147,7 +154,7 @@ impl Recorder {
             selection,
             phases: Phases::new(schedule.frame_spacing, sampling.frames_per_period as usize, sampling.period_cycles),
             schedule,
-            files: names,
+            files: files.iter().map(|&(name, _)| name).collect(),
             frames: resume.map_or(0, |(saved, _)| saved.frames),
             to_writer: Some(to_writer),
             recycled,
@@ -211,12 +218,7 @@ impl Observer for Recorder {
         copy.time = frame.time;
         copy.phase = (phase, self.phases.phase_pi(phase));
         copy.plate = (frame.plate_height, frame.plate_velocity);
-        copy.positions.clear();
-        copy.positions.extend_from_slice(frame.positions);
-        copy.velocities.clear();
-        copy.velocities.extend_from_slice(frame.velocities);
-        copy.spins.clear();
-        copy.spins.extend_from_slice(frame.spins);
+        frame.copy_disks_into(&mut copy.positions, &mut copy.velocities, &mut copy.spins);
         if to_writer.send(Message::Frame(copy)).is_ok() {
             self.frames += 1;
         } else {
@@ -228,7 +230,7 @@ impl Observer for Recorder {
 /// The writer thread: formats each frame into every file, recycles the frame, answers syncs.
 fn write_frames(
     layout: &Layout,
-    mut outputs: Vec<(BufWriter<File>, u64)>,
+    mut outputs: Vec<(Formatter, BufWriter<File>, u64)>,
     inbox: &Receiver<Message>,
     give_back: &Sender<FrameCopy>,
 ) -> io::Result<()> {
@@ -236,24 +238,20 @@ fn write_frames(
     for message in inbox {
         match message {
             Message::Frame(frame) => {
-                for (k, (out, bytes)) in outputs.iter_mut().enumerate() {
+                for (formatter, out, bytes) in &mut outputs {
                     text.clear();
-                    if k == 0 {
-                        format::xyz(&mut text, layout, &frame)
-                    } else {
-                        format::lammps(&mut text, layout, &frame)
-                    }
+                    formatter(&mut text, layout, &frame);
                     out.write_all(&text)?;
                     *bytes += text.len() as u64;
                 }
                 let _ = give_back.send(frame);
             }
             Message::Sync(reply) => {
-                let flushed = outputs.iter_mut().try_for_each(|(out, _)| {
+                let flushed = outputs.iter_mut().try_for_each(|(_, out, _)| {
                     out.flush()?;
                     out.get_ref().sync_data()
                 });
-                let answer = flushed.map(|()| outputs.iter().map(|(_, bytes)| *bytes).collect());
+                let answer = flushed.map(|()| outputs.iter().map(|(_, _, bytes)| *bytes).collect());
                 let failed = answer.is_err();
                 let _ = reply.send(answer);
                 if failed {
