@@ -1,63 +1,206 @@
-//! Events per second of the event-driven engine: an elastic gas (N = 10⁴, area fraction 0.5,
-//! no gravity) with each calendar, the same gas with each effect switched on, and the paper's
-//! scene; and the cost of one prediction of a disk's contact with the sinusoidal plate.
+//! Speed of the event-driven engine, measured after melting (`cargo bench --bench engine`):
+//! - `gas/…`: `scenarios/bench-elastic-gas.ron` (elastic disks, area fraction 0.5, N = 10⁴,
+//!   periodic), with each calendar;
+//! - `size/…` and `density/…`: the same gas at N = 10³ … 10⁶ and at area fraction 0.1 … 0.8;
+//! - `effect/…`: the gas in a walled box with no effect, then with each effect switched on
+//!   alone (rotation, the paper's restitution, gravity, the plate, the structured bottom,
+//!   periodic sides, resting contact, the TC rule, statistics) and with all of them;
+//! - `predict/…`: one prediction of a disk's contact with the sinusoidal plate.
 //!
-//! Run with `cargo bench --bench engine`; the collisions/events ratio of each case is printed
-//! once before it is measured, so collisions per second = events per second × that ratio.
+//! Each case first runs its scene for one melting interval, saves the engine's state, and then
+//! measures runs of about [`EVENTS`] events from that state (criterion's throughput is events;
+//! the collisions per event of each case are printed before it is measured). Set
+//! `VIBROBED_BENCH=gas` (or `size`, `density`, `effect`, `predict`) to run one group only.
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
 use rand::{RngExt, SeedableRng};
 use std::f64::consts::PI;
 use std::hint::black_box;
 use vibrobed::event::calendar::{Calendar, HeapCalendar, TreeCalendar};
-use vibrobed::event::{Options, simulate_with};
-use vibrobed::observer::Silent;
+use vibrobed::event::engine::EngineState;
+use vibrobed::event::{EventRun, Options, start_with};
+use vibrobed::observer::{Observer, Silent};
+use vibrobed::plan::RunPlan;
 use vibrobed::predict::disk_plate::{OscillatingSurface, VerticalMotion, time_to_surface_from_above};
 use vibrobed::scene::load::load_scene;
 use vibrobed::scene::model::*;
+use vibrobed::stats::Statistics;
 
-const EVENTS: u64 = 1_000_000;
+/// Events in one measured run, about.
+const EVENTS: f64 = 1.0e6;
 
-fn gas(restitution: Restitution, rotation: Rotation) -> Scene {
-    Scene {
-        name: "elastic-gas".into(),
-        seed: 3,
-        disks: Disks {
-            count: 10_000,
-            diameter_m: 3.0e-4,
-            mass_kg: 1e-8,
-            placement: Placement::Hexagonal(0.5),
-            velocities: InitialVelocities::RandomDirection(1.0),
-        },
-        container: Container { width_d: 133.0, height_d: 119.0, sides: Sides::Walls },
-        gravity_m_s2: 0.0,
-        drive: Drive::Fixed { period_s: 1.0 },
-        bottom: Bottom::Flat,
-        restitution,
-        rotation,
-        run: Run { transient_cycles: 0.0, cycles: 1e9, max_events: Some(EVENTS), checkpoint_every_cycles: None },
-        sampling: Sampling { frames_per_period: 1, period_cycles: 1 },
-        collapse: Collapse::default(),
-        resting: Resting::default(),
-        statistics: Statistics::default(),
-        output: Default::default(),
+/// The benchmark gas as the scene file gives it.
+fn bench_gas() -> Scene {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/bench-elastic-gas.ron");
+    load_scene(Some(std::path::Path::new(path)), &[]).expect("scenarios/bench-elastic-gas.ron loads")
+}
+
+/// The gas with `count` disks at area fraction `phi` (a square box; the lattice it starts on
+/// is a little denser, so that it fits).
+fn gas_of(count: usize, phi: f64) -> Scene {
+    let mut scene = bench_gas();
+    let side = (count as f64 * PI / 4.0 / phi).sqrt();
+    scene.disks.count = count;
+    scene.disks.placement = Placement::Hexagonal((phi * 1.04).min(0.88));
+    scene.container.width_d = side;
+    scene.container.height_d = side;
+    scene
+}
+
+/// A scene melted for its transient: the plan, the state after it and the rate of events and
+/// collisions per simulated second just after it (from a probe run of one tenth of a cycle).
+struct Melted {
+    scene: Scene,
+    plan: RunPlan,
+    state: EngineState,
+    melt_time: f64,
+    span: f64,
+}
+
+fn silent_start<C: Calendar>(scene: &Scene, plan: &RunPlan) -> Box<EventRun> {
+    start_with::<C>(scene, plan, &Options::default())
+}
+
+/// Melts `scene` for its transient cycles (at least one) and sizes a run of about `EVENTS`.
+fn melt<C: Calendar>(name: &str, mut scene: Scene) -> Melted {
+    scene.run.max_events = None;
+    scene.run.cycles = 1e6;
+    scene.run.transient_cycles = scene.run.transient_cycles.max(1.0);
+    let plan = RunPlan::of(&scene);
+    let melt_time = scene.run.transient_cycles * scene.drive.period_s();
+    let mut run = silent_start::<C>(&scene, &plan);
+    run.advance(&mut Silent, melt_time, &|| false, None);
+    let state = run.save();
+    let probe = 0.1 * scene.drive.period_s();
+    let before = state.counters();
+    run.advance(&mut Silent, melt_time + probe, &|| false, None);
+    let after = run.save().counters();
+    let (events, collisions) = (after.total - before.total, after.collisions() - before.collisions());
+    let span = probe * EVENTS / events.max(1) as f64;
+    println!(
+        "{name}: N = {}, {:.3} collisions per event, {:.3e} events per simulated second",
+        scene.disks.count,
+        collisions as f64 / events.max(1) as f64,
+        events as f64 / probe
+    );
+    Melted { scene, plan, state, melt_time, span }
+}
+
+/// Measures runs of `melted.span` simulated seconds from the melted state, each observed by a
+/// fresh `observer()`.
+fn measure<C: Calendar, O: Observer>(
+    c: &mut Criterion,
+    group: &str,
+    name: &str,
+    melted: &Melted,
+    observer: impl Fn() -> O,
+) {
+    let mut run = silent_start::<C>(&melted.scene, &melted.plan);
+    run.restore(melted.state.clone()).expect("same scene");
+    let before = melted.state.counters().total;
+    run.advance(&mut observer(), melted.melt_time + melted.span, &|| false, None);
+    let events = run.save().counters().total - before;
+    let mut group = c.benchmark_group(group);
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(events));
+    group.bench_function(name, |b| {
+        b.iter_batched(
+            || {
+                let mut run = silent_start::<C>(&melted.scene, &melted.plan);
+                run.restore(melted.state.clone()).expect("same scene");
+                (run, observer())
+            },
+            |(mut run, mut observer)| {
+                black_box(run.advance(&mut observer, melted.melt_time + melted.span, &|| false, None))
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    group.finish();
+}
+
+fn silent() -> Silent {
+    Silent
+}
+
+/// The gas with each calendar.
+fn gas(c: &mut Criterion) {
+    let melted = melt::<TreeCalendar>("gas", bench_gas());
+    measure::<TreeCalendar, _>(c, "gas", "bench-elastic-gas (tree calendar)", &melted, silent);
+    measure::<HeapCalendar, _>(c, "gas", "bench-elastic-gas (priority-queue calendar)", &melted, silent);
+}
+
+/// Time per event against the number of disks (area fraction 0.5).
+fn size(c: &mut Criterion) {
+    for count in [1_000, 10_000, 100_000, 1_000_000] {
+        let melted = melt::<TreeCalendar>(&format!("size N={count}"), gas_of(count, 0.5));
+        measure::<TreeCalendar, _>(c, "size", &format!("N={count}"), &melted, silent);
     }
 }
 
-fn measure<C: Calendar>(c: &mut Criterion, name: &str, scene: &Scene) {
-    let report = simulate_with::<C>(scene, &Options::default(), &mut Silent);
-    println!(
-        "{name}: {} events, {} collisions ({:.3} per event), {}",
-        report.scheme.counters.total,
-        report.scheme.counters.collisions(),
-        report.scheme.counters.collisions() as f64 / report.scheme.counters.total as f64,
-        report.scheme.stop.describe()
-    );
-    let mut group = c.benchmark_group("engine");
-    group.sample_size(10);
-    group.throughput(Throughput::Elements(report.scheme.counters.total));
-    group.bench_function(name, |b| b.iter(|| black_box(simulate_with::<C>(scene, &Options::default(), &mut Silent))));
-    group.finish();
+/// Time per event against the area fraction (N = 10⁴).
+fn density(c: &mut Criterion) {
+    for phi in [0.1, 0.3, 0.5, 0.7, 0.8] {
+        let melted = melt::<TreeCalendar>(&format!("density phi={phi}"), gas_of(10_000, phi));
+        measure::<TreeCalendar, _>(c, "density", &format!("phi={phi}"), &melted, silent);
+    }
+}
+
+/// An effect: its name and how it switches a scene on.
+type Effect = (&'static str, fn(&mut Scene));
+
+/// A group of benchmarks: its name (for `VIBROBED_BENCH`) and what runs it.
+type Group = (&'static str, fn(&mut Criterion));
+
+/// The effects a scene can switch on, one at a time, on a walled elastic gas.
+fn effects() -> Vec<Effect> {
+    vec![
+        ("rotation", |s| s.rotation = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse }),
+        ("paper restitution", |s| s.restitution = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None }),
+        ("gravity", |s| s.gravity_m_s2 = 9.81),
+        ("plate", |s| {
+            // Γ is relative to g: the plate needs gravity (A = Γ g / ω², 0.003 d at 1 kHz).
+            s.gravity_m_s2 = 9.81;
+            s.drive = Drive::Sine { frequency_hz: 1000.0, gamma: 4.0 };
+        }),
+        ("structured bottom", |s| {
+            s.bottom = Bottom::paper_structured();
+            s.disks.placement = Placement::Hexagonal(0.56);
+        }),
+        ("periodic sides", |s| s.container.sides = Sides::Periodic),
+        ("resting contact", |s| s.resting.speed_m_s = 1e-4),
+        ("TC rule", |s| s.collapse.response = Some(CollapseResponse::UNIT_FREE_TC)),
+    ]
+}
+
+/// The walled gas with no effect: smooth elastic disks, no gravity, a fixed container, no
+/// resting contact, collapse detected but not regularised.
+fn plain_gas() -> Scene {
+    let mut scene = bench_gas();
+    scene.container.sides = Sides::Walls;
+    scene.bottom = Bottom::Flat;
+    scene.resting.speed_m_s = 0.0;
+    scene.collapse.response = Some(CollapseResponse::Stop);
+    scene
+}
+
+/// The cost of each effect alone and of all together (statistics as the observer).
+fn effect(c: &mut Criterion) {
+    let plain = melt::<TreeCalendar>("effect none", plain_gas());
+    measure::<TreeCalendar, _>(c, "effect", "none", &plain, silent);
+    let statistics = || Statistics::new(plain.plan.statistics.clone());
+    measure::<TreeCalendar, _>(c, "effect", "statistics", &plain, statistics);
+    let mut all = plain_gas();
+    for (name, switch_on) in effects() {
+        let mut scene = plain_gas();
+        switch_on(&mut scene);
+        switch_on(&mut all);
+        let melted = melt::<TreeCalendar>(&format!("effect {name}"), scene);
+        measure::<TreeCalendar, _>(c, "effect", name, &melted, silent);
+    }
+    let melted = melt::<TreeCalendar>("effect all", all);
+    let statistics = || Statistics::new(melted.plan.statistics.clone());
+    measure::<TreeCalendar, _>(c, "effect", "all, with statistics", &melted, statistics);
 }
 
 /// One prediction of a disk's next contact with the plate (f = 20 Hz, d = 0.3 mm), over 20 000
@@ -85,17 +228,14 @@ fn plate_predictor(c: &mut Criterion) {
 }
 
 fn benches(c: &mut Criterion) {
-    plate_predictor(c);
-    let rough = Rotation::Rough { delta: 0.28, walls: WallTangential::Reverse };
-    let paper = Restitution::Paper { b: 2.2, alpha: 0.75, e: 0.75, v0_m_s: None };
-    let elastic = gas(Restitution::Constant(1.0), Rotation::Off);
-    measure::<TreeCalendar>(c, "elastic gas N=1e4 phi=0.5", &elastic);
-    measure::<HeapCalendar>(c, "elastic gas, priority-queue calendar", &elastic);
-    measure::<TreeCalendar>(c, "gas + rotation", &gas(Restitution::Constant(1.0), rough));
-    measure::<TreeCalendar>(c, "gas + rotation + paper restitution", &gas(paper, rough));
-    let mut scene = load_scene(None, &[]).expect("built-in scene");
-    scene.run = Run { transient_cycles: 0.0, cycles: 4.0, max_events: Some(EVENTS), checkpoint_every_cycles: None };
-    measure::<TreeCalendar>(c, "paper scene (first 1e6 events)", &scene);
+    let only = std::env::var("VIBROBED_BENCH").ok();
+    let groups: [Group; 5] =
+        [("predict", plate_predictor), ("gas", gas), ("size", size), ("density", density), ("effect", effect)];
+    for (name, group) in groups {
+        if only.as_deref().is_none_or(|only| only == name) {
+            group(c);
+        }
+    }
 }
 
 // No HTML plots: the crate's plotters is built with an embedded font only (for the validation

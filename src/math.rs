@@ -14,3 +14,17 @@ pub type Vec2 = nalgebra::Vector2<Real>;
 pub fn perp(n: Vec2) -> Vec2 {
     Vec2::new(-n.y, n.x)
 }
+
+/// Starts loading `record` into the cache: a hint, with no effect on results (the engine asks
+/// for the records of a scan before reading any, so that their cache misses overlap).
+#[inline(always)]
+pub fn prefetch<T>(record: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        // SAFETY: SSE is part of x86_64; a prefetch never faults, whatever the address.
+        unsafe { _mm_prefetch::<_MM_HINT_T0>((record as *const T).cast()) };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = record;
+}

@@ -18,6 +18,10 @@ pub trait Calendar: 'static {
     /// The time set for `key`. The order of `first` depends on these times only, so a
     /// calendar rebuilt from them (a checkpoint) continues exactly.
     fn time_of(&self, key: usize) -> Real;
+    /// Starts loading what a coming [`Calendar::set`] of `key` will touch (a hint; by default
+    /// nothing).
+    #[inline]
+    fn prefetch(&self, _key: usize) {}
 }
 
 /// An event time with a total order (times are never NaN; the order is `f64::total_cmp`).
@@ -128,6 +132,15 @@ impl Calendar for TreeCalendar {
 
     fn time_of(&self, key: usize) -> Real {
         Real::from_bits((self.nodes[self.leaves + key] >> 32) as u64)
+    }
+
+    #[inline]
+    fn prefetch(&self, key: usize) {
+        // The leaf and its parent: the levels above are shared by many keys and stay cached.
+        if let Some(leaf) = self.nodes.get(self.leaves + key) {
+            crate::math::prefetch(leaf);
+            crate::math::prefetch(&self.nodes[(self.leaves + key) / 2]);
+        }
     }
 }
 

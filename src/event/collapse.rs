@@ -202,7 +202,8 @@ pub struct CollapseLog {
 
 impl CollapseLog {
     /// A log for `disks` disks that have not collided yet, in a container whose positions are
-    /// resolved to `resolution` (m).
+    /// resolved to `resolution` (m). A log for 0 disks watches nothing: a lossless scene (elastic
+    /// smooth disks, no resting contact) cannot collapse, and keeps no bursts (80 B a disk).
     pub fn new(rules: CollapseRules, disks: usize, resolution: Real) -> Self {
         let quiet = Burst {
             last: 0.0,
@@ -239,7 +240,7 @@ impl CollapseLog {
     /// at its instant (that is `persists`'s, or the hard-disk law's).
     #[inline]
     fn in_contact(&self, i: usize, now: Real) -> bool {
-        let burst = &self.bursts[i];
+        let Some(burst) = self.bursts.get(i) else { return false };
         match self.rules.contact {
             ContactDuration::Off => false,
             ContactDuration::FreeTime(fraction) => {
@@ -256,7 +257,8 @@ impl CollapseLog {
     /// when the response is to stop.
     #[inline]
     pub fn persists(&self, disks: &[usize], now: Real) -> bool {
-        !self.rules.stop && disks.iter().any(|&i| self.bursts[i].run >= ACCUMULATING && self.bursts[i].last == now)
+        !self.rules.stop
+            && disks.iter().any(|&i| self.bursts.get(i).is_some_and(|b| b.run >= ACCUMULATING && b.last == now))
     }
 
     /// Whether a collision of `disks` (a pair, or one disk with the container) at `now`,
@@ -272,8 +274,9 @@ impl CollapseLog {
         !self.rules.stop
             && disks.iter().enumerate().any(|(k, &i)| {
                 let partner = if disks.len() == 2 { disks[1 - k] as u32 } else { CONTAINER };
-                let burst = &self.bursts[i];
-                burst.wedge + 1 >= ACCUMULATING && burst.wedges(partner, now, approach, self.resolution)
+                self.bursts.get(i).is_some_and(|burst| {
+                    burst.wedge + 1 >= ACCUMULATING && burst.wedges(partner, now, approach, self.resolution)
+                })
             })
     }
 
@@ -298,7 +301,7 @@ impl CollapseLog {
     /// short of a run that could make an episode (the engine then checks their gap).
     #[inline]
     pub fn previous_partner(&self, i: usize) -> Option<usize> {
-        let burst = &self.bursts[i];
+        let burst = self.bursts.get(i)?;
         (burst.run + 1 >= ACCUMULATING && burst.partner != CONTAINER).then_some(burst.partner as usize)
     }
 
@@ -308,7 +311,7 @@ impl CollapseLog {
     /// touching the previous partner at the round-off of the positions) or the TC rule took over.
     #[inline]
     pub fn record(&mut self, side: Side, now: Real, impact: Impact) -> Option<Recorded> {
-        let burst = &mut self.bursts[side.disk];
+        let burst = self.bursts.get_mut(side.disk)?;
         let partner = side.partner.map_or(CONTAINER, |k| k as u32);
         let wedged = burst.wedges(partner, now, impact.speed, self.resolution);
         burst.wedge = if wedged { burst.wedge + 1 } else { 0 };
@@ -349,7 +352,7 @@ impl CollapseLog {
 
     /// Accumulating collisions of disk `i` in a row so far.
     pub fn run(&self, i: usize) -> u32 {
-        self.bursts[i].run
+        self.bursts.get(i).map_or(0, |burst| burst.run)
     }
 
     /// Files an episode.

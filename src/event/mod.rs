@@ -70,7 +70,7 @@ pub fn simulate(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observe
 /// Runs `scene` with calendar `C` (the reference calendar checks the production one).
 pub fn simulate_with<C: Calendar>(scene: &Scene, options: &Options<'_>, observer: &mut dyn Observer) -> Report {
     let plan = RunPlan::of(scene);
-    let run = dispatch(scene, Start::<C> { scene, plan: &plan, options, calendar: PhantomData });
+    let run = start_with::<C>(scene, &plan, options);
     run_to_end(run, observer, options.progress)
 }
 
@@ -79,7 +79,12 @@ pub type EventRun = dyn Resumable<State = EngineState, Stop = Stop, Report = Rep
 
 /// Builds the engine of `scene`, planned as `plan`, with the production calendar, at t = 0.
 pub fn start(scene: &Scene, plan: &RunPlan, options: &Options<'_>) -> Box<EventRun> {
-    dispatch(scene, Start::<TreeCalendar> { scene, plan, options, calendar: PhantomData })
+    start_with::<TreeCalendar>(scene, plan, options)
+}
+
+/// [`start`] with calendar `C` (the benchmarks compare the calendars).
+pub fn start_with<C: Calendar>(scene: &Scene, plan: &RunPlan, options: &Options<'_>) -> Box<EventRun> {
+    dispatch(scene, Start::<C> { scene, plan, options, calendar: PhantomData })
 }
 
 /// An engine and the diameter its report is scaled by.
@@ -177,6 +182,7 @@ impl<C: Calendar> EffectVisitor for Start<'_, C> {
                 stop: response == model::CollapseResponse::Stop,
             },
             resting_speed: scene.resting.speed_m_s,
+            dissipative: scene.dissipative(),
         };
         let engine = Engine::<R, T, D, C>::new(law, tangential, drive, setup, &self.plan.initial);
         Box::new(Running { engine, diameter: d, end_time: world.schedule.end_time })

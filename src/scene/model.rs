@@ -48,6 +48,15 @@ pub struct Scene {
     pub output: Output,
 }
 
+impl Scene {
+    /// Whether a collision can lose energy: not for elastic smooth disks without resting
+    /// contact (whose landings stop the normal motion). A lossless scene cannot collapse, so
+    /// the event engine does not watch it for collapse.
+    pub fn dissipative(&self) -> bool {
+        self.restitution != Restitution::Constant(1.0) || self.rotation != Rotation::Off || self.resting.speed_m_s > 0.0
+    }
+}
+
 /// Trajectory files (`trajectory.xyz`, optionally `trajectory.lammpstrj`), drawn from the
 /// statistics frames. Off unless one of `trajectory_every`, `trajectory_phases` or a window is
 /// given; frames are counted from 0 at the end of the transient.

@@ -25,6 +25,8 @@ for run in ev-flat ev-str st-flat st-str; do
         if [ "$name" = summary.json ]; then
             diff -q <(grep -v 'wall_time\|per_second' "$file") <(grep -v 'wall_time\|per_second' "$OUT/$run/$name") >/dev/null \
                 || { echo "differs: $run/$name"; differ=1; }
+        elif [ -d "$file" ]; then
+            diff -rq "$file" "$OUT/$run/$name" >/dev/null || { echo "differs: $run/$name/"; differ=1; }
         else
             cmp -s "$file" "$OUT/$run/$name" || { echo "differs: $run/$name"; differ=1; }
         fi

@@ -71,8 +71,8 @@ mod tests {
                 let cell = grid.index(column, row);
                 let slot = grid.insert(cell, k as u32).expect("room in the cell");
                 let position = Vec2::new(x, z);
-                let (velocity, spin, time, booked, stamp) = (Vec2::zeros(), 0.0, 0.0, 0.0, 0);
-                Disk { position, velocity, spin, time, booked, stamp, cell: cell as u32, slot, support }
+                let (velocity, spin, time, stamp) = (Vec2::zeros(), 0.0, 0.0, 0);
+                Disk { position, velocity, spin, time, stamp, cell: cell as u32, slot, support }
             })
             .collect();
         (disks, grid)

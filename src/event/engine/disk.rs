@@ -4,7 +4,9 @@
 use crate::math::{Real, Vec2};
 use serde::{Deserialize, Serialize};
 
-/// One disk as the engine stores it: its state at its own last update time (one cache line).
+/// One disk as the engine stores it: its state at its own last update time, in one cache line
+/// (64 bytes: a scan of the neighbours reads one line per candidate). A resting disk's booked
+/// time, which no scan reads, is kept beside it (`Engine::booked`).
 #[derive(Debug, Clone, Copy, Serialize, Deserialize)]
 #[repr(C, align(64))]
 pub(super) struct Disk {
@@ -15,8 +17,6 @@ pub(super) struct Disk {
     /// reference was set (kept while its horizontal velocity is, so that disks sliding together
     /// stay apart to the bit).
     pub(super) time: Real,
-    /// Of a resting disk: the time up to which the bottom's work on it is in the ledger.
-    pub(super) booked: Real,
     /// Bumped at every collision; predictions that named an older stamp are stale.
     pub(super) stamp: u32,
     pub(super) cell: u32,

@@ -81,6 +81,9 @@ pub struct EngineSetup {
     pub collapse: CollapseRules,
     /// A disk landing on the bottom slower than this (m/s, relative) rests on it; 0: never.
     pub resting_speed: Real,
+    /// Whether collisions can lose energy (false for elastic smooth disks without resting
+    /// contact): a lossless scene cannot collapse, so its collisions are not watched for it.
+    pub dissipative: bool,
 }
 
 /// The engine, specialised to a restitution law, a tangential model, a drive and a calendar.
@@ -90,6 +93,8 @@ pub struct Engine<R, T, D, C> {
     drive: D,
     setup: EngineSetup,
     disks: Vec<Disk>,
+    /// Of each resting disk: the time up to which the bottom's work on it is in the ledger.
+    booked: Vec<Real>,
     plans: Vec<Plan>,
     grid: Grid,
     calendar: C,
@@ -135,6 +140,7 @@ pub struct Engine<R, T, D, C> {
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct EngineState {
     disks: Vec<Disk>,
+    booked: Vec<Real>,
     plans: Vec<Plan>,
     grid: GridMembers,
     /// The calendar's time of every key.
@@ -156,6 +162,11 @@ impl EngineState {
     /// Simulated time of the state, in s.
     pub fn time(&self) -> Real {
         self.now
+    }
+
+    /// Events so far, by kind.
+    pub fn counters(&self) -> Counters {
+        self.counters
     }
 }
 
@@ -191,6 +202,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             drive,
             setup,
             disks: Vec::with_capacity(n),
+            booked: vec![0.0; n],
             plans: Vec::with_capacity(n),
             grid,
             calendar: C::with_keys(n + 2),
@@ -208,7 +220,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             counters: Counters::default(),
             energy_book: EnergyBook::default(),
             overlaps: OverlapCheck::new(&setup.world, structure.as_ref().map(|s: &Structure| s.profile.clone())),
-            collapse: CollapseLog::new(setup.collapse, n, positions_round_off([container_corner])),
+            collapse: CollapseLog::new(
+                setup.collapse,
+                if setup.dissipative { n } else { 0 },
+                positions_round_off([container_corner]),
+            ),
             structure,
             progress: Progress::new(n),
         };
@@ -221,7 +237,6 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 velocity: start.velocity,
                 spin: start.spin,
                 time: 0.0,
-                booked: 0.0,
                 stamp: 0,
                 cell: cell as u32,
                 slot,
@@ -262,6 +277,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     pub fn save(&self) -> EngineState {
         EngineState {
             disks: self.disks.clone(),
+            booked: self.booked.clone(),
             plans: self.plans.clone(),
             grid: self.grid.save(),
             calendar: (0..self.disks.len() + 2).map(|key| self.calendar.time_of(key)).collect(),
@@ -282,7 +298,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Puts back a state saved by [`Engine::save`] from an engine of the same scene.
     pub fn restore(&mut self, state: EngineState) -> Result<(), String> {
         let n = self.disks.len();
-        if state.disks.len() != n || state.plans.len() != n || state.calendar.len() != n + 2 {
+        if state.disks.len() != n || state.booked.len() != n || state.plans.len() != n || state.calendar.len() != n + 2
+        {
             return Err(format!("the scene has {n} disks, the checkpoint {}", state.disks.len()));
         }
         self.grid.restore(state.grid)?;
@@ -290,6 +307,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             self.calendar.set(key, time);
         }
         self.disks = state.disks;
+        self.booked = state.booked;
         self.plans = state.plans;
         self.now = state.now;
         self.frames_taken = state.frames_taken;
@@ -425,11 +443,11 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Closes the energy ledger at the current time.
     pub fn finish(&mut self) -> Ledger {
         let t = self.now;
-        let riding_work: Real =
-            self.disks.iter().filter(|disk| disk.riding()).map(|disk| self.riding_work(disk, t)).sum();
+        let riding: Vec<usize> = (0..self.disks.len()).filter(|&i| self.disks[i].riding()).collect();
+        let riding_work: Real = riding.iter().map(|&i| self.riding_work(i, t)).sum();
         self.energy_book.work(riding_work);
-        for disk in self.disks.iter_mut().filter(|disk| disk.riding()) {
-            disk.booked = t;
+        for i in riding {
+            self.booked[i] = t;
         }
         let final_energy = self.energy_at(t);
         self.energy_book.close(final_energy)
@@ -438,13 +456,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Work done by the bottom (through its supports) on a resting disk from its booked time
     /// to `t`: the change of its vertical kinetic and potential energy (its horizontal
     /// motion is untouched).
-    fn riding_work(&self, disk: &Disk, t: Real) -> Real {
-        let (m, g, offset) = (self.setup.world.disk.mass, self.setup.world.gravity, disk.position.y);
+    fn riding_work(&self, i: usize, t: Real) -> Real {
+        let (m, g, offset) = (self.setup.world.disk.mass, self.setup.world.gravity, self.disks[i].position.y);
         let vertical = |time: Real| {
             let speed = self.drive.velocity(time);
             0.5 * m * speed * speed + m * g * (self.drive.height(time) + offset)
         };
-        vertical(t) - vertical(disk.booked)
+        vertical(t) - vertical(self.booked[i])
     }
 
     /// Brings disk `i` to the current time and returns its motion now: a free disk's stored
@@ -455,8 +473,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let t = self.now;
         let velocity = self.velocity_of(&self.disks[i], t);
         if self.disks[i].riding() {
-            self.energy_book.work(self.riding_work(&self.disks[i], t));
-            self.disks[i].booked = t;
+            self.energy_book.work(self.riding_work(i, t));
+            self.booked[i] = t;
         } else {
             let position = self.position_of(&self.disks[i], t);
             let disk = &mut self.disks[i];

@@ -5,13 +5,13 @@ use super::disk::{BOTTOM, Disk, LID};
 use super::{Engine, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
 use crate::event::cells::Grid;
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, prefetch};
 use crate::physics::boundary::Surface;
 use crate::physics::restitution::RestitutionLaw;
 use crate::physics::surfaces::{SurfacePredictor, time_to_feature};
 use crate::physics::tangential::Tangential;
 use crate::predict::cell_crossing::{Face, time_to_exit};
-use crate::predict::disk_disk::time_to_contact;
+use crate::predict::disk_disk::{time_to_contact, time_to_contact_within};
 use crate::predict::disk_line::time_to_vertical_wall;
 use crate::predict::disk_plate::{VerticalMotion, time_to_surface_from_above, time_to_surface_from_below};
 use crate::predict::disk_rider::{Rider, contact_with_rider};
@@ -77,6 +77,9 @@ impl Structure {
 impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<R, T, D, C> {
     /// Remakes disk `i`'s whole plan at the current time.
     pub(super) fn predict(&mut self, i: usize) {
+        // What `schedule` writes at the end, loading while the scan runs.
+        prefetch(&self.plans[i]);
+        self.calendar.prefetch(i);
         let t = self.now;
         let disk = self.disks[i];
         let (position, velocity) = (self.position_of(&disk, t), self.velocity_of(&disk, t));
@@ -146,6 +149,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
         let periodic = self.setup.world.periodic.x || self.setup.world.periodic.z;
         let (cells, count) = self.grid.block(columns, rows);
+        // Ask for every candidate's record before reading any: their cache misses then overlap
+        // (the records are in index order, the candidates scattered through them).
+        for &cell in &cells[..count] {
+            for &j in self.grid.members(cell) {
+                prefetch(&self.disks[j as usize]);
+            }
+        }
         for &cell in &cells[..count] {
             for &j in self.grid.members(cell) {
                 let j = j as usize;
@@ -161,7 +171,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                     let raw = other_position - position;
                     let dr = if periodic { self.nearest_image(raw) } else { raw };
                     let dv = other_velocity - velocity;
-                    let contact = time_to_contact(dr, dv, sigma);
+                    let contact = time_to_contact_within(dr, dv, sigma, plan.contact_time - t);
                     if contact.is_some()
                         && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
                     {

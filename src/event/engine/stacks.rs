@@ -200,7 +200,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let disk = &mut self.disks[upper];
         disk.position.y -= self.drive.height(self.now);
         disk.support = lower as u32;
-        disk.booked = self.now;
+        self.booked[upper] = self.now;
         self.counters.disk_disk += 1;
         self.counters.stacking += 1;
         self.energy_book.dissipate(dissipated);
@@ -237,7 +237,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let disk = &mut self.disks[i];
         disk.position.y = offset;
         disk.support = support;
-        disk.booked = self.now;
+        self.booked[i] = self.now;
     }
 
     /// The support chains of the resting disks, as the records and the grid hold them now.
