@@ -2,7 +2,9 @@
 //! 0 success, 3 a simulation that stopped early (the reason on stderr), 2 bad input
 //! (file:line:col and the field), 1 anything else. A closed stdout is not a failure.
 
+pub mod accuracy;
 pub mod check;
+pub mod compare;
 pub mod movie;
 pub mod plot;
 pub mod resume;
@@ -35,6 +37,11 @@ pub enum Command {
     /// Run a scene with the event scheme and with the step scheme at each `--dt`, and
     /// tabulate the differences (DIR/validate.csv).
     Validate(validate::ValidateArgs),
+    /// Error against wall time of the step scheme at each `--dt` and of the event scheme at each
+    /// `--event-settings`, against the event run with the scene's own settings, its seed-to-seed
+    /// noise floor and, for a one-disk scene with a closed form, the exact motion
+    /// (DIR/accuracy.csv, DIR/accuracy.png and .svg).
+    Accuracy(accuracy::AccuracyArgs),
     /// Draw the paper's Figs. 1–3 (PNG and SVG) from one or more run directories.
     Plot(plot::PlotArgs),
     /// Continue an interrupted run into its output directory from its last checkpoint.
@@ -138,6 +145,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Run(args) => run::run(&args),
         Command::Check(args) => check::check(&args),
         Command::Validate(args) => validate::validate(&args),
+        Command::Accuracy(args) => accuracy::accuracy(&args),
         Command::Plot(args) => plot::plot_command(&args),
         Command::Resume(args) => resume::resume(&args),
         Command::Movie(args) => movie::movie(&args),

@@ -6,7 +6,7 @@
 
 use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
 use crate::event::{self, Options};
-use crate::observer::Tee;
+use crate::observer::{Observer, Tee};
 use crate::output::summary::Summary;
 use crate::plan::RunPlan;
 use crate::resumable::Resumable;
@@ -106,6 +106,21 @@ pub fn simulate(
     checkpoints: Option<Checkpoints>,
     resume: Option<Resumed>,
 ) -> anyhow::Result<Outcome> {
+    simulate_watched(scene, plan, scheme, label, checkpoints, resume, None)
+}
+
+/// [`simulate`], with `watcher` (if any) fed the same collisions and frames as the statistics
+/// (`vibrobed accuracy` compares a disk's frames with a closed form). It only reads, so the run
+/// is the same with or without it.
+pub fn simulate_watched(
+    scene: &Scene,
+    plan: &RunPlan,
+    scheme: Scheme,
+    label: &str,
+    checkpoints: Option<Checkpoints>,
+    resume: Option<Resumed>,
+    watcher: Option<&mut dyn Observer>,
+) -> anyhow::Result<Outcome> {
     let bar = ProgressBar::new(1000);
     bar.set_style(
         ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {percent}% ({elapsed} elapsed, ~{eta} left)")
@@ -136,8 +151,16 @@ pub fn simulate(
         None => (0.0, None),
     };
     let fresh = state.is_none();
-    let mut driver =
-        Driver { scene, checkpoints, recorder, fresh, wall_before, started: Instant::now(), progress: &progress };
+    let mut driver = Driver {
+        scene,
+        checkpoints,
+        recorder,
+        watcher,
+        fresh,
+        wall_before,
+        started: Instant::now(),
+        progress: &progress,
+    };
     let (mut summary, interrupted) = match (scheme, state) {
         (Scheme::Event { full_checks }, state) => {
             let mut run = event::start(scene, plan, &Options { full_checks, progress: None });
@@ -167,11 +190,13 @@ pub fn simulate(
 }
 
 /// One run's loop of stretches between checkpoints.
-struct Driver<'a> {
+struct Driver<'a, 'w> {
     scene: &'a Scene,
     checkpoints: Option<Checkpoints>,
     /// The trajectory being written, if any.
     recorder: Option<Recorder>,
+    /// Another observer of the run, if any.
+    watcher: Option<&'w mut dyn Observer>,
     /// A run from t = 0 saves a checkpoint before it starts: the output directory is then
     /// known to take one before any work is done.
     fresh: bool,
@@ -180,7 +205,7 @@ struct Driver<'a> {
     progress: &'a dyn Fn(f64),
 }
 
-impl Driver<'_> {
+impl Driver<'_, '_> {
     fn wall_time(&self) -> f64 {
         self.wall_before + self.started.elapsed().as_secs_f64()
     }
@@ -263,9 +288,14 @@ impl Driver<'_> {
                 asked.set(asked.get() || yes);
                 yes
             };
-            let stopped = match &mut self.recorder {
-                Some(recorder) => run.advance(&mut Tee(statistics, recorder), pause_at, &due, Some(self.progress)),
-                None => run.advance(statistics, pause_at, &due, Some(self.progress)),
+            let progress = Some(self.progress);
+            let stopped = match (&mut self.recorder, self.watcher.as_deref_mut()) {
+                (Some(recorder), Some(watcher)) => {
+                    run.advance(&mut Tee(statistics, &mut Tee(recorder, watcher)), pause_at, &due, progress)
+                }
+                (Some(recorder), None) => run.advance(&mut Tee(statistics, recorder), pause_at, &due, progress),
+                (None, Some(watcher)) => run.advance(&mut Tee(statistics, watcher), pause_at, &due, progress),
+                (None, None) => run.advance(statistics, pause_at, &due, progress),
             };
             if let Some(stop) = stopped {
                 let wall = self.wall_time();

@@ -3,17 +3,13 @@
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
 //! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
+use super::compare::{refuse_duplicates, refuse_early_stops, reseeded, scheme_columns, simulate_once, write_run_dir};
 use super::run::{check_dt_for, checked_dt, describe};
-use super::session::{self, Outcome, Scheme};
+use super::session::{self, Scheme};
 use super::{CliError, SceneArgs, say};
 use crate::output::directory::PendingDirectory;
-use crate::output::run_files::write_run;
 use crate::output::summary::Summary;
-use crate::output::target::write_marker;
 use crate::plan::RunPlan;
-use crate::scene::model::Scene;
-use crate::scene::validate::validate_with;
-use crate::stats::Statistics;
 use crate::stats::profiles::Profiles;
 use anyhow::Context;
 use std::fmt::Write as _;
@@ -51,20 +47,6 @@ struct Row {
 const HEADER: &str = "scheme,seed,dt_s,wall_time_s,steps_or_events,collisions,density_l2_rel,temperature_l2_rel,\
                       wavelength_d,wavelength_fft_d,max_overlap_d,overlapping_pairs,unprocessed_contacts,stopped";
 
-/// The scheme-specific columns of a row: dt, steps or events, overlapping pairs and
-/// unprocessed contacts (the step scheme's), each as text or `blank` for the event scheme.
-fn scheme_columns(s: &Summary, dt_format: fn(f64) -> String, blank: &str) -> (String, u64, String, String) {
-    match (&s.step, &s.events) {
-        (Some(step), _) => (
-            dt_format(step.dt_s),
-            step.steps,
-            step.overlapping_pairs.to_string(),
-            step.unprocessed_contacts.to_string(),
-        ),
-        (None, events) => (blank.into(), events.map_or(0, |e| e.total), blank.into(), blank.into()),
-    }
-}
-
 impl Row {
     fn csv(&self) -> String {
         let s = &self.summary;
@@ -86,55 +68,15 @@ impl Row {
     }
 }
 
-/// Refuses a list that names one value twice (as a number: `1e-4` and `0.0001` are one).
-fn refuse_duplicates<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -> Result<(), CliError> {
-    for (k, value) in values.iter().enumerate() {
-        if values[..k].contains(value) {
-            return Err(CliError::Input(format!("{flag}: {value} is given twice")));
-        }
-    }
-    Ok(())
-}
-
-/// One run of the comparison (no checkpoints); an interruption ends the whole command, which
-/// then writes nothing.
-fn simulate_scene(
-    scene: &Scene,
-    plan: &RunPlan,
-    scheme: Scheme,
-    label: &str,
-) -> Result<(Summary, Statistics), CliError> {
-    let Outcome { summary, statistics, interrupted } = session::simulate(scene, plan, scheme, label, None, None)?;
-    if interrupted {
-        return Err(CliError::Stopped(format!(
-            "{} in the run \"{label}\"; validate keeps no checkpoints, so nothing was written",
-            summary.stopped
-        )));
-    }
-    Ok((summary, statistics))
-}
-
 /// Runs the comparison and writes its table.
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates("--dt", &steps)?;
     refuse_duplicates("--seeds", &args.seeds)?;
     let (scene, valid) = args.scene.load()?;
-    if args.seeds.contains(&scene.seed) {
-        return Err(CliError::Input(format!("--seeds: {} is the scene's own seed", scene.seed)));
-    }
     let plan = RunPlan::new(&scene, valid.initial);
     // Each seed's scene is checked (its random placement may not fit) and planned once.
-    let mut reseeded = Vec::with_capacity(args.seeds.len());
-    for &seed in &args.seeds {
-        let scene = Scene { seed, ..scene.clone() };
-        let valid = validate_with(&scene, &args.scene.limits()).map_err(|issues| {
-            let issue = &issues[0];
-            CliError::Input(format!("--seeds {seed}: field `{}`: {}", issue.path, issue.message))
-        })?;
-        let plan = RunPlan::new(&scene, valid.initial);
-        reseeded.push((scene, plan));
-    }
+    let reseeded = reseeded(&scene, &args.seeds, &args.scene.limits())?;
     for &dt in &steps {
         check_dt_for(dt, &scene)?;
     }
@@ -142,23 +84,18 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     session::listen_for_interrupts();
     let directory = PendingDirectory::create(&target, args.force)?;
 
-    let write = |name: &str, scene: &Scene, summary: &Summary, stats: &Statistics| -> anyhow::Result<()> {
-        let dir = directory.path().join(name);
-        std::fs::create_dir(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_run(&dir, scene, summary, stats)?;
-        write_marker(&dir).with_context(|| format!("marking {}", dir.display()))
-    };
-    let (event, event_stats) = simulate_scene(&scene, &plan, Scheme::Event { full_checks: false }, "event")?;
+    let simulate = |scene, plan, scheme, label: &str| simulate_once("validate", scene, plan, scheme, label, None);
+    let (event, event_stats) = simulate(&scene, &plan, Scheme::Event { full_checks: false }, "event")?;
     eprintln!("{}", describe(&event));
-    write("event", &scene, &event, &event_stats)?;
+    write_run_dir(&directory, "event", &scene, &event, &event_stats)?;
     let reference = Profiles::of(&event_stats.fields());
     let mut rows = vec![Row { summary: event, seed: scene.seed, density_l2: Some(0.0), temperature_l2: Some(0.0) }];
     for (reseeded, reseeded_plan) in &reseeded {
         let seed = reseeded.seed;
         let label = format!("event, seed {seed}");
-        let (summary, stats) = simulate_scene(reseeded, reseeded_plan, Scheme::Event { full_checks: false }, &label)?;
+        let (summary, stats) = simulate(reseeded, reseeded_plan, Scheme::Event { full_checks: false }, &label)?;
         eprintln!("{} (seed {seed})", describe(&summary));
-        write(&format!("event-seed-{seed}"), reseeded, &summary, &stats)?;
+        write_run_dir(&directory, &format!("event-seed-{seed}"), reseeded, &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,
@@ -168,12 +105,12 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
         });
     }
     for dt in steps {
-        let (summary, stats) = simulate_scene(&scene, &plan, Scheme::Step { dt }, &format!("step dt = {dt:e} s"))?;
+        let (summary, stats) = simulate(&scene, &plan, Scheme::Step { dt }, &format!("step dt = {dt:e} s"))?;
         for warning in &summary.warnings {
             eprintln!("warning (dt = {dt:e} s): {warning}");
         }
         eprintln!("{}", describe(&summary));
-        write(&format!("step-{dt:e}"), &scene, &summary, &stats)?;
+        write_run_dir(&directory, &format!("step-{dt:e}"), &scene, &summary, &stats)?;
         let profiles = Profiles::of(&stats.fields());
         rows.push(Row {
             summary,
@@ -191,15 +128,7 @@ pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let written = directory.commit()?;
     say(table(&rows).trim_end());
     say(format!("wrote {}", written.join("validate.csv").display()));
-    let early: Vec<String> = rows
-        .iter()
-        .filter(|row| row.summary.stopped != "completed")
-        .map(|row| format!("{} (seed {}): {}", row.summary.scheme, row.seed, row.summary.stopped))
-        .collect();
-    if !early.is_empty() {
-        return Err(CliError::Stopped(early.join("; ")));
-    }
-    Ok(())
+    refuse_early_stops(rows.iter().map(|row| (format!("{} (seed {})", row.summary.scheme, row.seed), &row.summary)))
 }
 
 /// The table for the terminal.

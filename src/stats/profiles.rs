@@ -1,9 +1,11 @@
-//! Vertical profiles per phase (area fraction and temperature against the layer, over all
-//! columns) and their relative L2 distance: how `vibrobed validate` compares two runs.
+//! Vertical profiles per phase (area fraction, temperature and Mach number against the layer,
+//! over all columns) and their relative L2 distance: how `vibrobed validate` and `vibrobed
+//! accuracy` compare two runs.
 
 use super::fields::Fields;
+use super::shocks::mach_profile;
 
-/// Area fraction and temperature per (phase, layer), averaged over the columns.
+/// Area fraction, temperature and Mach number per (phase, layer), averaged over the columns.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Profiles {
     /// Number of phases.
@@ -14,6 +16,9 @@ pub struct Profiles {
     pub area_fraction: Vec<f64>,
     /// Count-weighted mean temperature over the columns in m²/s² (None where no disk was seen).
     pub temperature: Vec<Option<f64>>,
+    /// Count-weighted mean Mach number over the columns (the profile of `shocks.csv`, None where
+    /// no cell has one).
+    pub mach: Vec<Option<f64>>,
 }
 
 impl Profiles {
@@ -21,7 +26,9 @@ impl Profiles {
     pub fn of(fields: &Fields) -> Profiles {
         let mut area_fraction = Vec::with_capacity(fields.phases * fields.layers);
         let mut temperature = Vec::with_capacity(fields.phases * fields.layers);
+        let mut mach = Vec::with_capacity(fields.phases * fields.layers);
         for phase in 0..fields.phases {
+            mach.extend(mach_profile(fields, phase).0);
             for layer in 0..fields.layers {
                 let cells = (0..fields.columns).filter_map(|column| fields.get(phase, column, layer));
                 let (mut nu, mut weight, mut heat) = (0.0, 0.0, 0.0);
@@ -36,7 +43,7 @@ impl Profiles {
                 temperature.push((weight > 0.0).then(|| heat / weight));
             }
         }
-        Profiles { phases: fields.phases, layers: fields.layers, area_fraction, temperature }
+        Profiles { phases: fields.phases, layers: fields.layers, area_fraction, temperature, mach }
     }
 
     /// Value at (phase, layer), with layers beyond the table reading as empty.
@@ -48,6 +55,10 @@ impl Profiles {
         if layer < self.layers { self.temperature[phase * self.layers + layer] } else { None }
     }
 
+    fn mach_at(&self, phase: usize, layer: usize) -> Option<f64> {
+        if layer < self.layers { self.mach[phase * self.layers + layer] } else { None }
+    }
+
     /// |self − reference|₂ / |reference|₂ of the area-fraction profiles (None if the phases
     /// differ or the reference is empty).
     pub fn area_fraction_distance(&self, reference: &Profiles) -> Option<f64> {
@@ -57,6 +68,11 @@ impl Profiles {
     /// The same for the temperature profiles, over the (phase, layer) where both have one.
     pub fn temperature_distance(&self, reference: &Profiles) -> Option<f64> {
         self.distance(reference, |p, k, l| p.temperature_at(k, l))
+    }
+
+    /// The same for the Mach-number profiles, over the (phase, layer) where both have one.
+    pub fn mach_distance(&self, reference: &Profiles) -> Option<f64> {
+        self.distance(reference, |p, k, l| p.mach_at(k, l))
     }
 
     fn distance(&self, reference: &Profiles, value: impl Fn(&Profiles, usize, usize) -> Option<f64>) -> Option<f64> {
@@ -82,6 +98,10 @@ mod tests {
     use crate::stats::fields::CellField;
 
     fn fields(values: &[(f64, Option<f64>)]) -> Fields {
+        with_mach(values, &vec![None; values.len()])
+    }
+
+    fn with_mach(values: &[(f64, Option<f64>)], mach: &[Option<f64>]) -> Fields {
         let cells = values
             .iter()
             .enumerate()
@@ -95,7 +115,7 @@ mod tests {
                 velocity_m_s: None,
                 temperature_m2_s2: t,
                 sound_speed_m_s: None,
-                mach: None,
+                mach: mach[layer],
                 jammed: false,
             })
             .collect();
@@ -111,5 +131,14 @@ mod tests {
         assert!((other.area_fraction_distance(&reference).unwrap() - expected).abs() < 1e-15);
         // Only layer 0 has a temperature in both.
         assert_eq!(other.temperature_distance(&reference), Some(0.0));
+    }
+
+    #[test]
+    fn mach_profiles_are_compared_where_both_have_one() {
+        let reference = Profiles::of(&with_mach(&[(0.6, Some(1.0)), (0.8, Some(2.0))], &[Some(0.5), Some(2.0)]));
+        let other = Profiles::of(&with_mach(&[(0.6, Some(1.0)), (0.8, Some(2.0))], &[Some(1.0), None]));
+        assert_eq!(reference.mach, vec![Some(0.5), Some(2.0)]);
+        assert_eq!(reference.mach_distance(&reference), Some(0.0));
+        assert_eq!(other.mach_distance(&reference), Some(1.0));
     }
 }

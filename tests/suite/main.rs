@@ -4,6 +4,7 @@
 
 mod common;
 
+mod accuracy;
 mod bad_corpus;
 mod bad_input;
 mod cli_run;
