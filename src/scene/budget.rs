@@ -241,12 +241,14 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     // calendar.rs TreeCalendar::with_keys(n + 2): 2 · next_pow2(n + 2) nodes of u128.
     part("event calendar (event/calendar.rs)", Kind::Event, 2.0 * next_power_of_two(n + 2.0) * 16.0);
     // step/scheme.rs: position, velocity (16 B each), spin, clock (8 B), used (1 B), contacts
-    // (~40 B), frame copies (32 B); step/cells.rs: `cell_of`, `members` (4 B a disk) and
-    // `start`, `fill` (4 B a cell each) over at most the span of the container and the plate.
+    // (~40 B), frame copies (32 B); step/neighbours.rs: `anchor`, `folded` (16 B each) and
+    // `pairs` (8 B a pair, about 2.6 a disk in a bed with the 0.5 d skin: 8 counted); step/cells.rs:
+    // `cell_of`, `members` (4 B a disk) and `start`, `fill` (4 B a cell each) over at most the
+    // span of the container and the plate.
     part(
-        "step scheme per-disk state (step/scheme.rs)",
+        "step scheme per-disk state (step/scheme.rs, step/neighbours.rs)",
         Kind::Step,
-        n * (16.0 * 2.0 + 8.0 * 2.0 + 1.0 + 40.0 + 32.0 + 8.0),
+        n * (16.0 * 2.0 + 8.0 * 2.0 + 1.0 + 40.0 + 32.0 + 8.0 + 16.0 * 2.0 + 8.0 * 8.0),
     );
     part("step scheme cell list (step/cells.rs)", Kind::Step, cells * 8.0);
     // initial.rs: the initial disks (40 B each), and for Random the placement's grid of 1 d

@@ -1,6 +1,6 @@
-//! The time-driven scheme's cell list: rebuilt from scratch at the start of every step by a
-//! counting sort, with cells at least as large as the step asks for, so that every pair that
-//! can touch within the step sits in neighbouring cells.
+//! The cell list the time-driven scheme's neighbour list is built from: rebuilt from scratch
+//! at each build by a counting sort, with cells at least as large as the list's cutoff, so
+//! that every pair within the cutoff sits in neighbouring cells.
 //!
 //! Unlike the event engine's grid it has no per-cell capacity: a step may leave disks
 //! overlapping, and any number of centres may share a cell.
@@ -92,21 +92,8 @@ impl CellList {
     }
 
     /// Number of cells.
-    #[cfg(test)]
     pub fn cell_count(&self) -> usize {
         self.columns * self.rows
-    }
-
-    /// Every disk, grouped by cell (cells in increasing order).
-    #[inline]
-    pub fn disks_by_cell(&self) -> &[u32] {
-        &self.members
-    }
-
-    /// The cell disk `i` was binned into.
-    #[inline]
-    pub fn cell_of(&self, i: usize) -> usize {
-        self.cell_of[i] as usize
     }
 
     /// The disks in cell `cell`.

@@ -9,17 +9,27 @@
 //!
 //! # One step, from t to t + h (h = dt, shorter only for the run's last step)
 //! Steps start at t_k = k·dt exactly (k·dt is computed, not accumulated).
-//! 1. **Detect.** All disks are at time t. A cell list (rebuilt every step, cells at least
-//!    d + 2 v_max h wide, so that every pair that can close its gap within the step sits in
-//!    neighbouring cells) gives the candidate pairs. Each pair, each side wall, the plate and
-//!    the lid are asked for the time τ ∈ [0, h) of their first contact *while approaching*,
-//!    by the shared predictors of `predict/`: disk–disk by the stable quadratic (relative
-//!    motion is linear under gravity), side walls linearly, the plate and lid by the drive's
-//!    predictor (the exact quadratic for a fixed container; for z_p = A sin ωt the guaranteed
-//!    earliest-root search of `predict/disk_plate.rs`, with the horizon h). A contact whose
+//! 1. **Detect.** All disks are at time t. A Verlet neighbour list (`neighbours.rs`) gives the
+//!    candidate pairs: every pair closer than d + S when it was built (S = 0.5 d, or 2 D_v h if
+//!    that is larger), kept over many steps and rebuilt from a cell list only once
+//!    D_u + D_v h > S, D_u and D_v the diagonals of the bounding boxes of the disks'
+//!    displacements since the build and of their velocities. No pair outside the list can then
+//!    overlap at t or touch within the step (the argument is in `neighbours.rs`). A listed pair
+//!    is asked only if it may overlap or closes in fast enough to touch within h (with
+//!    b = dr·dv and c = |dr|² − d², c < 0, or b < 0 and c < −2bh), a surface only by a disk that
+//!    can reach it within h (|vₓ| h from a side wall; for the plate and lid, its vertical speed
+//!    plus the plate's peak speed, and gravity plus the plate's peak acceleration); both bounds
+//!    are widened by 10⁻⁹ so that round-off cannot drop a contact. Those are asked for the
+//!    time τ ∈ [0, h) of their first contact *while approaching*, by the shared predictors of
+//!    `predict/`: disk–disk by the stable quadratic (relative motion is linear under gravity),
+//!    side walls linearly, the plate and lid by the drive's predictor (the exact quadratic for
+//!    a fixed container; for z_p = A sin ωt the guaranteed earliest-root search of
+//!    `predict/disk_plate.rs`, with the horizon h). A contact whose
 //!    time is h or later belongs to the next step. Pairs or disk–surface pairs already
 //!    overlapping and approaching at t get τ = 0 (they collide at the step's start);
-//!    overlapping and receding ones are left alone.
+//!    overlapping and receding ones are left alone. What is found does not depend on the list,
+//!    the bounds or the order in which pairs are asked: they only skip pairs and surfaces that
+//!    cannot contribute, and step 2 sorts by a total order.
 //! 2. **Order.** The contacts are sorted by τ. Ties, which in practice are the contacts found
 //!    overlapping at the step's start (all τ = 0), go deepest overlap first, then by the lower
 //!    disk number, then pairs (by partner number) before left wall, right wall, plate, lid.
@@ -65,6 +75,14 @@
 //! paper's scene, once the layer has landed (first two cycles from rest), about 400 pairs overlap
 //! at every step end with dt = 1e-5 s (deepest 0.22 d), and about 13 with dt = 1e-6 s (0.018 d).
 //!
+//! # Cost
+//! Per step, in the paper's scene: one pass over the listed pairs (about 2.6 per disk with
+//! S = 0.5 d) and one over the disks, the sort of the step's few hundred contacts, their
+//! collisions and the drift; a rebuild (cell list and pair scan) every ~20 steps at
+//! dt = 1e-5 s and ~100 at 2e-6 s. Nothing is allocated per step: the list, the contacts and
+//! the scratch of close pairs keep their buffers (they grow only when a step needs more than
+//! any before). The choice of S and the measurements are in `validation/accuracy/lammps/`.
+//!
 //! # Frames
 //! Frames come at exactly the event scheme's times ([`Schedule`]: the first at the end of the
 //! transient, then every sampling period / frames per period, `Derived::frames` of them), to
@@ -88,6 +106,7 @@
 //! container overlaps.
 
 mod cells;
+mod neighbours;
 mod scheme;
 
 pub use scheme::{OVERLAP_TOLERANCE_D, StepperState};
@@ -104,6 +123,10 @@ use crate::resumable::{Resumable, fraction_of, run_to_end};
 use crate::scene::model::Scene;
 use scheme::{StepSetup, Stepper};
 use serde::{Deserialize, Serialize};
+
+/// Relative margin by which the scheme's cheap bounds (neighbour cutoff, which pairs and
+/// surfaces are asked) are widened, so that round-off never hides a contact.
+const ROUND_OFF_MARGIN: Real = 1e-9;
 
 /// Deepest overlap of a run, in d, above which it warns (stderr and summary.json `warnings`):
 /// its disks then collide at places hard disks never reach, a sign that dt is too long.
@@ -308,5 +331,53 @@ impl EffectVisitor for Start<'_> {
             dt: self.dt,
             end_time: world.schedule.end_time,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observer::Silent;
+    use crate::scene::load::load_scene;
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+
+    thread_local! {
+        /// Allocations made by this thread (each test runs on its own).
+        static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    }
+
+    /// The system allocator, counting allocations per thread.
+    struct Counting;
+
+    // SAFETY: every call is forwarded to the system allocator unchanged.
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            ALLOCATIONS.with(|count| count.set(count.get() + 1));
+            // SAFETY: the caller's guarantees for `layout` are the system allocator's.
+            unsafe { System.alloc(layout) }
+        }
+
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            // SAFETY: `ptr` came from `alloc` above, that is from the system allocator.
+            unsafe { System.dealloc(ptr, layout) }
+        }
+    }
+
+    #[global_allocator]
+    static ALLOCATOR: Counting = Counting;
+
+    /// Once its buffers have grown, the paper scene's steps allocate nothing: over 1000 steps
+    /// (neighbour-list rebuilds, hundreds of contacts and collisions a step, frames) only the
+    /// rare growth of a buffer past its largest size so far.
+    #[test]
+    fn steps_allocate_nothing_once_warm() {
+        let scene = load_scene(None, &["run.transient_cycles=0".into(), "run.cycles=1".into()]).expect("valid scene");
+        let mut run = start_step(&scene, &RunPlan::of(&scene), 1e-5, &StepOptions::default());
+        run.advance(&mut Silent, 0.01, &|| false, None);
+        let before = ALLOCATIONS.with(Cell::get);
+        run.advance(&mut Silent, 0.02, &|| false, None);
+        let allocations = ALLOCATIONS.with(Cell::get) - before;
+        assert!(allocations <= 10, "{allocations} allocations in 1000 steps");
     }
 }

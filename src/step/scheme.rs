@@ -2,8 +2,8 @@
 //! a time by detect → sort → collide (each disk at most once) → drift. The rules are in the
 //! module doc of [`crate::step`].
 
-use super::cells::CellList;
-use super::{StepCollisions, StepStop};
+use super::neighbours::NeighbourList;
+use super::{ROUND_OFF_MARGIN, StepCollisions, StepStop};
 use crate::math::{Real, Vec2};
 use crate::observer::{Frame, Observer};
 use crate::physics::boundary::{Container, Periodic, Periods, Surface};
@@ -22,6 +22,9 @@ use crate::scene::initial::InitialDisk;
 /// Overlaps shallower than this fraction of a diameter are round-off, not counted as
 /// overlapping (they still enter the deepest overlap).
 pub const OVERLAP_TOLERANCE_D: Real = 1e-10;
+
+/// The neighbour list's skin, in d (chosen by measurement: see `validation/accuracy/lammps/`).
+const SKIN_D: Real = 0.5;
 
 /// The container and run parameters the stepper needs, all SI.
 #[derive(Debug, Clone, Copy)]
@@ -52,7 +55,8 @@ struct StepContact {
 }
 
 /// Everything of a stepper that changes as it runs, between two steps, exactly: with the scene
-/// it continues the run bit for bit (a checkpoint). The cells and contacts are rebuilt each step.
+/// it continues the run bit for bit (a checkpoint). The contacts are found anew each step, the
+/// neighbour list after a restore.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct StepperState {
     position: Vec<Vec2>,
@@ -90,7 +94,9 @@ pub(crate) struct Stepper<R, T, D> {
     clock: Vec<Real>,
     /// Whether the disk has collided in the current step.
     used: Vec<bool>,
-    cells: CellList,
+    neighbours: NeighbourList,
+    /// Scratch: the listed pairs close enough to be asked in the current step.
+    close: Vec<u32>,
     periods: Periods,
     contacts: Vec<StepContact>,
     /// The structured bottom (None: flat).
@@ -127,7 +133,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
             spin: initial.iter().map(|k| k.spin).collect(),
             clock: vec![0.0; n],
             used: vec![false; n],
-            cells: CellList::new(setup.world.width, setup.world.height, setup.world.periodic),
+            neighbours: NeighbourList::new(
+                setup.world.width,
+                setup.world.height,
+                setup.world.periodic,
+                SKIN_D * 2.0 * setup.world.disk.radius,
+            ),
+            close: Vec::new(),
             periods: Periods::new(setup.world.width, setup.world.height, setup.world.periodic),
             contacts: Vec::new(),
             profile: setup.world.structure.map(|shape| Profile::new(shape, setup.world.width)),
@@ -176,6 +188,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         }
         self.clock.iter_mut().for_each(|c| *c = 0.0);
         (self.position, self.velocity, self.spin) = (state.position, state.velocity, state.spin);
+        self.neighbours.invalidate();
         self.frames_taken = state.frames_taken;
         self.steps = state.steps;
         self.now = state.now;
@@ -258,102 +271,137 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     fn step(&mut self, h: Real, observer: &mut dyn Observer) {
         self.survey(h);
         let mut contacts = std::mem::take(&mut self.contacts);
-        // By time; ties (contacts overlapping at the step's start all have τ = 0) deepest
-        // first, then by disk numbers: deterministic, and no contact is starved for ever.
-        contacts.sort_unstable_by(|a, b| {
-            a.tau
-                .total_cmp(&b.tau)
-                .then(b.depth.total_cmp(&a.depth))
-                .then(a.first.cmp(&b.first))
-                .then(a.with.cmp(&b.with))
-        });
+        order(&mut contacts);
         for contact in &contacts {
             while self.setup.world.schedule.frame_time(self.frames_taken) - self.now <= contact.tau {
                 self.emit_frame(self.setup.world.schedule.frame_time(self.frames_taken) - self.now, observer);
             }
-            let first = contact.first as usize;
-            let partner = match contact.with {
-                With::Disk(j) => Some(j as usize),
-                _ => None,
-            };
-            if self.used[first] || partner.is_some_and(|j| self.used[j]) {
-                self.unprocessed_contacts += 1;
-                continue;
-            }
-            match contact.with {
-                With::Disk(j) => self.collide_pair(first, j as usize, contact.tau, observer),
-                With::Surface(surface) => self.collide_surface(first, surface, contact.tau, observer),
-            }
+            self.process(contact, observer);
         }
         contacts.clear();
         self.contacts = contacts;
         while self.setup.world.schedule.frame_time(self.frames_taken) - self.now < h {
             self.emit_frame(self.setup.world.schedule.frame_time(self.frames_taken) - self.now, observer);
         }
-        let (width, periodic) = (self.setup.world.width, self.setup.world.periodic);
+        self.drift_all(h);
+    }
+
+    /// Collides `contact` unless one of its disks has already collided in this step.
+    fn process(&mut self, contact: &StepContact, observer: &mut dyn Observer) {
+        let first = contact.first as usize;
+        let partner = match contact.with {
+            With::Disk(j) => Some(j as usize),
+            _ => None,
+        };
+        if self.used[first] || partner.is_some_and(|j| self.used[j]) {
+            self.unprocessed_contacts += 1;
+            return;
+        }
+        match contact.with {
+            With::Disk(j) => self.collide_pair(first, j as usize, contact.tau, observer),
+            With::Surface(surface) => self.collide_surface(first, surface, contact.tau, observer),
+        }
+    }
+
+    /// Moves every disk in free flight from its stored state to the step's end, `h` after its
+    /// start, folded back into the box on periodic axes.
+    fn drift_all(&mut self, h: Real) {
+        let (width, height, periodic) = (self.setup.world.width, self.setup.world.height, self.setup.world.periodic);
         for i in 0..self.position.len() {
             let (p, v) = self.drift(i, h);
-            self.position[i] = wrap(p, width, self.setup.world.height, periodic);
+            self.position[i] = wrap(p, width, height, periodic);
+            self.neighbours.record_fold(i, p - self.position[i]);
             self.velocity[i] = v;
             self.clock[i] = 0.0;
             self.used[i] = false;
         }
     }
 
-    /// Bins the disks (all at the step's start), books overlaps of this state, and collects
-    /// the contacts predicted within `h` (none for h = 0).
+    /// Books the overlaps of the state at the step's start and collects the contacts predicted
+    /// within `h` (none for h = 0).
     fn survey(&mut self, h: Real) {
-        let r = self.setup.world.disk.radius;
-        let sigma = 2.0 * r;
-        let tolerance = OVERLAP_TOLERANCE_D * sigma;
-        let speed = self.velocity.iter().map(|v| v.norm()).fold(0.0, Real::max);
-        // Two disks close in by at most 2 v_max h within the step (gravity cancels).
-        self.cells.rebuild(&self.position, sigma + 2.0 * speed * h);
+        let sigma = 2.0 * self.setup.world.disk.radius;
+        self.neighbours.update(&self.position, &self.velocity, sigma, h);
         let mut contacts = std::mem::take(&mut self.contacts);
-        let mut deepest: Real = 0.0;
-        // Disks in cell order; the block of neighbouring cells is found once per occupied cell.
-        let (mut block, mut count, mut current) = ([0; 9], 0, usize::MAX);
-        for &i in self.cells.disks_by_cell() {
-            let cell = self.cells.cell_of(i as usize);
-            if cell != current {
-                (block, count) = self.cells.block(cell);
-                current = cell;
-            }
-            let (pi, vi) = (self.position[i as usize], self.velocity[i as usize]);
-            for &other in &block[..count] {
-                for &j in self.cells.members(other) {
-                    if j <= i {
-                        continue;
-                    }
-                    let dr = self.periods.nearest_image(self.position[j as usize] - pi);
-                    let depth = sigma - dr.norm();
-                    if depth > 0.0 {
-                        deepest = deepest.max(depth);
-                        self.overlapping_pairs += u64::from(depth > tolerance);
-                    }
-                    if let Some(tau) = time_to_contact(dr, self.velocity[j as usize] - vi, sigma)
-                        && tau < h
-                    {
-                        contacts.push(StepContact { tau, depth, first: i, with: With::Disk(j) });
-                    }
-                }
-            }
-        }
-        for i in 0..self.position.len() {
-            let depth = self.boundaries(i, h, &mut contacts);
-            if depth > 0.0 {
-                deepest = deepest.max(depth);
-                self.container_overlaps += u64::from(depth > tolerance);
-            }
-        }
+        let deepest = self.pair_contacts(h, &mut contacts).max(self.container_contacts(h, &mut contacts));
         self.max_overlap = self.max_overlap.max(deepest);
         self.contacts = contacts;
     }
 
-    /// Pushes disk `i`'s contacts with the container within `h`; returns how deep it reaches
-    /// into the container now (≤ 0 if not).
+    /// Pushes the contacts of the listed pairs within `h` and books the overlapping pairs;
+    /// returns the deepest pair overlap (0 if none).
+    fn pair_contacts(&mut self, h: Real, contacts: &mut Vec<StepContact>) -> Real {
+        let sigma = 2.0 * self.setup.world.disk.radius;
+        let tolerance = OVERLAP_TOLERANCE_D * sigma;
+        let close = self.close_pairs(h);
+        let (mut deepest, mut overlapping): (Real, u64) = (0.0, 0);
+        for &k in &close {
+            let [i, j] = self.neighbours.pairs()[k as usize];
+            let (dr, dv) = self.separation(i as usize, j as usize);
+            let depth = sigma - dr.norm();
+            if depth > 0.0 {
+                deepest = deepest.max(depth);
+                overlapping += u64::from(depth > tolerance);
+            }
+            if let Some(tau) = time_to_contact(dr, dv, sigma)
+                && tau < h
+            {
+                contacts.push(StepContact { tau, depth, first: i, with: With::Disk(j) });
+            }
+        }
+        self.close = close;
+        self.overlapping_pairs += overlapping;
+        deepest
+    }
+
+    /// The listed pairs (indexes into the list) that may overlap now or touch within `h`: with
+    /// b = dr·dv and c = |dr|² − σ², a pair overlaps only if c < 0, and touches at τ < h only
+    /// if b < 0 and c = −2bτ − |dv|²τ² < −2bh (the bound of `time_to_contact_within`, with
+    /// margins that round-off cannot cross). Without branches, so that the few close pairs
+    /// cost no mispredictions.
+    fn close_pairs(&mut self, h: Real) -> Vec<u32> {
+        let sigma = 2.0 * self.setup.world.disk.radius;
+        let (overlap_bound, touch_bound) = (sigma * sigma * ROUND_OFF_MARGIN, -2.0 * h * (1.0 + ROUND_OFF_MARGIN));
+        let mut close = std::mem::take(&mut self.close);
+        close.resize(self.neighbours.pairs().len(), 0);
+        let mut count = 0;
+        for (k, &[i, j]) in self.neighbours.pairs().iter().enumerate() {
+            let (dr, dv) = self.separation(i as usize, j as usize);
+            let (b, c) = (dr.dot(&dv), dr.norm_squared() - sigma * sigma);
+            close[count] = k as u32;
+            count += usize::from((c < overlap_bound) | ((b < 0.0) & (c <= touch_bound * b)));
+        }
+        close.truncate(count);
+        close
+    }
+
+    /// The separation xⱼ − xᵢ (nearest image) and relative velocity vⱼ − vᵢ of disks i and j.
+    #[inline(always)]
+    fn separation(&self, i: usize, j: usize) -> (Vec2, Vec2) {
+        (self.periods.nearest_image(self.position[j] - self.position[i]), self.velocity[j] - self.velocity[i])
+    }
+
+    /// Pushes the disks' contacts with the container within `h` and books the disks reaching
+    /// into it; returns the deepest of those overlaps (0 if none).
+    fn container_contacts(&mut self, h: Real, contacts: &mut Vec<StepContact>) -> Real {
+        let tolerance = OVERLAP_TOLERANCE_D * 2.0 * self.setup.world.disk.radius;
+        let plate = self.drive.height(self.now);
+        let (mut deepest, mut overlapping): (Real, u64) = (0.0, 0);
+        for i in 0..self.position.len() {
+            let depth = self.boundaries(i, h, plate, contacts);
+            if depth > 0.0 {
+                deepest = deepest.max(depth);
+                overlapping += u64::from(depth > tolerance);
+            }
+        }
+        self.container_overlaps += overlapping;
+        deepest
+    }
+
+    /// Pushes disk `i`'s contacts with the container within `h`, the plate's mean level being
+    /// at `plate` now; returns how deep it reaches into the container now (≤ 0 if not).
     #[inline]
-    fn boundaries(&self, i: usize, h: Real, contacts: &mut Vec<StepContact>) -> Real {
+    fn boundaries(&self, i: usize, h: Real, plate: Real, contacts: &mut Vec<StepContact>) -> Real {
         let r = self.setup.world.disk.radius;
         let (p, v) = (self.position[i], self.velocity[i]);
         let mut push = |tau: Option<Real>, depth: Real, with: With| {
@@ -367,17 +415,19 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
         if !self.setup.world.periodic.x {
             let (left, right) = (r - p.x, p.x + r - self.setup.world.width);
             depth = depth.max(left).max(right);
-            push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::Surface(Surface::LeftWall));
-            push(
-                time_to_vertical_wall(p.x, v.x, r, self.setup.world.width, false),
-                right,
-                With::Surface(Surface::RightWall),
-            );
+            // A wall is asked only by a disk that can reach it within the step.
+            let sweep = v.x.abs() * h * (1.0 + ROUND_OFF_MARGIN);
+            if -left <= sweep {
+                push(time_to_vertical_wall(p.x, v.x, r, 0.0, true), left, With::Surface(Surface::LeftWall));
+            }
+            if -right <= sweep {
+                let width = self.setup.world.width;
+                push(time_to_vertical_wall(p.x, v.x, r, width, false), right, With::Surface(Surface::RightWall));
+            }
         }
         if !self.setup.world.periodic.z {
             let t = self.now;
             let g = self.setup.world.gravity;
-            let plate = self.drive.height(t);
             let (floor_gap, lid_gap) = (p.y - r - plate, plate + self.setup.world.height - p.y - r);
             depth = depth.max(-lid_gap);
             // How far the gap to a surface can close within the step: only then is it searched.
@@ -394,17 +444,18 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
                         );
                     }
                 }
-                Some(profile) => {
+                // Farther above the bumps than `reach`, the disk neither touches the structure
+                // within the step nor reaches into it now (its gap to every piece is positive).
+                Some(profile) if floor_gap - profile.shape.height <= reach => {
                     let into = profile.overlap(p.x, p.y - plate, r);
                     depth = depth.max(into);
-                    if floor_gap - profile.shape.height <= reach {
-                        let sweep = v.x.abs() * h;
-                        for feature in profile.features_in(p.x - sweep, p.x + sweep, r) {
-                            let (tau, surface) = time_to_feature(&self.drive, t, profile, feature, (p, v), g, r, h);
-                            push(tau, into, With::Surface(surface));
-                        }
+                    let sweep = v.x.abs() * h;
+                    for feature in profile.features_in(p.x - sweep, p.x + sweep, r) {
+                        let (tau, surface) = time_to_feature(&self.drive, t, profile, feature, (p, v), g, r, h);
+                        push(tau, into, With::Surface(surface));
                     }
                 }
+                Some(_) => {}
             }
             if lid_gap <= reach {
                 push(
@@ -514,6 +565,14 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor> Stepper<R, T, D> {
     pub fn frames_taken(&self) -> u64 {
         self.frames_taken
     }
+}
+
+/// Sorts contacts by time; ties (contacts overlapping at the step's start all have τ = 0)
+/// deepest first, then by disk numbers: deterministic, and no contact is starved for ever.
+fn order(contacts: &mut [StepContact]) {
+    contacts.sort_unstable_by(|a, b| {
+        a.tau.total_cmp(&b.tau).then(b.depth.total_cmp(&a.depth)).then(a.first.cmp(&b.first)).then(a.with.cmp(&b.with))
+    });
 }
 
 /// `p` brought back into the box on periodic axes (a disk moves less than a period per step).
