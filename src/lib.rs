@@ -6,6 +6,7 @@ pub mod checkpoint;
 pub mod cli;
 pub mod event;
 pub mod math;
+pub mod memory;
 pub mod movie;
 pub mod observer;
 pub mod output;

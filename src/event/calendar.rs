@@ -3,6 +3,7 @@
 //! can check the fast one.
 
 use crate::math::Real;
+use crate::memory::huge_vec;
 use nohash_hasher::BuildNoHashHasher;
 use priority_queue::PriorityQueue;
 use std::cmp::{Ordering, Reverse};
@@ -94,7 +95,7 @@ impl Calendar for TreeCalendar {
     fn with_keys(keys: usize) -> Self {
         let leaves = keys.max(2).next_power_of_two();
         // Padding keys beyond `keys` stay at +∞ forever.
-        let mut nodes = vec![0; 2 * leaves];
+        let mut nodes = huge_vec(2 * leaves, 0);
         for key in 0..leaves {
             nodes[leaves + key] = pack(Real::INFINITY, key);
         }

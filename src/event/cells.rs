@@ -1,8 +1,17 @@
 //! The cell list of the event engine: a fixed grid in the lab frame, cells at least one
 //! diameter wide, so that a disk can only touch disks in its own and the 8 surrounding cells.
 
-use crate::math::Real;
+use crate::math::{Real, prefetch};
+use crate::memory::huge_vec;
 use crate::physics::boundary::{Periodic, cell_block};
+
+/// Most slots a cell can have: cells are narrower than two diameters either way (see
+/// [`Grid::new`]), so 3 × 3 sub-cells of diagonal below d, plus one.
+pub const MAX_CAPACITY: usize = 10;
+
+/// Room for the members of a block of 9 cells as [`Grid::gather`] copies them (whole rows of
+/// [`MAX_CAPACITY`] slots, the last one starting at most 8 full cells in).
+pub const GATHERED: usize = 9 * MAX_CAPACITY + MAX_CAPACITY;
 
 /// The members of every cell of a [`Grid`], as a checkpoint holds them.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
@@ -45,6 +54,7 @@ impl Grid {
         let (cell_width, cell_height) = (width / columns as Real, (top - bottom) / rows as Real);
         let per_side = |length: Real| (length * std::f64::consts::SQRT_2 / min_size).ceil() as usize;
         let capacity = per_side(cell_width) * per_side(cell_height) + 1;
+        assert!(capacity <= MAX_CAPACITY, "cells narrower than 2 d hold at most {MAX_CAPACITY} centres");
         Grid {
             columns,
             rows,
@@ -53,8 +63,9 @@ impl Grid {
             bottom,
             wraps,
             capacity,
-            slots: vec![u32::MAX; columns * rows * capacity],
-            counts: vec![0; columns * rows],
+            // MAX_CAPACITY slots of slack after the last cell, read (never used) by `gather`.
+            slots: huge_vec(columns * rows * capacity + MAX_CAPACITY, u32::MAX),
+            counts: huge_vec(columns * rows, 0),
         }
     }
 
@@ -67,21 +78,23 @@ impl Grid {
 
     /// Who is in which cell and slot, exactly (for a checkpoint).
     pub fn save(&self) -> GridMembers {
-        GridMembers { slots: self.slots.clone(), counts: self.counts.clone() }
+        GridMembers { slots: self.slots[..self.counts.len() * self.capacity].to_vec(), counts: self.counts.clone() }
     }
 
     /// Puts back the members saved by [`Grid::save`] from a grid of the same shape.
     pub fn restore(&mut self, members: GridMembers) -> Result<(), String> {
-        if members.slots.len() != self.slots.len() || members.counts.len() != self.counts.len() {
+        let used = self.counts.len() * self.capacity;
+        if members.slots.len() != used || members.counts.len() != self.counts.len() {
             return Err(format!(
                 "the cell grid has {} cells and {} slots, the checkpoint {} and {}",
                 self.counts.len(),
-                self.slots.len(),
+                used,
                 members.counts.len(),
                 members.slots.len()
             ));
         }
-        (self.slots, self.counts) = (members.slots, members.counts);
+        self.slots[..used].copy_from_slice(&members.slots);
+        self.counts.copy_from_slice(&members.counts);
         Ok(())
     }
 
@@ -134,6 +147,41 @@ impl Grid {
     pub fn members(&self, cell: usize) -> &[u32] {
         let base = cell * self.capacity;
         &self.slots[base..base + self.counts[cell] as usize]
+    }
+
+    /// The members of `cells`, in order, copied into the front of `into`; returns how many.
+    /// Every cell's slots are copied whole (a fixed-size copy) and the end advanced by its count,
+    /// so that the copy has no branch on how full the cells are.
+    #[inline(always)]
+    pub fn gather(&self, cells: &[usize], into: &mut [u32; GATHERED]) -> usize {
+        let mut end = 0;
+        for &cell in cells {
+            let base = cell * self.capacity;
+            into[end..end + MAX_CAPACITY].copy_from_slice(&self.slots[base..base + MAX_CAPACITY]);
+            end += self.counts[cell] as usize;
+        }
+        end
+    }
+
+    /// Starts loading the counts and slots of `cells` (a hint for a coming [`Grid::gather`]).
+    #[inline]
+    pub fn prefetch(&self, cells: &[usize]) {
+        for &cell in cells {
+            prefetch(&self.counts[cell]);
+            prefetch(&self.slots[cell * self.capacity]);
+        }
+    }
+
+    /// Whether no separation between a disk in the block `columns × rows` and one in a cell
+    /// next to the block's middle reaches half a period: the block lies inside the grid
+    /// (unwrapped), and each periodic axis has at least 4 cells, so such separations, under
+    /// two cells, stay below half its length. The nearest image is then the separation itself.
+    #[inline]
+    pub fn unfolded(&self, columns: (isize, isize), rows: (isize, isize)) -> bool {
+        let fits = |range: (isize, isize), n: usize, periodic: bool| {
+            range.0 >= 0 && range.1 < n as isize && (!periodic || n >= 4)
+        };
+        fits(columns, self.columns, self.wraps.x) && fits(rows, self.rows, self.wraps.z)
     }
 
     /// The cells of the block `columns × rows` (inclusive ranges of at most three, wrapped on

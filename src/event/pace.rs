@@ -127,6 +127,14 @@ impl Progress {
         self.pace.hit(disk);
     }
 
+    /// Starts loading `disk`'s count (a hint for a coming [`Progress::hit`]).
+    #[inline]
+    pub fn prefetch(&self, disk: usize) {
+        if let Some(count) = self.pace.hits.get(disk) {
+            crate::math::prefetch(count);
+        }
+    }
+
     /// After `total` events at simulated time `now`: once `window` events have passed since the
     /// window began, judges it (a stall if it covered less than `stall_span` seconds, else its
     /// pace) and begins the next.

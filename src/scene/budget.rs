@@ -227,16 +227,16 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     let capacity = per_side(w / columns) * per_side((h + 2.0 * amplitude_d) / rows) + 1.0;
     let cells = columns * rows;
     part("event cell grid (event/cells.rs Grid)", Kind::Event, cells * (capacity * 4.0 + 4.0));
-    // event/engine/: `disks` (disk.rs Disk, 64 B, one cache line), `booked` (8 B), `plans`
-    // (predict.rs Plan, 32 B), collapse.rs `bursts` (80 B, none in a lossless scene), pace.rs
+    // event/engine/: `disks` (disk.rs Disk, 64 B, one cache line), `booked` (8 B) and
+    // collapse.rs `bursts` (80 B; neither in a lossless scene), `plans` (predict.rs Plan, 32 B), pace.rs
     // `hits` (4 B), the frame buffers (positions, velocities, spins: 40 B) and `final_state`
     // (40 B); the structured bottom's per-column feature ranges (8 B a column).
     let structure = if matches!(scene.bottom, Bottom::Structured { .. }) { columns * 8.0 } else { 0.0 };
-    let bursts = if scene.dissipative() { 80.0 } else { 0.0 };
+    let bursts_and_booked = if scene.dissipative() { 80.0 + 8.0 } else { 0.0 };
     part(
         "event per-disk state (event/engine/)",
         Kind::Event,
-        n * (64.0 + 8.0 + 32.0 + bursts + 4.0 + 80.0) + structure,
+        n * (64.0 + 32.0 + bursts_and_booked + 4.0 + 80.0) + structure,
     );
     // calendar.rs TreeCalendar::with_keys(n + 2): 2 · next_pow2(n + 2) nodes of u128.
     part("event calendar (event/calendar.rs)", Kind::Event, 2.0 * next_power_of_two(n + 2.0) * 16.0);

@@ -79,7 +79,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
             Contact::Disk { partner, stamp } => {
                 let j = partner as usize;
+                self.prefetch_neighbourhood(i);
                 if self.disks[j].stamp == stamp {
+                    self.prefetch_neighbourhood(j);
                     self.collide_pair(i, j, observer)
                 } else {
                     self.counters.stale += 1;

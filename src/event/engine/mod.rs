@@ -30,7 +30,8 @@ use super::collapse::{CollapseLog, CollapseRules, ROUND_OFF_ULPS};
 use super::counters::Counters;
 use super::instant::InstantList;
 use super::pace::Progress;
-use crate::math::{Real, Vec2};
+use crate::math::{Real, Vec2, prefetch};
+use crate::memory::{huge_vec, huge_vec_with_capacity};
 use crate::observer::Observer;
 use crate::physics::boundary::{Container, Periods};
 use crate::physics::collide::Motion;
@@ -94,6 +95,8 @@ pub struct Engine<R, T, D, C> {
     setup: EngineSetup,
     disks: Vec<Disk>,
     /// Of each resting disk: the time up to which the bottom's work on it is in the ledger.
+    /// Empty in a lossless scene, where no disk ever comes to rest (no resting speed, no
+    /// collapse to settle).
     booked: Vec<Real>,
     plans: Vec<Plan>,
     grid: Grid,
@@ -201,9 +204,9 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             tangential,
             drive,
             setup,
-            disks: Vec::with_capacity(n),
-            booked: vec![0.0; n],
-            plans: Vec::with_capacity(n),
+            disks: huge_vec_with_capacity(n),
+            booked: huge_vec(if setup.dissipative { n } else { 0 }, 0.0),
+            plans: huge_vec_with_capacity(n),
             grid,
             calendar: C::with_keys(n + 2),
             x_spacing: x_spacing(setup.world.width),
@@ -298,7 +301,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
     /// Puts back a state saved by [`Engine::save`] from an engine of the same scene.
     pub fn restore(&mut self, state: EngineState) -> Result<(), String> {
         let n = self.disks.len();
-        if state.disks.len() != n || state.booked.len() != n || state.plans.len() != n || state.calendar.len() != n + 2
+        if state.disks.len() != n
+            || state.booked.len() != self.booked.len()
+            || state.plans.len() != n
+            || state.calendar.len() != n + 2
         {
             return Err(format!("the scene has {n} disks, the checkpoint {}", state.disks.len()));
         }
@@ -306,9 +312,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         for (key, &time) in state.calendar.iter().enumerate() {
             self.calendar.set(key, time);
         }
-        self.disks = state.disks;
-        self.booked = state.booked;
-        self.plans = state.plans;
+        // Copied into the tables in place: they stay on the pages they were given.
+        self.disks.copy_from_slice(&state.disks);
+        self.booked.copy_from_slice(&state.booked);
+        self.plans.copy_from_slice(&state.plans);
         self.now = state.now;
         self.frames_taken = state.frames_taken;
         self.last_disk = state.last_disk;
@@ -346,6 +353,12 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
                 return Some(Stop::Completed);
             }
             self.counters.total += 1;
+            if key < n {
+                // What the event reads first, loading together rather than one after another.
+                prefetch(&self.disks[key]);
+                prefetch(&self.plans[key]);
+                self.progress.prefetch(key);
+            }
             if key == n {
                 self.take_frame(observer);
             } else {

@@ -4,7 +4,7 @@
 use super::disk::{BOTTOM, Disk, LID};
 use super::{Engine, positions_round_off, round_off};
 use crate::event::calendar::Calendar;
-use crate::event::cells::Grid;
+use crate::event::cells::{GATHERED, Grid};
 use crate::math::{Real, Vec2, prefetch};
 use crate::physics::boundary::Surface;
 use crate::physics::restitution::RestitutionLaw;
@@ -93,6 +93,19 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.schedule(i, plan);
     }
 
+    /// Starts loading what predicting disk `i` reads first: the cells around it, its plan and
+    /// its calendar entry (a hint: the events of two partners then wait for memory once, not
+    /// once per disk).
+    #[inline]
+    pub(super) fn prefetch_neighbourhood(&self, i: usize) {
+        let (column, row) = self.grid.coordinates(self.disks[i].cell as usize);
+        let (c, r) = (column as isize, row as isize);
+        let (cells, count) = self.grid.block((c - 1, c + 1), (r - 1, r + 1));
+        self.grid.prefetch(&cells[..count]);
+        prefetch(&self.plans[i]);
+        self.calendar.prefetch(i);
+    }
+
     /// Stores disk `i`'s plan and puts its earlier event in the calendar; a plan that sees
     /// nothing within the re-planning interval gets a re-planning event instead.
     #[inline]
@@ -142,49 +155,152 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         rows: (isize, isize),
         plan: &mut Plan,
     ) {
+        let (cells, count) = self.grid.block(columns, rows);
+        let mut gathered = [0; GATHERED];
+        let gathered_count = self.grid.gather(&cells[..count], &mut gathered);
+        let candidates = &gathered[..gathered_count];
+        // Ask for every candidate's record before reading any: their cache misses then overlap
+        // (the records are in index order, the candidates scattered through them).
+        for &j in candidates {
+            prefetch(&self.disks[j as usize]);
+        }
+        // Walled scenes, and periodic ones away from the wrap, skip the nearest image.
+        let periodic =
+            (self.setup.world.periodic.x || self.setup.world.periodic.z) && !self.grid.unfolded(columns, rows);
+        #[cfg(debug_assertions)]
+        let before = *plan;
+        if self.disks[i].riding() || !self.earliest_unchecked(i, position, velocity, candidates, periodic, plan) {
+            self.earliest_checked(i, position, velocity, candidates, periodic, plan);
+        }
+        // The tests' oracle: the fast scan finds what the plain one does, to the bit.
+        #[cfg(debug_assertions)]
+        {
+            let mut checked = before;
+            self.earliest_checked(i, position, velocity, candidates, periodic, &mut checked);
+            assert_eq!((checked.contact_time.to_bits(), checked.contact), (plan.contact_time.to_bits(), plan.contact));
+        }
+    }
+
+    /// The scan of a free disk `i` without the null checks, which only the winner gets: lowers
+    /// `plan` and returns true if the earliest contact passes them (nearly always), returns false
+    /// with `plan` untouched otherwise. Free partners are taken without a branch on the
+    /// outcome (approaching or not, earlier or not: coin flips a predictor cannot learn). The
+    /// winner is the one [`Self::earliest_checked`] finds: it is the first of the earliest, a
+    /// contact a null winner hid from the scan of a free partner (by lowering the horizon) is
+    /// later than it, and a rider's contact is only searched behind a real winner.
+    #[inline(always)]
+    fn earliest_unchecked(
+        &self,
+        i: usize,
+        position: Vec2,
+        velocity: Vec2,
+        candidates: &[u32],
+        periodic: bool,
+        plan: &mut Plan,
+    ) -> bool {
+        let t = self.now;
+        let g = self.setup.world.gravity;
+        let sigma = 2.0 * self.setup.world.disk.radius;
+        let (mut earliest, mut winner) = (plan.contact_time, u32::MAX);
+        for &j in candidates {
+            let other = &self.disks[j as usize];
+            if other.riding() {
+                // The contact with a rider is found by a root search whose last bits depend on
+                // its horizon: the winner that set it must be a real one.
+                if winner != u32::MAX && self.null_winner(i, winner as usize, earliest, position, velocity, periodic) {
+                    return false;
+                }
+                if let Some(tau) = self.contact_with_rider(i, position, velocity, other, earliest)
+                    && t + tau < earliest
+                {
+                    (earliest, winner) = (t + tau, j);
+                }
+                continue;
+            }
+            // Both free: relative motion is linear, even under gravity. The root is that of
+            // `time_to_contact` (τ = 0 when overlapping, NaN without a real root), taken only
+            // when approaching.
+            let raw = other.position_at(t, g) - position;
+            let dr = if periodic { self.nearest_image(raw) } else { raw };
+            let dv = other.velocity_at(t, g) - velocity;
+            let b = dr.dot(&dv);
+            let c = dr.norm_squared() - sigma * sigma;
+            let root = c / ((b * b - dv.norm_squared() * c).sqrt() - b);
+            let when = t + if c <= 0.0 { 0.0 } else { root };
+            let take = (b < 0.0) & (when < earliest) & (j as usize != i);
+            earliest = if take { when } else { earliest };
+            winner = if take { j } else { winner };
+        }
+        if winner == u32::MAX {
+            return true;
+        }
+        if self.null_winner(i, winner as usize, earliest, position, velocity, periodic) {
+            return false;
+        }
+        plan.contact_time = earliest;
+        plan.contact = Contact::Disk { partner: winner, stamp: self.disks[winner as usize].stamp };
+        true
+    }
+
+    /// Whether the contact of free disk `i` (at `position`, `velocity` now) with disk `j` at
+    /// `when` is one [`Self::earliest_checked`] skips as null.
+    fn null_winner(&self, i: usize, j: usize, when: Real, position: Vec2, velocity: Vec2, periodic: bool) -> bool {
+        let t = self.now;
+        if when == t && self.is_null_pair(i, j) {
+            return true;
+        }
+        let other = &self.disks[j];
+        if other.riding() {
+            return false;
+        }
+        let g = self.setup.world.gravity;
+        let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
+        let raw = other_position - position;
+        let dr = if periodic { self.nearest_image(raw) } else { raw };
+        self.meets_as_null([position, other_position], [velocity, other_velocity], dr, other_velocity - velocity)
+    }
+
+    /// Lowers `plan`'s contact to the earliest contact with `candidates`, skipping every
+    /// contact that would be null (see [`Self::meets_as_null`] and `is_null_pair`).
+    fn earliest_checked(
+        &self,
+        i: usize,
+        position: Vec2,
+        velocity: Vec2,
+        candidates: &[u32],
+        periodic: bool,
+        plan: &mut Plan,
+    ) {
         let t = self.now;
         let g = self.setup.world.gravity;
         let sigma = 2.0 * self.setup.world.disk.radius;
         let riding = self.disks[i].riding();
-        // Hoisted so that walled scenes skip the nearest image (a perfectly predicted branch).
-        let periodic = self.setup.world.periodic.x || self.setup.world.periodic.z;
-        let (cells, count) = self.grid.block(columns, rows);
-        // Ask for every candidate's record before reading any: their cache misses then overlap
-        // (the records are in index order, the candidates scattered through them).
-        for &cell in &cells[..count] {
-            for &j in self.grid.members(cell) {
-                prefetch(&self.disks[j as usize]);
+        for &j in candidates {
+            let j = j as usize;
+            if j == i {
+                continue;
             }
-        }
-        for &cell in &cells[..count] {
-            for &j in self.grid.members(cell) {
-                let j = j as usize;
-                if j == i {
+            let other = &self.disks[j];
+            let contact = if riding || other.riding() {
+                self.contact_with_rider(i, position, velocity, other, plan.contact_time)
+            } else {
+                let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
+                let raw = other_position - position;
+                let dr = if periodic { self.nearest_image(raw) } else { raw };
+                let dv = other_velocity - velocity;
+                let contact = time_to_contact_within(dr, dv, sigma, plan.contact_time - t);
+                if contact.is_some()
+                    && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
+                {
                     continue;
                 }
-                let other = &self.disks[j];
-                let contact = if riding || other.riding() {
-                    self.contact_with_rider(i, position, velocity, other, plan)
-                } else {
-                    // Both free: relative motion is linear, even under gravity.
-                    let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
-                    let raw = other_position - position;
-                    let dr = if periodic { self.nearest_image(raw) } else { raw };
-                    let dv = other_velocity - velocity;
-                    let contact = time_to_contact_within(dr, dv, sigma, plan.contact_time - t);
-                    if contact.is_some()
-                        && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
-                    {
-                        continue;
-                    }
-                    contact
-                };
-                if let Some(tau) = contact {
-                    let when = t + tau;
-                    if when < plan.contact_time && !(when == t && self.is_null_pair(i, j)) {
-                        plan.contact_time = when;
-                        plan.contact = Contact::Disk { partner: j as u32, stamp: other.stamp };
-                    }
+                contact
+            };
+            if let Some(tau) = contact {
+                let when = t + tau;
+                if when < plan.contact_time && !(when == t && self.is_null_pair(i, j)) {
+                    plan.contact_time = when;
+                    plan.contact = Contact::Disk { partner: j as u32, stamp: other.stamp };
                 }
             }
         }
@@ -208,8 +324,16 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
 
     /// Time until disk `i` (at `position`, `velocity` now) touches `other` when one of them
     /// rides the bottom; kept out of line so that the common free–free scan stays tight.
+    /// Contacts later than `earliest` (the scan's best so far) need not be found.
     #[inline(never)]
-    fn contact_with_rider(&self, i: usize, position: Vec2, velocity: Vec2, other: &Disk, plan: &Plan) -> Option<Real> {
+    fn contact_with_rider(
+        &self,
+        i: usize,
+        position: Vec2,
+        velocity: Vec2,
+        other: &Disk,
+        earliest: Real,
+    ) -> Option<Real> {
         let t = self.now;
         let sigma = 2.0 * self.setup.world.disk.radius;
         let (other_position, other_velocity) = (self.position_of(other, t), self.velocity_of(other, t));
@@ -221,7 +345,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         }
         // Not cut at the crossing: after a crossing only the new cells are scanned, so a contact
         // with a disk in a cell that stays adjacent must be found now.
-        let horizon = plan.contact_time.min(t + self.setup.replan_interval) - t;
+        let horizon = earliest.min(t + self.setup.replan_interval) - t;
         let ((free_p, free_v), rider, offset) = if riding {
             ((position + dr, other_velocity), Rider { x: position.x, vx: velocity.x }, self.disks[i].position.y)
         } else {
