@@ -79,7 +79,8 @@ impl Calendar for HeapCalendar {
 /// An entry packs (time, key) into one `u128` whose integer order is the calendar's order: the
 /// bits of a non-negative f64 order as the number does (+∞ last), and the key breaks ties.
 pub struct TreeCalendar {
-    /// Node 1 is the root, node k has children 2k and 2k + 1; leaf `key` is node `leaves + key`.
+    /// Node 1 is the root, node k has children 2k and 2k + 1; leaf `key` is node `leaves + key`
+    /// (`leaves` is the number of keys, at least 2).
     nodes: Vec<u128>,
     leaves: usize,
 }
@@ -93,8 +94,9 @@ fn pack(time: Real, key: usize) -> u128 {
 
 impl Calendar for TreeCalendar {
     fn with_keys(keys: usize) -> Self {
-        let leaves = keys.max(2).next_power_of_two();
-        // Padding keys beyond `keys` stay at +∞ forever.
+        // Any number of leaves makes a tournament: every node below the root has its parent
+        // above it, and the packed order decides every match, whatever the tree's shape.
+        let leaves = keys.max(2);
         let mut nodes = huge_vec(2 * leaves, 0);
         for key in 0..leaves {
             nodes[leaves + key] = pack(Real::INFINITY, key);

@@ -6,8 +6,8 @@ use crate::memory::huge_vec;
 use crate::physics::boundary::{Periodic, cell_block};
 
 /// Most slots a cell can have: cells are narrower than two diameters either way (see
-/// [`Grid::new`]), so 3 × 3 sub-cells of diagonal below d, plus one.
-pub const MAX_CAPACITY: usize = 10;
+/// [`Grid::new`]), so 3 × 3 sub-cells of diagonal below d.
+pub const MAX_CAPACITY: usize = 9;
 
 /// Room for the members of a block of 9 cells as [`Grid::gather`] copies them (whole rows of
 /// [`MAX_CAPACITY`] slots, the last one starting at most 8 full cells in).
@@ -23,8 +23,10 @@ pub struct GridMembers {
 /// A rectangular grid of cells over [0, width] × [bottom, top], each holding its disks.
 ///
 /// Members are stored inline, `capacity` slots per cell, so that scanning a row of cells reads
-/// contiguous memory. The capacity is the most disks whose centres can lie in one cell without
-/// overlapping (square sub-cells of diagonal below d hold one centre each), plus one.
+/// contiguous memory. The capacity is the number of sub-cells of diagonal below (1 − 10⁻³) d
+/// the cell divides into: each holds at most one centre of disks that overlap by less than
+/// 10⁻³ d (0.29 d for cells of about 1 d), so a cell that overflows (`insert` None) means
+/// overlaps no round-off makes.
 pub struct Grid {
     /// Number of columns.
     pub columns: usize,
@@ -40,7 +42,8 @@ pub struct Grid {
     wraps: Periodic,
     capacity: usize,
     slots: Vec<u32>,
-    counts: Vec<u32>,
+    /// Members of each cell (at most [`MAX_CAPACITY`]).
+    counts: Vec<u8>,
 }
 
 impl Grid {
@@ -52,8 +55,10 @@ impl Grid {
         let columns = ((width / size).floor() as usize).max(1);
         let rows = (((top - bottom) / size).floor() as usize).max(1);
         let (cell_width, cell_height) = (width / columns as Real, (top - bottom) / rows as Real);
-        let per_side = |length: Real| (length * std::f64::consts::SQRT_2 / min_size).ceil() as usize;
-        let capacity = per_side(cell_width) * per_side(cell_height) + 1;
+        // Sub-cells of diagonal below (1 − 10⁻³) d: the margin is far above any round-off.
+        let per_side =
+            |length: Real| (length * std::f64::consts::SQRT_2 / (min_size * (1.0 - 1e-3))).floor() as usize + 1;
+        let capacity = per_side(cell_width) * per_side(cell_height);
         assert!(capacity <= MAX_CAPACITY, "cells narrower than 2 d hold at most {MAX_CAPACITY} centres");
         Grid {
             columns,
@@ -78,13 +83,17 @@ impl Grid {
 
     /// Who is in which cell and slot, exactly (for a checkpoint).
     pub fn save(&self) -> GridMembers {
-        GridMembers { slots: self.slots[..self.counts.len() * self.capacity].to_vec(), counts: self.counts.clone() }
+        let counts = self.counts.iter().map(|&count| u32::from(count)).collect();
+        GridMembers { slots: self.slots[..self.counts.len() * self.capacity].to_vec(), counts }
     }
 
     /// Puts back the members saved by [`Grid::save`] from a grid of the same shape.
     pub fn restore(&mut self, members: GridMembers) -> Result<(), String> {
         let used = self.counts.len() * self.capacity;
-        if members.slots.len() != used || members.counts.len() != self.counts.len() {
+        if members.slots.len() != used
+            || members.counts.len() != self.counts.len()
+            || members.counts.iter().any(|&count| count as usize > self.capacity)
+        {
             return Err(format!(
                 "the cell grid has {} cells and {} slots, the checkpoint {} and {}",
                 self.counts.len(),
@@ -94,7 +103,9 @@ impl Grid {
             ));
         }
         self.slots[..used].copy_from_slice(&members.slots);
-        self.counts.copy_from_slice(&members.counts);
+        for (count, &saved) in self.counts.iter_mut().zip(&members.counts) {
+            *count = saved as u8;
+        }
         Ok(())
     }
 

@@ -219,14 +219,14 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
     };
 
     // event/cells.rs Grid::new: cells of 1 d (× 1 + 1e-6) over W × (H + 2A), `capacity` u32
-    // slots per cell (`slots`) and one u32 count per cell (`counts`).
+    // slots per cell (`slots`) and one u8 count per cell (`counts`).
     let size = 1.0 + 1e-6;
     let columns = (w / size).floor().max(1.0);
     let rows = ((h + 2.0 * amplitude_d) / size).floor().max(1.0);
-    let per_side = |length: f64| (length * std::f64::consts::SQRT_2).ceil();
-    let capacity = per_side(w / columns) * per_side((h + 2.0 * amplitude_d) / rows) + 1.0;
+    let per_side = |length: f64| (length * std::f64::consts::SQRT_2 / (1.0 - 1e-3)).floor() + 1.0;
+    let capacity = per_side(w / columns) * per_side((h + 2.0 * amplitude_d) / rows);
     let cells = columns * rows;
-    part("event cell grid (event/cells.rs Grid)", Kind::Event, cells * (capacity * 4.0 + 4.0));
+    part("event cell grid (event/cells.rs Grid)", Kind::Event, cells * (capacity * 4.0 + 1.0));
     // event/engine/: `disks` (disk.rs Disk, 64 B, one cache line), `booked` (8 B) and
     // collapse.rs `bursts` (80 B; neither in a lossless scene), `plans` (predict.rs Plan, 32 B), pace.rs
     // `hits` (4 B), the frame buffers (positions, velocities, spins: 40 B) and `final_state`
@@ -238,8 +238,8 @@ fn estimate_for(scene: &Scene, n: f64, list: bool) -> Estimate {
         Kind::Event,
         n * (64.0 + 32.0 + bursts_and_booked + 4.0 + 80.0) + structure,
     );
-    // calendar.rs TreeCalendar::with_keys(n + 2): 2 · next_pow2(n + 2) nodes of u128.
-    part("event calendar (event/calendar.rs)", Kind::Event, 2.0 * next_power_of_two(n + 2.0) * 16.0);
+    // calendar.rs TreeCalendar::with_keys(n + 2): 2 (n + 2) nodes of u128.
+    part("event calendar (event/calendar.rs)", Kind::Event, 2.0 * (n + 2.0) * 16.0);
     // step/scheme.rs: position, velocity (16 B each), spin, clock (8 B), used (1 B), contacts
     // (~40 B), frame copies (32 B); step/neighbours.rs: `anchor`, `folded` (16 B each) and
     // `pairs` (8 B a pair, about 2.6 a disk in a bed with the 0.5 d skin: 8 counted); step/cells.rs:
