@@ -79,9 +79,13 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             }
             Contact::Disk { partner, stamp } => {
                 let j = partner as usize;
-                self.prefetch_neighbourhood(i);
+                if self.far_memory {
+                    self.prefetch_neighbourhood(i);
+                }
                 if self.disks[j].stamp == stamp {
-                    self.prefetch_neighbourhood(j);
+                    if self.far_memory {
+                        self.prefetch_neighbourhood(j);
+                    }
                     self.collide_pair(i, j, observer)
                 } else {
                     self.counters.stale += 1;

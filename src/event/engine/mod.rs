@@ -136,7 +136,14 @@ pub struct Engine<R, T, D, C> {
     structure: Option<Structure>,
     /// Whether the run still makes progress: the stall window and the pace watch.
     progress: Progress,
+    /// Whether the disk records outgrow a core's cache (over [`FAR_MEMORY_DISKS`]), so that
+    /// prefetching the cells of both partners of a collision pays for itself.
+    far_memory: bool,
 }
+
+/// Disks from which the records (64 B each) outgrow 1 MiB, this machine's L2 cache per core:
+/// below it the cells' prefetch costs more than it saves (4.8 % of the paper scene's time).
+const FAR_MEMORY_DISKS: usize = 1 << 14;
 
 /// Everything of an engine that changes as it runs, exactly: with the scene (which gives the
 /// rest) it continues the run bit for bit (a checkpoint).
@@ -230,6 +237,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             ),
             structure,
             progress: Progress::new(n),
+            far_memory: n > FAR_MEMORY_DISKS,
         };
         for (i, start) in initial.iter().enumerate() {
             let (column, row) = engine.grid.locate(start.position.x, start.position.y);
