@@ -105,24 +105,22 @@ impl Profile {
 
     /// The features a disk of radius `r` whose centre stays in [lo, hi] can touch: the
     /// stretches overlapping [lo, hi] and the faces and corners within r of it.
-    pub fn features_in(&self, lo: Real, hi: Real, r: Real) -> Vec<Feature> {
-        let mut out = Vec::new();
-        let start = self.stretches.partition_point(|s| s.1 < lo);
-        for s in &self.stretches[start..] {
-            if s.0 > hi {
-                break;
-            }
-            out.push(Feature::Stretch { left: s.0, right: s.1, level: s.2 });
-        }
-        let start = self.faces.partition_point(|f| f.0 < lo - r);
-        for (k, f) in self.faces.iter().enumerate().skip(start) {
-            if f.0 > hi + r {
-                break;
-            }
-            out.push(Feature::Face { index: k as u32, x: f.0, bump_on_right: f.1 });
-            out.push(Feature::Corner { index: k as u32, x: f.0 });
-        }
-        out
+    pub fn features_in(&self, lo: Real, hi: Real, r: Real) -> impl Iterator<Item = Feature> + '_ {
+        let first_stretch = self.stretches.partition_point(|s| s.1 < lo);
+        let stretches = self.stretches[first_stretch..]
+            .iter()
+            .take_while(move |s| s.0 <= hi)
+            .map(|s| Feature::Stretch { left: s.0, right: s.1, level: s.2 });
+        let first_face = self.faces.partition_point(|f| f.0 < lo - r);
+        let faces = self.faces.iter().enumerate().skip(first_face).take_while(move |(_, f)| f.0 <= hi + r).flat_map(
+            |(k, f)| {
+                [
+                    Feature::Face { index: k as u32, x: f.0, bump_on_right: f.1 },
+                    Feature::Corner { index: k as u32, x: f.0 },
+                ]
+            },
+        );
+        stretches.chain(faces)
     }
 
     /// The stretch under a centre at `x`: (left, right, level).
@@ -202,13 +200,13 @@ mod tests {
     #[test]
     fn features_near_a_column() {
         let p = paper();
-        let f = p.features_in(19.0, 20.0, 0.5);
+        let f: Vec<Feature> = p.features_in(19.0, 20.0, 0.5).collect();
         assert!(f.contains(&Feature::Stretch { left: 10.0, right: 20.0, level: 0.0 }));
         assert!(f.contains(&Feature::Stretch { left: 20.0, right: 30.0, level: 8.0 }));
         assert!(f.contains(&Feature::Face { index: 1, x: 20.0, bump_on_right: true }));
         assert!(f.contains(&Feature::Corner { index: 1, x: 20.0 }));
         assert_eq!(f.len(), 4);
-        assert_eq!(p.features_in(13.0, 14.0, 0.5).len(), 1);
+        assert_eq!(p.features_in(13.0, 14.0, 0.5).count(), 1);
         assert_eq!(p.stretch_at(25.0), (20.0, 30.0, 8.0));
     }
 }
