@@ -47,12 +47,11 @@ mod figure;
 pub mod settings;
 mod table;
 
-use super::compare::{refuse_duplicates, refuse_early_stops, reseeded, simulate_once, write_run_dir};
+use super::compare::{ComparisonArgs, refuse_duplicates, refuse_early_stops, reseeded, simulate_once, write_run_dir};
 use super::run::{check_dt_for, checked_dt, describe};
-use super::session::{self, Scheme};
+use super::session::Scheme;
 use super::{CliError, SceneArgs, say};
 use crate::observer::Observer;
-use crate::output::directory::PendingDirectory;
 use crate::output::plot::draw;
 use crate::output::summary::Summary;
 use crate::plan::RunPlan;
@@ -62,7 +61,6 @@ use anyhow::Context;
 use errors::{Distances, Measured, NoiseFloor};
 use exact::{ClosedForm, Deviation};
 use settings::Setting;
-use std::path::PathBuf;
 use table::Row;
 
 /// Arguments of `vibrobed accuracy`.
@@ -78,15 +76,9 @@ pub struct AccuracyArgs {
     /// fields under `resting` or `collapse` (e.g. `resting.speed_m_s=1e-3,resting.speed_m_s=1e-6`).
     #[arg(long = "event-settings", value_name = "SETTING,SETTING")]
     pub event_settings: Vec<String>,
-    /// Seeds of extra event runs whose distance from the reference is the noise floor (e.g. `2,3`).
-    #[arg(long, value_name = "S,T", value_delimiter = ',')]
-    pub seeds: Vec<u64>,
-    /// Output directory (default: out/accuracy-SCENE-NAME).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    /// The seeds of the noise floor (their distance from the reference) and the output directory.
+    pub runs: ComparisonArgs,
 }
 
 /// One run to make: its directory name, what distinguishes it, its scene, plan and scheme.
@@ -130,7 +122,7 @@ fn setting_scenes(args: &AccuracyArgs, settings: &[Setting], reference: &Scene) 
 pub fn accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
     let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates("--dt", &steps)?;
-    refuse_duplicates("--seeds", &args.seeds)?;
+    refuse_duplicates("--seeds", &args.runs.seeds)?;
     let settings = settings::parse(&args.event_settings)?;
     let (scene, valid) = args.scene.load()?;
     for &dt in &steps {
@@ -144,7 +136,7 @@ pub fn accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         scene: scene.clone(),
         scheme: event,
     }];
-    for (scene, plan) in reseeded(&scene, &args.seeds, &args.scene.limits())? {
+    for (scene, plan) in reseeded(&scene, &args.runs.seeds, &args.scene.limits())? {
         let (label, setting) = (format!("event-seed-{}", scene.seed), format!("seed={}", scene.seed));
         runs.push(Planned { label, setting, scene, plan, scheme: event });
     }
@@ -160,9 +152,7 @@ pub fn accuracy(args: &AccuracyArgs) -> Result<(), CliError> {
         });
     }
     let form = ClosedForm::of(&scene);
-    let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("accuracy-{}", scene.name)));
-    session::listen_for_interrupts();
-    let directory = PendingDirectory::create(&target, args.force)?;
+    let directory = args.runs.open("accuracy", &scene)?;
 
     let mut done: Vec<(Planned, Summary, Measured, Option<f64>)> = Vec::with_capacity(runs.len());
     for run in runs {

@@ -15,6 +15,32 @@ use crate::scene::model::Scene;
 use crate::scene::validate::validate_with;
 use crate::stats::Statistics;
 use anyhow::Context;
+use std::path::PathBuf;
+
+/// The options the comparing subcommands share: the seeds of the noise floor and where the
+/// runs go.
+#[derive(Debug, clap::Args)]
+pub struct ComparisonArgs {
+    /// Seeds of extra event runs whose distance from the first run is the noise floor (e.g. `2,3`).
+    #[arg(long, value_name = "S,T", value_delimiter = ',')]
+    pub seeds: Vec<u64>,
+    /// Output directory (default: out/COMMAND-SCENE-NAME, e.g. out/accuracy-huang-fig1).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+impl ComparisonArgs {
+    /// Starts the output directory: `--out`, or out/COMMAND-SCENE (the scene's name), pending
+    /// until the comparison has written everything; interrupts are listened for from now on.
+    pub fn open(&self, command: &str, scene: &Scene) -> Result<PendingDirectory, CliError> {
+        let target = self.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("{command}-{}", scene.name)));
+        session::listen_for_interrupts();
+        Ok(PendingDirectory::create(&target, self.force)?)
+    }
+}
 
 /// Refuses a list that names one value twice (as a number: `1e-4` and `0.0001` are one).
 pub fn refuse_duplicates<T: PartialEq + std::fmt::Display>(flag: &str, values: &[T]) -> Result<(), CliError> {

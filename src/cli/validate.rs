@@ -3,17 +3,17 @@
 //! the event scheme (terminal + DIR/validate.csv; each run's files in DIR/event, DIR/step-DT).
 //! Event runs with other seeds (`--seeds`) give the statistical noise floor of the distances.
 
-use super::compare::{refuse_duplicates, refuse_early_stops, reseeded, scheme_columns, simulate_once, write_run_dir};
+use super::compare::{
+    ComparisonArgs, refuse_duplicates, refuse_early_stops, reseeded, scheme_columns, simulate_once, write_run_dir,
+};
 use super::run::{check_dt_for, checked_dt, describe};
-use super::session::{self, Scheme};
+use super::session::Scheme;
 use super::{CliError, SceneArgs, say};
-use crate::output::directory::PendingDirectory;
 use crate::output::summary::Summary;
 use crate::plan::RunPlan;
 use crate::stats::profiles::Profiles;
 use anyhow::Context;
 use std::fmt::Write as _;
-use std::path::PathBuf;
 
 /// Arguments of `vibrobed validate`.
 #[derive(Debug, clap::Args)]
@@ -24,15 +24,9 @@ pub struct ValidateArgs {
     /// Time steps of the step scheme in s, comma-separated (e.g. `1e-5,5e-6,2e-6`).
     #[arg(long, value_name = "A,B,C", value_delimiter = ',', required = true)]
     pub dt: Vec<f64>,
-    /// Seeds of extra event runs whose distance from the first is the noise floor (e.g. `2,3`).
-    #[arg(long, value_name = "S,T", value_delimiter = ',')]
-    pub seeds: Vec<u64>,
-    /// Output directory (default: out/validate-SCENE-NAME).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    /// The seeds of the noise floor and the output directory.
+    pub runs: ComparisonArgs,
 }
 
 /// One row of the table.
@@ -72,17 +66,15 @@ impl Row {
 pub fn validate(args: &ValidateArgs) -> Result<(), CliError> {
     let steps = args.dt.iter().map(|&dt| checked_dt(dt)).collect::<Result<Vec<_>, _>>()?;
     refuse_duplicates("--dt", &steps)?;
-    refuse_duplicates("--seeds", &args.seeds)?;
+    refuse_duplicates("--seeds", &args.runs.seeds)?;
     let (scene, valid) = args.scene.load()?;
     let plan = RunPlan::new(&scene, valid.initial);
     // Each seed's scene is checked (its random placement may not fit) and planned once.
-    let reseeded = reseeded(&scene, &args.seeds, &args.scene.limits())?;
+    let reseeded = reseeded(&scene, &args.runs.seeds, &args.scene.limits())?;
     for &dt in &steps {
         check_dt_for(dt, &scene)?;
     }
-    let target = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("validate-{}", scene.name)));
-    session::listen_for_interrupts();
-    let directory = PendingDirectory::create(&target, args.force)?;
+    let directory = args.runs.open("validate", &scene)?;
 
     let simulate = |scene, plan, scheme, label: &str| simulate_once("validate", scene, plan, scheme, label, None);
     let (event, event_stats) = simulate(&scene, &plan, Scheme::Event { full_checks: false }, "event")?;
