@@ -199,7 +199,6 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         plan: &mut Plan,
     ) -> bool {
         let t = self.now;
-        let g = self.setup.world.gravity;
         let sigma = 2.0 * self.setup.world.disk.radius;
         let (mut earliest, mut winner) = (plan.contact_time, u32::MAX);
         for &j in candidates {
@@ -220,9 +219,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             // Both free: relative motion is linear, even under gravity. The root is that of
             // `time_to_contact` (τ = 0 when overlapping, NaN without a real root), taken only
             // when approaching.
-            let raw = other.position_at(t, g) - position;
-            let dr = if periodic { self.nearest_image(raw) } else { raw };
-            let dv = other.velocity_at(t, g) - velocity;
+            let (_, dr, dv) = self.free_partner(other, position, velocity, periodic);
             let b = dr.dot(&dv);
             let c = dr.norm_squared() - sigma * sigma;
             let root = c / ((b * b - dv.norm_squared() * c).sqrt() - b);
@@ -253,11 +250,19 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         if other.riding() {
             return false;
         }
-        let g = self.setup.world.gravity;
+        let ((other_position, other_velocity), dr, dv) = self.free_partner(other, position, velocity, periodic);
+        self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
+    }
+
+    /// A free disk `other` now: its position and velocity, and its separation `dr` and relative
+    /// velocity `dv` from a disk at `position` with `velocity` (`dr` the nearest image if `periodic`).
+    #[inline(always)]
+    fn free_partner(&self, other: &Disk, position: Vec2, velocity: Vec2, periodic: bool) -> ((Vec2, Vec2), Vec2, Vec2) {
+        let (t, g) = (self.now, self.setup.world.gravity);
         let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
         let raw = other_position - position;
         let dr = if periodic { self.nearest_image(raw) } else { raw };
-        self.meets_as_null([position, other_position], [velocity, other_velocity], dr, other_velocity - velocity)
+        ((other_position, other_velocity), dr, other_velocity - velocity)
     }
 
     /// Lowers `plan`'s contact to the earliest contact with `candidates`, skipping every
@@ -272,7 +277,6 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         plan: &mut Plan,
     ) {
         let t = self.now;
-        let g = self.setup.world.gravity;
         let sigma = 2.0 * self.setup.world.disk.radius;
         let riding = self.disks[i].riding();
         for &j in candidates {
@@ -284,10 +288,7 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             let contact = if riding || other.riding() {
                 self.contact_with_rider(i, position, velocity, other, plan.contact_time)
             } else {
-                let (other_position, other_velocity) = (other.position_at(t, g), other.velocity_at(t, g));
-                let raw = other_position - position;
-                let dr = if periodic { self.nearest_image(raw) } else { raw };
-                let dv = other_velocity - velocity;
+                let ((other_position, other_velocity), dr, dv) = self.free_partner(other, position, velocity, periodic);
                 let contact = time_to_contact_within(dr, dv, sigma, plan.contact_time - t);
                 if contact.is_some()
                     && self.meets_as_null([position, other_position], [velocity, other_velocity], dr, dv)
