@@ -3,15 +3,14 @@
 //! order. Malformed input is an error naming the file and line, never a panic.
 
 mod header;
+pub mod lines;
 
 use crate::math::Vec2;
 use header::{Columns, number};
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read};
+use lines::Lines;
+use std::io::{BufRead, BufReader};
 use std::path::Path;
-
-/// Longest line read, in bytes (a frame's lines are a few hundred bytes).
-const MAX_LINE: u64 = 1 << 20;
 
 /// A trajectory that cannot be read.
 #[derive(Debug, thiserror::Error)]
@@ -71,12 +70,20 @@ pub struct TrajectoryFrame {
     pub ids: Vec<u64>,
 }
 
+impl TrajectoryFrame {
+    /// Empties the disk lists, keeping their allocations.
+    pub fn clear_disks(&mut self) {
+        self.positions.clear();
+        self.radii.clear();
+        self.velocities.clear();
+        self.spins.clear();
+        self.ids.clear();
+    }
+}
+
 /// Reads frames one after another from an extended XYZ stream.
 pub struct XyzReader<R> {
-    input: R,
-    file: String,
-    line: u64,
-    text: String,
+    lines: Lines<R>,
 }
 
 impl XyzReader<BufReader<File>> {
@@ -93,32 +100,7 @@ impl XyzReader<BufReader<File>> {
 impl<R: BufRead> XyzReader<R> {
     /// Reads from `input`, naming it `file` in errors.
     pub fn new(input: R, file: &str) -> Self {
-        XyzReader { input, file: file.to_string(), line: 0, text: String::new() }
-    }
-
-    /// A format error at the current line.
-    fn error(&self, message: impl Into<String>) -> TrajectoryError {
-        TrajectoryError::Format { file: self.file.clone(), line: self.line, message: message.into() }
-    }
-
-    /// Reads the next line into `self.text` (without its line end); false at the end of input.
-    fn next_line(&mut self) -> Result<bool, TrajectoryError> {
-        let mut bytes = std::mem::take(&mut self.text).into_bytes();
-        bytes.clear();
-        let read = (&mut self.input).take(MAX_LINE).read_until(b'\n', &mut bytes);
-        let read = read.map_err(|e| TrajectoryError::Io { file: self.file.clone(), message: e.to_string() })?;
-        if read == 0 {
-            return Ok(false);
-        }
-        self.line += 1;
-        if bytes.last() != Some(&b'\n') && read as u64 == MAX_LINE {
-            return Err(self.error(format!("a line longer than {MAX_LINE} bytes")));
-        }
-        while matches!(bytes.last(), Some(b'\n' | b'\r')) {
-            bytes.pop();
-        }
-        self.text = String::from_utf8(bytes).map_err(|_| self.error("not UTF-8 text"))?;
-        Ok(true)
+        XyzReader { lines: Lines::new(input, file) }
     }
 
     /// Reads the next frame into `frame` (its buffers reused): true, or false at the end of the
@@ -135,16 +117,16 @@ impl<R: BufRead> XyzReader<R> {
         frame: &mut TrajectoryFrame,
         keep: &mut dyn FnMut(&TrajectoryFrame) -> bool,
     ) -> Result<Option<bool>, TrajectoryError> {
-        if !self.next_line()? {
+        if !self.lines.next()? {
             return Ok(None);
         }
-        let count = self.text.trim();
+        let count = self.lines.text.trim();
         let count: usize =
-            count.parse().map_err(|_| self.error(format!("expected the number of disks, found `{count}`")))?;
-        if !self.next_line()? {
-            return Err(self.error("the file ends before the comment line"));
+            count.parse().map_err(|_| self.lines.error(format!("expected the number of disks, found `{count}`")))?;
+        if !self.lines.next()? {
+            return Err(self.lines.error("the file ends before the comment line"));
         }
-        let header = header::parse(&self.text).map_err(|e| self.error(e))?;
+        let header = header::parse(&self.lines.text).map_err(|e| self.lines.error(e))?;
         frame.time = header.time;
         frame.frame = header.frame;
         frame.phase = header.phase;
@@ -153,37 +135,25 @@ impl<R: BufRead> XyzReader<R> {
         (frame.width, frame.height) = header.size;
         frame.origin_y = header.origin_y;
         frame.periodic = header.periodic;
-        frame.positions.clear();
-        frame.radii.clear();
-        frame.velocities.clear();
-        frame.spins.clear();
-        frame.ids.clear();
+        frame.clear_disks();
         let kept = keep(frame);
         for k in 0..count {
-            let more = if kept { self.next_line()? } else { self.skip_line()? };
+            let more = if kept { self.lines.next()? } else { self.lines.skip()? };
             if !more {
-                return Err(self.error(format!("the file ends after {k} of the frame's {count} disks")));
+                return Err(self.lines.error(format!("the file ends after {k} of the frame's {count} disks")));
             }
             if kept {
-                self.disk(&header.columns, k, frame).map_err(|e| self.error(e))?;
+                self.disk(&header.columns, k, frame).map_err(|e| self.lines.error(e))?;
             }
         }
         Ok(Some(kept))
     }
 
-    /// Skips the next line unread; false at the end of input.
-    fn skip_line(&mut self) -> Result<bool, TrajectoryError> {
-        let read = self.input.skip_until(b'\n');
-        let read = read.map_err(|e| TrajectoryError::Io { file: self.file.clone(), message: e.to_string() })?;
-        self.line += u64::from(read > 0);
-        Ok(read > 0)
-    }
-
-    /// Reads the atom line of disk `k` (in `self.text`) into `frame`.
+    /// Reads the atom line of disk `k` (the current line) into `frame`.
     fn disk(&self, columns: &Columns, k: usize, frame: &mut TrajectoryFrame) -> Result<(), String> {
         let mut fields = [""; 7];
         let mut found = 0;
-        let mut tokens = self.text.split_ascii_whitespace();
+        let mut tokens = self.lines.text.split_ascii_whitespace();
         let wanted = [columns.pos, columns.pos + 1, columns.radius, columns.velo, columns.velo + 1, columns.omega];
         let id = columns.id.unwrap_or(usize::MAX);
         for (c, token) in tokens.by_ref().take(columns.count).enumerate() {
