@@ -2,6 +2,7 @@
 //! vibrated container (Huang et al.), exact collision by collision.
 #![warn(missing_docs)]
 
+pub mod analyze;
 pub mod checkpoint;
 pub mod cli;
 pub mod event;

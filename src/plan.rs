@@ -75,7 +75,7 @@ impl RunPlan {
 }
 
 /// The statistics' configuration a validated scene asks for.
-fn statistics_of(scene: &Scene) -> StatsConfig {
+pub fn statistics_of(scene: &Scene) -> StatsConfig {
     let sampling = &scene.sampling;
     StatsConfig {
         diameter_m: scene.disks.diameter_m,

@@ -3,6 +3,7 @@
 //! (file:line:col and the field), 1 anything else. A closed stdout is not a failure.
 
 pub mod accuracy;
+pub mod analyze;
 pub mod check;
 pub mod compare;
 pub mod movie;
@@ -46,6 +47,9 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Continue an interrupted run into its output directory from its last checkpoint.
     Resume(resume::ResumeArgs),
+    /// The paper's statistics of a trajectory from any simulator (vibrobed's extended XYZ, a
+    /// LAMMPS dump) on a scene's container, drive and sampling: the files of a run, for `plot`.
+    Analyze(analyze::AnalyzeArgs),
     /// Draw a run's trajectory.xyz into an animated GIF (DIR/movie.gif): the container at the
     /// plate's height and the disks coloured by speed or spin.
     Movie(movie::MovieArgs),
@@ -149,6 +153,7 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Plot(args) => plot::plot_command(&args),
         Command::Resume(args) => resume::resume(&args),
         Command::Movie(args) => movie::movie(&args),
+        Command::Analyze(args) => analyze::analyze(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

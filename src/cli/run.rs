@@ -106,8 +106,10 @@ pub fn describe(summary: &Summary) -> String {
         (None, None) => String::new(),
     };
     let wavelength = |w: Option<f64>| w.map_or("none".to_string(), |w| format!("{w:.1} d"));
-    let above =
-        summary.wavelength_above_d.map_or(String::new(), |w| format!(" / {} (C_xx above the bumps)", wavelength(w)));
+    let above = summary
+        .statistics
+        .wavelength_above_d
+        .map_or(String::new(), |w| format!(" / {} (C_xx above the bumps)", wavelength(w)));
     format!(
         "{}: {} after {:.4} s simulated in {:.2} s wall: {work}, {} collisions ({:.3e}/s), deepest overlap \
          {:.3e} d, ledger error {:.2e}, λ {} (C_xx) / {} (spectrum){above}",
@@ -119,8 +121,8 @@ pub fn describe(summary: &Summary) -> String {
         summary.collisions_per_second,
         summary.max_overlap_d,
         summary.energy.ledger_error_rel,
-        wavelength(summary.wavelength_d),
-        wavelength(summary.wavelength_fft_d),
+        wavelength(summary.statistics.wavelength_d),
+        wavelength(summary.statistics.wavelength_fft_d),
     )
 }
 

@@ -54,8 +54,8 @@ impl Row {
             s.collisions,
             option(self.density_l2),
             option(self.temperature_l2),
-            option(s.wavelength_d),
-            option(s.wavelength_fft_d),
+            option(s.statistics.wavelength_d),
+            option(s.statistics.wavelength_fft_d),
             s.max_overlap_d,
             s.stopped.replace('"', "'"),
         )
@@ -154,8 +154,8 @@ fn table(rows: &[Row]) -> String {
             s.collisions,
             option(row.density_l2, 4),
             option(row.temperature_l2, 4),
-            option(s.wavelength_d, 1),
-            option(s.wavelength_fft_d, 1),
+            option(s.statistics.wavelength_d, 1),
+            option(s.statistics.wavelength_fft_d, 1),
             s.max_overlap_d,
         );
     }

@@ -92,6 +92,41 @@ pub struct StepSummary {
     pub receding_contacts: u64,
 }
 
+/// The statistics' keys of summary.json, the same for a run and for an analysed trajectory.
+#[derive(Debug, Serialize)]
+pub struct StatisticsSummary {
+    /// Frames fed to the statistics.
+    pub frames: u64,
+    /// λ in d from the first peak of C_xx (null without a peak).
+    pub wavelength_d: Option<f64>,
+    /// λ in d from the spectrum of the surface height (null without a clear peak).
+    pub wavelength_fft_d: Option<f64>,
+    /// λ in d from the C_xx of the disks above a structured bottom's bumps (absent on other
+    /// bottoms, null without a peak).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wavelength_above_d: Option<Option<f64>>,
+    /// Drive cycle (from t = 0) at the start of the sampling period from which on the surface
+    /// modulation exceeds `onset_threshold_d` to the end of the run (null if the last period does
+    /// not; see `stats::onset`).
+    pub onset_cycle: Option<f64>,
+    /// The onset threshold, in d (σ of the surface height over the columns).
+    pub onset_threshold_d: f64,
+}
+
+impl StatisticsSummary {
+    /// What `stats` found.
+    pub fn of(stats: &Statistics) -> Self {
+        StatisticsSummary {
+            frames: stats.frames(),
+            wavelength_d: stats.wavelength_d(),
+            wavelength_fft_d: stats.wavelength_fft_d(),
+            wavelength_above_d: stats.correlation_above().map(|c| c.wavelength_d()),
+            onset_cycle: stats.onset().onset_cycle(),
+            onset_threshold_d: stats.onset().threshold_d(),
+        }
+    }
+}
+
 /// The whole summary.json.
 #[derive(Debug, Serialize)]
 pub struct Summary {
@@ -125,22 +160,9 @@ pub struct Summary {
     /// Collapse episodes and what was done about them (event scheme only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub collapse: Option<CollapseSummary>,
-    /// Frames fed to the statistics.
-    pub frames: u64,
-    /// λ in d from the first peak of C_xx (null without a peak).
-    pub wavelength_d: Option<f64>,
-    /// λ in d from the spectrum of the surface height (null without a clear peak).
-    pub wavelength_fft_d: Option<f64>,
-    /// λ in d from the C_xx of the disks above a structured bottom's bumps (absent on other
-    /// bottoms, null without a peak).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub wavelength_above_d: Option<Option<f64>>,
-    /// Drive cycle (from t = 0) at the start of the sampling period from which on the surface
-    /// modulation exceeds `onset_threshold_d` to the end of the run (null if the last period does
-    /// not; see `stats::onset`).
-    pub onset_cycle: Option<f64>,
-    /// The onset threshold, in d (σ of the surface height over the columns).
-    pub onset_threshold_d: f64,
+    /// What the statistics found.
+    #[serde(flatten)]
+    pub statistics: StatisticsSummary,
     /// "completed", or why the run ended early.
     pub stopped: String,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
@@ -176,12 +198,7 @@ impl Summary {
             max_overlap_d: report.max_overlap_d,
             energy: report.ledger,
             collapse: None,
-            frames: stats.frames(),
-            wavelength_d: stats.wavelength_d(),
-            wavelength_fft_d: stats.wavelength_fft_d(),
-            wavelength_above_d: stats.correlation_above().map(|c| c.wavelength_d()),
-            onset_cycle: stats.onset().onset_cycle(),
-            onset_threshold_d: stats.onset().threshold_d(),
+            statistics: StatisticsSummary::of(stats),
             stopped: report.scheme.stopped(),
             state_sha256: state_hash(&report.final_state),
             warnings: Vec::new(),

@@ -74,6 +74,19 @@ fn with_tangential<V: EffectVisitor, R: RestitutionLaw, T: Tangential>(
     }
 }
 
+/// The plate's height above its mean position (m) and its velocity (m/s) at time `t` (s), from
+/// the scene's drive: the values both schemes give their frames.
+pub fn plate_at(scene: &Scene, t: Real) -> (Real, Real) {
+    use super::drive::Drive;
+    match scene.drive {
+        model::Drive::Sine { frequency_hz, gamma } => {
+            let drive = SineDrive::from_gamma(frequency_hz, gamma, scene.gravity_m_s2);
+            (drive.height(t), drive.velocity(t))
+        }
+        model::Drive::Fixed { .. } => (FixedDrive.height(t), FixedDrive.velocity(t)),
+    }
+}
+
 /// Radius, mass and moment of inertia of the scene's disks (no inertia without rotation).
 pub fn disk_properties(scene: &Scene) -> DiskProperties {
     let delta = match scene.rotation {
@@ -109,9 +122,16 @@ impl Schedule {
         }
     }
 
-    /// Time of frame `k` (counted from 0): `first_frame + frame_spacing · k`, or +∞ past the last.
+    /// Time of frame `k` (counted from 0): [`Schedule::grid_time`], or +∞ past the last.
     #[inline]
     pub fn frame_time(&self, k: u64) -> Real {
-        if k < self.frames { self.first_frame + self.frame_spacing * k as Real } else { Real::INFINITY }
+        if k < self.frames { self.grid_time(k) } else { Real::INFINITY }
+    }
+
+    /// Time of the `k`-th point of the frame grid, `first_frame + frame_spacing · k`, also past
+    /// the run's end (a trajectory may go on longer).
+    #[inline]
+    pub fn grid_time(&self, k: u64) -> Real {
+        self.first_frame + self.frame_spacing * k as Real
     }
 }

@@ -38,6 +38,21 @@ pub fn load_scene_with(
     load_scene_str_with(&origin, &text, overrides, limits)
 }
 
+/// A scene whose disks are not simulated (`vibrobed analyze` reads them from a trajectory):
+/// loaded as [`load_scene_with`] does, ranges and budget checked, but not placed.
+pub fn load_scene_unplaced(path: Option<&Path>, overrides: &[String], limits: &Limits) -> Result<Scene, SceneError> {
+    let (origin, text) = read_scene(path)?;
+    let (scene, map, applied) = parse_and_override(&origin, &text, overrides)?;
+    let issue = match validate::ranges(&scene).into_iter().next() {
+        Some(issue) => issue,
+        None => match super::budget::check(&scene, limits) {
+            Ok(_) => return Ok(scene),
+            Err(issue) => issue,
+        },
+    };
+    Err(issue_error(&origin, &map, &applied, issue))
+}
+
 /// The origin (as errors name it) and text of a scene file, or of the built-in scene for None.
 fn read_scene(path: Option<&Path>) -> Result<(String, String), SceneError> {
     match path {

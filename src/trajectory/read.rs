@@ -3,12 +3,13 @@
 //! order. Malformed input is an error naming the file and line, never a panic.
 
 mod header;
+pub mod lammps;
 pub mod lines;
 
 use crate::math::Vec2;
 use header::{Columns, number};
-use std::fs::File;
 use lines::Lines;
+use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
@@ -103,6 +104,11 @@ impl<R: BufRead> XyzReader<R> {
         XyzReader { lines: Lines::new(input, file) }
     }
 
+    /// Number of the last line read, from 1 (0 before the first): the next frame starts below it.
+    pub fn line(&self) -> u64 {
+        self.lines.number()
+    }
+
     /// Reads the next frame into `frame` (its buffers reused): true, or false at the end of the
     /// file (which must fall between frames).
     pub fn next_frame(&mut self, frame: &mut TrajectoryFrame) -> Result<bool, TrajectoryError> {
@@ -117,13 +123,13 @@ impl<R: BufRead> XyzReader<R> {
         frame: &mut TrajectoryFrame,
         keep: &mut dyn FnMut(&TrajectoryFrame) -> bool,
     ) -> Result<Option<bool>, TrajectoryError> {
-        if !self.lines.next()? {
+        if !self.lines.read()? {
             return Ok(None);
         }
         let count = self.lines.text.trim();
         let count: usize =
             count.parse().map_err(|_| self.lines.error(format!("expected the number of disks, found `{count}`")))?;
-        if !self.lines.next()? {
+        if !self.lines.read()? {
             return Err(self.lines.error("the file ends before the comment line"));
         }
         let header = header::parse(&self.lines.text).map_err(|e| self.lines.error(e))?;
@@ -138,7 +144,7 @@ impl<R: BufRead> XyzReader<R> {
         frame.clear_disks();
         let kept = keep(frame);
         for k in 0..count {
-            let more = if kept { self.lines.next()? } else { self.lines.skip()? };
+            let more = if kept { self.lines.read()? } else { self.lines.skip()? };
             if !more {
                 return Err(self.lines.error(format!("the file ends after {k} of the frame's {count} disks")));
             }

@@ -5,6 +5,7 @@
 mod common;
 
 mod accuracy;
+mod analyze;
 mod bad_corpus;
 mod bad_input;
 mod cli_run;

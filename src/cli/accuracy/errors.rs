@@ -21,7 +21,7 @@ impl Measured {
     pub fn of(summary: &Summary, statistics: &Statistics) -> Measured {
         let fields = statistics.fields();
         let fronts = shocks(&fields).iter().map(|s| s.front.map(|c| c.height_d)).collect();
-        Measured { profiles: Profiles::of(&fields), fronts, wavelength_d: summary.wavelength_d }
+        Measured { profiles: Profiles::of(&fields), fronts, wavelength_d: summary.statistics.wavelength_d }
     }
 }
 

@@ -78,7 +78,7 @@ pub fn csv(rows: &[Row]) -> String {
             e6(d.area_fraction),
             e6(d.temperature),
             e6(d.mach),
-            e6(s.wavelength_d),
+            e6(s.statistics.wavelength_d),
             e6(d.wavelength_d),
             e6(d.shock_front_d),
             d.shock_mismatch,

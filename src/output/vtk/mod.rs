@@ -37,8 +37,8 @@ mod piece;
 pub use piece::{Geometry, Plate};
 
 use crate::output::target::write_marker;
-use crate::physics::drive::{Drive, FixedDrive, SineDrive};
-use crate::scene::model::{self, Scene};
+use crate::physics::effects::plate_at;
+use crate::scene::model::Scene;
 use crate::stats::Statistics;
 use crate::stats::fields::Fields;
 use anyhow::Context;
@@ -58,21 +58,11 @@ pub fn write_fields_vtk(dir: &Path, scene: &Scene, stats: &Statistics) -> anyhow
     let config = stats.config();
     let plates: Vec<Plate> = (0..fields.phases)
         .map(|k| Plate {
-            height_d: plate_height_m(scene, k as f64 * config.frame_spacing_s) / config.diameter_m,
+            height_d: plate_at(scene, k as f64 * config.frame_spacing_s).0 / config.diameter_m,
             velocity_m_s: stats.plate_velocity_m_s(k),
         })
         .collect();
     write_collection(dir, &fields, &Geometry::of(stats.grid(), fields.columns, fields.layers), &plates)
-}
-
-/// Height (m) of the plate above its mean position at time `t` (s), from the scene's drive.
-fn plate_height_m(scene: &Scene, t: f64) -> f64 {
-    match scene.drive {
-        model::Drive::Sine { frequency_hz, gamma } => {
-            SineDrive::from_gamma(frequency_hz, gamma, scene.gravity_m_s2).height(t)
-        }
-        model::Drive::Fixed { .. } => FixedDrive.height(t),
-    }
 }
 
 /// Writes the per-phase files of `fields` (cells at `geometry`, the plate at each phase in

@@ -37,7 +37,7 @@ impl<R: BufRead> Lines<R> {
     }
 
     /// Reads the next line into `self.text` (without its line end); false at the end of input.
-    pub fn next(&mut self) -> Result<bool, TrajectoryError> {
+    pub fn read(&mut self) -> Result<bool, TrajectoryError> {
         let mut bytes = std::mem::take(&mut self.text).into_bytes();
         bytes.clear();
         let read = (&mut self.input).take(MAX_LINE).read_until(b'\n', &mut bytes).map_err(|e| self.io_error(e))?;
