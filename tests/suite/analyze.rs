@@ -157,22 +157,20 @@ fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     std::fs::write(dir.join("peer.lammpstrj"), dump(0..20)).unwrap();
     let si = vibrobed(&dir, &["analyze", "peer.xyz", "--scene", "peer.ron", "--out", "si"]);
     assert!(si.status.success(), "{}", stderr(&si));
-    let lj = vibrobed(
-        &dir,
-        &[
-            "analyze",
-            "peer.lammpstrj",
-            "--scene",
-            "peer.ron",
-            "--length-unit",
-            "d",
-            "--time-unit",
-            "tau",
-            "--out",
-            "lj",
-        ],
-    );
-    assert!(lj.status.success(), "{}", stderr(&lj));
+    let lammps = |out: &str, timestep: Option<String>| {
+        let mut args = vec!["analyze", "peer.lammpstrj", "--scene", "peer.ron", "--length-unit", "d"];
+        args.extend(["--time-unit", "tau", "--out", out]);
+        let timestep = timestep.unwrap_or_default();
+        if !timestep.is_empty() {
+            args.extend(["--timestep", timestep.as_str()]);
+        }
+        let out = vibrobed(&dir, &args);
+        assert!(out.status.success(), "{}", stderr(&out));
+    };
+    lammps("lj", None);
+    // TIMESTEP is 1000 (k + 5), 5 µs a step: the same times from the steps.
+    lammps("steps", Some(format!("{:e}", 5e-6 / (3.0e-4f64 / 9.81).sqrt())));
+    assert_eq!(summary(&dir.join("steps"))["time_from"], "timestep");
     let (a, b) = (summary(&dir.join("si")), summary(&dir.join("lj")));
     assert_eq!(
         (a["frames"].as_u64(), a["frames_read"].as_u64(), a["frames_before_transient"].as_u64()),
@@ -181,10 +179,12 @@ fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     assert_eq!((b["frames"].as_u64(), b["time_from"].as_str()), (Some(20), Some("file")));
     assert_eq!(b["units"]["length_m"].as_f64(), Some(3.0e-4));
     // The same numbers, up to the round-off of the unit conversion.
-    for table in ["fields.csv", "correlation.csv", "snapshot.csv"] {
+    for (table, other) in
+        ["fields.csv", "correlation.csv", "snapshot.csv"].into_iter().flat_map(|t| [(t, "lj"), (t, "steps")])
+    {
         let (x, y) = (
             std::fs::read_to_string(dir.join("si").join(table)).unwrap(),
-            std::fs::read_to_string(dir.join("lj").join(table)).unwrap(),
+            std::fs::read_to_string(dir.join(other).join(table)).unwrap(),
         );
         assert_eq!(x.lines().count(), y.lines().count(), "{table}");
         for (p, q) in x.lines().zip(y.lines()) {
