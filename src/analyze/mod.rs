@@ -6,8 +6,8 @@
 //!   scene; only the disks come from the file. The plate's height and velocity at a frame are
 //!   the drive's at the frame's time, as in a run.
 //! - A frame's time is its `Time` (XYZ) or `ITEM: TIME` (LAMMPS), or `TIMESTEP` × `--timestep`,
-//!   or, for a LAMMPS dump with neither (vibrobed's own), the end of the transient plus
-//!   `TIMESTEP` frame spacings: vibrobed numbers its dumps' frames so.
+//!   less `--time-origin`; or, for a LAMMPS dump with neither (vibrobed's own), the end of the
+//!   transient plus `TIMESTEP` frame spacings: vibrobed numbers its dumps' frames so.
 //! - Frames before the end of the scene's transient are skipped (counted); a frame further off
 //!   the sampling grid than `max_phase_offset` frame spacings is refused, the largest offset
 //!   is reported either way; frames must come in time order.
@@ -37,6 +37,8 @@ pub struct Options {
     pub units: Units,
     /// Time per LAMMPS `TIMESTEP`, in the trajectory's unit (None: the file's times).
     pub timestep: Option<f64>,
+    /// The trajectory's time (in its unit) at the scene's t = 0.
+    pub time_origin: f64,
     /// Largest distance of a frame's time from the sampling grid, in frame spacings.
     pub max_phase_offset: f64,
 }
@@ -56,8 +58,10 @@ pub enum TimeSource {
 /// A frame's time in s and where it came from.
 fn time_of(stamp: &Stamp, options: &Options, schedule: &Schedule) -> (f64, TimeSource) {
     match (options.timestep, stamp.step, stamp.time) {
-        (Some(dt), Some(step), _) => (step as f64 * dt * options.units.time_s, TimeSource::Timestep),
-        (_, _, FileTime::Time(t)) => (t * options.units.time_s, TimeSource::File),
+        (Some(dt), Some(step), _) => {
+            ((step as f64 * dt - options.time_origin) * options.units.time_s, TimeSource::Timestep)
+        }
+        (_, _, FileTime::Time(t)) => ((t - options.time_origin) * options.units.time_s, TimeSource::File),
         (_, _, FileTime::Step(k)) => (schedule.grid_time(k), TimeSource::FrameIndex),
     }
 }
@@ -88,6 +92,12 @@ pub fn analyze<E: From<TrajectoryError>>(
                 );
             }
             Some(_) => {}
+        }
+        if source == TimeSource::FrameIndex && options.time_origin != 0.0 {
+            return Err(at("--time-origin needs the frames' times (`ITEM: TIME` or --timestep); this dump has only \
+                           TIMESTEP, which vibrobed counts from the end of the transient"
+                .into())
+            .into());
         }
         if let Some(before) = previous.filter(|&before| t <= before) {
             return Err(at(format!("t = {t} s is not after the previous frame's t = {before} s")).into());

@@ -1,7 +1,8 @@
 //! `vibrobed analyze TRAJ [--scene SCENE] [--set PATH=VALUE] [--out DIR] [--format xyz|lammps]
 //! [--vertical y|z] [--length-unit m|d|X] [--time-unit s|tau|X] [--timestep DT]
-//! [--max-phase-offset F]`: the paper's statistics of any simulator's trajectory (see
-//! `crate::analyze`), written as a run writes them, so that `vibrobed plot` draws it.
+//! [--time-origin T0] [--max-phase-offset F]`: the paper's statistics of any simulator's
+//! trajectory (see `crate::analyze`), written as a run writes them, so that `vibrobed plot`
+//! draws it.
 
 use super::{CliError, ResourceArgs, say};
 use crate::analyze::report::AnalysisSummary;
@@ -59,6 +60,11 @@ pub struct AnalyzeArgs {
     /// it a dump's `ITEM: TIME`, or vibrobed's own frame numbering.
     #[arg(long, value_name = "DT")]
     pub timestep: Option<f64>,
+    /// The trajectory's time at the scene's t = 0 (its plate at z_p = 0 moving up), in the
+    /// trajectory's unit: the scene's time is the file's less this (e.g. T/4 for LAMMPS's
+    /// `wiggle`, which moves a wall as A − A cos 2πt/T).
+    #[arg(long, value_name = "T0", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time_origin: f64,
     /// Largest distance of a frame's time from the scene's sampling grid, in frame spacings;
     /// a frame further off is refused (0.5 bins every frame to its nearest phase).
     #[arg(long, value_name = "F", default_value_t = 1e-3)]
@@ -99,6 +105,9 @@ fn options_of(args: &AnalyzeArgs, scene: &crate::scene::Scene, format: Format) -
     if let Some(dt) = args.timestep.filter(|dt| !(dt.is_finite() && *dt > 0.0)) {
         return Err(CliError::Input(format!("--timestep: a positive number of time units, not {dt}")));
     }
+    if !args.time_origin.is_finite() {
+        return Err(CliError::Input(format!("--time-origin: a finite time, not {}", args.time_origin)));
+    }
     if !(0.0..=0.5).contains(&args.max_phase_offset) {
         return Err(CliError::Input(format!(
             "--max-phase-offset: a fraction of the frame spacing from 0 to 0.5, not {}",
@@ -107,7 +116,12 @@ fn options_of(args: &AnalyzeArgs, scene: &crate::scene::Scene, format: Format) -
     }
     let units = Units::new(args.length_unit, args.time_unit, scene.disks.diameter_m, scene.gravity_m_s2)
         .map_err(CliError::Input)?;
-    Ok(Options { units, timestep: args.timestep, max_phase_offset: args.max_phase_offset })
+    Ok(Options {
+        units,
+        timestep: args.timestep,
+        time_origin: args.time_origin,
+        max_phase_offset: args.max_phase_offset,
+    })
 }
 
 /// Analyses the trajectory and writes the run files.

@@ -127,8 +127,8 @@ fn xyz(ks: std::ops::Range<i32>) -> String {
 }
 
 /// The same frames as a LAMMPS dump in d and τ = √(d/g), atoms in reverse id order, with
-/// `ITEM: UNITS`, `ITEM: TIME` and extra columns.
-fn dump(ks: std::ops::Range<i32>) -> String {
+/// `ITEM: UNITS`, `ITEM: TIME` (the scene's time plus `origin` s) and extra columns.
+fn dump_from(origin: f64, ks: std::ops::Range<i32>) -> String {
     let (d, tau) = (3.0e-4, (3.0e-4f64 / 9.81).sqrt());
     let mut text = String::new();
     for k in ks {
@@ -136,7 +136,7 @@ fn dump(ks: std::ops::Range<i32>) -> String {
         text += &format!(
             "ITEM: UNITS\nlj\nITEM: TIME\n{:.17e}\nITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n3\n\
              ITEM: BOX BOUNDS ff ff pp\n0 20\n-9 19\n-0.5 0.5\nITEM: ATOMS type vy id x omegaz y vx radius\n",
-            t / tau,
+            (t + origin) / tau,
             1000 * (k + 5)
         );
         for (id, x, y, vx, vy, w) in disks.into_iter().rev() {
@@ -148,6 +148,11 @@ fn dump(ks: std::ops::Range<i32>) -> String {
     text
 }
 
+/// [`dump_from`] with the scene's clock.
+fn dump(ks: std::ops::Range<i32>) -> String {
+    dump_from(0.0, ks)
+}
+
 #[test]
 fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     let dir = common::cli::scratch("analyze", "units");
@@ -155,11 +160,19 @@ fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     // The XYZ has two frames in the transient (t < 0.025 s, 0.5 cycles), skipped.
     std::fs::write(dir.join("peer.xyz"), xyz(-2..20)).unwrap();
     std::fs::write(dir.join("peer.lammpstrj"), dump(0..20)).unwrap();
+    // LAMMPS's clock a quarter period ahead (as `wiggle` makes it), given back by --time-origin.
+    std::fs::write(dir.join("late.lammpstrj"), dump_from(0.0125, 0..20)).unwrap();
     let si = vibrobed(&dir, &["analyze", "peer.xyz", "--scene", "peer.ron", "--out", "si"]);
     assert!(si.status.success(), "{}", stderr(&si));
+    let tau = (3.0e-4f64 / 9.81).sqrt();
+    let origin = format!("{:e}", 0.0125 / tau);
     let lammps = |out: &str, timestep: Option<String>| {
-        let mut args = vec!["analyze", "peer.lammpstrj", "--scene", "peer.ron", "--length-unit", "d"];
+        let file = if out == "late" { "late.lammpstrj" } else { "peer.lammpstrj" };
+        let mut args = vec!["analyze", file, "--scene", "peer.ron", "--length-unit", "d"];
         args.extend(["--time-unit", "tau", "--out", out]);
+        if out == "late" {
+            args.extend(["--time-origin", origin.as_str()]);
+        }
         let timestep = timestep.unwrap_or_default();
         if !timestep.is_empty() {
             args.extend(["--timestep", timestep.as_str()]);
@@ -169,7 +182,8 @@ fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     };
     lammps("lj", None);
     // TIMESTEP is 1000 (k + 5), 5 µs a step: the same times from the steps.
-    lammps("steps", Some(format!("{:e}", 5e-6 / (3.0e-4f64 / 9.81).sqrt())));
+    lammps("steps", Some(format!("{:e}", 5e-6 / tau)));
+    lammps("late", None);
     assert_eq!(summary(&dir.join("steps"))["time_from"], "timestep");
     let (a, b) = (summary(&dir.join("si")), summary(&dir.join("lj")));
     assert_eq!(
@@ -179,8 +193,9 @@ fn a_lammps_dump_in_other_units_gives_the_statistics_of_the_same_frames() {
     assert_eq!((b["frames"].as_u64(), b["time_from"].as_str()), (Some(20), Some("file")));
     assert_eq!(b["units"]["length_m"].as_f64(), Some(3.0e-4));
     // The same numbers, up to the round-off of the unit conversion.
-    for (table, other) in
-        ["fields.csv", "correlation.csv", "snapshot.csv"].into_iter().flat_map(|t| [(t, "lj"), (t, "steps")])
+    for (table, other) in ["fields.csv", "correlation.csv", "snapshot.csv"]
+        .into_iter()
+        .flat_map(|t| [(t, "lj"), (t, "steps"), (t, "late")])
     {
         let (x, y) = (
             std::fs::read_to_string(dir.join("si").join(table)).unwrap(),
@@ -268,6 +283,11 @@ fn bad_trajectories_are_refused_with_their_line() {
     assert!(e.contains("--timestep"), "{e}");
     let e = refused("no-format", "hello\n", &[]);
     assert!(e.contains("t.dump:1:") && e.contains("--format"), "{e}");
+    let bare = good.replace("ITEM: UNITS\nlj\n", "");
+    let bare: String =
+        bare.split("ITEM: TIME\n").map(|part| part.split_once('\n').map_or(part, |(_, rest)| rest)).collect();
+    let e = refused("origin-without-times", &bare, &["--time-origin", "1"]);
+    assert!(e.contains("t.dump:1:") && e.contains("--time-origin"), "{e}");
     let e = refused("no-frames", &dump(-5..0), &args);
     assert!(e.contains("none of its 5 frames") && e.contains("transient"), "{e}");
 }
