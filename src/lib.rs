@@ -19,4 +19,5 @@ pub mod resumable;
 pub mod scene;
 pub mod stats;
 pub mod step;
+pub mod sweep;
 pub mod trajectory;

@@ -5,12 +5,14 @@
 pub mod accuracy;
 pub mod analyze;
 pub mod check;
+pub mod collect;
 pub mod compare;
 pub mod movie;
 pub mod plot;
 pub mod resume;
 pub mod run;
 pub mod session;
+pub mod sweep;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -50,9 +52,15 @@ pub enum Command {
     /// The paper's statistics of a trajectory from any simulator (vibrobed's extended XYZ, a
     /// LAMMPS dump) on a scene's container, drive and sampling: the files of a run, for `plot`.
     Analyze(analyze::AnalyzeArgs),
+    /// Run a sweep: a scene over a grid of overrides, a run per point in DIR/points/, locally
+    /// or as a Slurm job array (`--slurm`); resumable.
+    Sweep(sweep::SweepArgs),
     /// Draw a run's trajectory.xyz into an animated GIF (DIR/movie.gif): the container at the
     /// plate's height and the disks coloured by speed or spin.
     Movie(movie::MovieArgs),
+    /// Tabulate a sweep directory's points (DIR/collected.csv: each point's axes, status,
+    /// summary and shock fronts) and draw results against an axis (`--plot RESULT:PATH`).
+    Collect(collect::CollectArgs),
 }
 
 /// Where a scene comes from, what to override in it and the resources a run of it may use;
@@ -154,6 +162,8 @@ pub fn main(cli: Cli) -> ExitCode {
         Command::Resume(args) => resume::resume(&args),
         Command::Movie(args) => movie::movie(&args),
         Command::Analyze(args) => analyze::analyze(&args),
+        Command::Collect(args) => collect::collect(&args),
+        Command::Sweep(args) => sweep::sweep(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

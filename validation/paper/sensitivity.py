@@ -44,11 +44,21 @@ def spread(values, digits=1):
     return text
 
 
+def variant_runs(root):
+    """(variant, run directory) of every run: a sweep directory's points (points.csv, the
+    `variant` column), or the older layout of directories <variant>-seed-<s>."""
+    points = Path(root) / "points.csv"
+    if points.exists():
+        with open(points, newline="") as f:
+            return [(row["variant"], Path(root) / row["dir"]) for row in csv.DictReader(f)]
+    return [(run.name.rsplit("-seed-", 1)[0], run) for run in sorted(Path(root).glob("*-seed-*"))]
+
+
 def main(root):
     groups = defaultdict(list)
-    for run in sorted(Path(root).glob("*-seed-*")):
+    for variant, run in variant_runs(root):
         if all((run / name).exists() for name in ("summary.json", "shocks.csv", "onset.csv")):
-            groups[run.name.rsplit("-seed-", 1)[0]].append(run)
+            groups[variant].append(run)
     for prefix, title, paper_lambda in SCENES:
         names = [n for n in groups if n.startswith(prefix + "-")]
         if not names:
