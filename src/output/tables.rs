@@ -55,6 +55,11 @@ pub fn write_tables(dir: &Path, stats: &Statistics) -> anyhow::Result<()> {
     write_snapshot(&dir.join("snapshot.csv"), stats.snapshot(), stats.config().diameter_m)
 }
 
+/// `text` as one CSV cell: quoted, quotes doubled, when it holds a comma, a quote or a line break.
+pub fn csv_cell(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+}
+
 /// Writes `fields.csv`.
 pub fn write_fields(path: &Path, fields: &Fields) -> anyhow::Result<()> {
     write_csv(path, FIELDS_HEADER, |out| {

@@ -3,6 +3,7 @@
 
 use crate::output::plot::input::MAX_SUMMARY_BYTES;
 use crate::output::tables::SHOCKS_HEADER;
+use crate::output::tables::csv_cell;
 use anyhow::Context;
 use serde::de::{DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use std::collections::{HashMap, HashSet};
@@ -84,14 +85,9 @@ impl Table {
 
     /// The text of collected.csv.
     pub fn csv(&self) -> String {
-        let line = |cells: &[String]| cells.iter().map(|c| quoted(c)).collect::<Vec<_>>().join(",") + "\n";
+        let line = |cells: &[String]| cells.iter().map(|c| csv_cell(c)).collect::<Vec<_>>().join(",") + "\n";
         self.rows.iter().fold(line(&self.header), |text, row| text + &line(&row.cells))
     }
-}
-
-/// A CSV cell: quoted (quotes doubled) when it holds a comma, a quote or a line break.
-fn quoted(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.into() }
 }
 
 /// Largest points.csv or shocks.csv read (bytes).

@@ -4,6 +4,7 @@
 
 use super::model::{Point, columns};
 use crate::checkpoint::FILE_NAME as CHECKPOINT;
+use crate::output::tables::csv_cell;
 use std::fs::{self, File};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -107,11 +108,6 @@ fn points_csv(layout: &Layout, points: &[Point]) -> String {
         );
     }
     out
-}
-
-/// `text` as a CSV cell: quoted, quotes doubled, when it holds a comma or a quote.
-fn csv_cell(text: &str) -> String {
-    if text.contains([',', '"']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
 }
 
 /// How a point's run ended.

@@ -5,6 +5,7 @@
 use super::errors::{Distances, NoiseFloor};
 use crate::cli::compare::scheme_columns;
 use crate::output::summary::Summary;
+use crate::output::tables::csv_cell;
 use std::fmt::Write as _;
 
 /// One run of the comparison.
@@ -53,11 +54,6 @@ fn e6(v: Option<f64>) -> String {
     v.map_or(String::new(), |v| format!("{v:.6e}"))
 }
 
-/// A CSV field: quoted when it holds a comma or a quote (quotes doubled).
-fn quoted(text: &str) -> String {
-    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
-}
-
 /// accuracy.csv.
 pub fn csv(rows: &[Row]) -> String {
     let mut out = format!("{HEADER}\n");
@@ -70,7 +66,7 @@ pub fn csv(rows: &[Row]) -> String {
             out,
             "{},{},{},{},{dt},{:.6},{work},{},{},{},{},{},{},{},{},{:.6e},{:.6e},{unprocessed},{},{within},{}",
             s.scheme,
-            quoted(&row.setting),
+            csv_cell(&row.setting),
             row.label,
             row.seed,
             s.wall_time_s,
@@ -85,7 +81,7 @@ pub fn csv(rows: &[Row]) -> String {
             s.max_overlap_d,
             s.energy.ledger_error_rel,
             e6(row.exact_d),
-            quoted(&s.stopped),
+            csv_cell(&s.stopped),
         );
     }
     out
