@@ -104,9 +104,15 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         ));
         return Ok(());
     }
+    // On SIGINT or SIGTERM no further point starts, and running ones are interrupted in turn.
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        // Registration fails only for forbidden signals, which these are not.
+        let _ = signal_hook::flag::register(signal, Arc::clone(&stop));
+    }
     if let Some(k) = args.point {
         let (outcome, ran) =
-            run_point(&exe, &layout, &points[k], &passed).map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
+            run_point(&exe, &layout, &points[k], &passed, &stop).map_err(|e| CliError::Other(anyhow::anyhow!(e)))?;
         say(format!(
             "point {k} ({}): {}{}",
             points[k].label(),
@@ -122,11 +128,6 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
         format_bytes(largest),
         out.display()
     ));
-    let stop = Arc::new(AtomicBool::new(false));
-    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        // Registration fails only for forbidden signals, which these are not.
-        let _ = signal_hook::flag::register(signal, Arc::clone(&stop));
-    }
     let finished = AtomicUsize::new(0);
     let total = points.len();
     let done = |point: &Point, outcome: &Outcome, ran: bool, seconds: f64| {

@@ -158,8 +158,15 @@ fn finished(stopped: String) -> Outcome {
 }
 
 /// Runs point `point` with the program `exe` unless its run finished before (resuming an
-/// interrupted one), and writes its status file: the outcome and whether it ran now.
-pub fn run_point(exe: &Path, layout: &Layout, point: &Point, limits: &[String]) -> Result<(Outcome, bool), String> {
+/// interrupted one), and writes its status file: the outcome and whether it ran now. Once
+/// `stop` is set the run is sent SIGINT: it checkpoints, and the next sweep resumes it.
+pub fn run_point(
+    exe: &Path,
+    layout: &Layout,
+    point: &Point,
+    limits: &[String],
+    stop: &AtomicBool,
+) -> Result<(Outcome, bool), String> {
     let run_dir = layout.run_dir(point.index);
     let mut command = Command::new(exe);
     match found(&run_dir) {
@@ -186,14 +193,32 @@ pub fn run_point(exe: &Path, layout: &Layout, point: &Point, limits: &[String]) 
     let log_path = layout.log(point.index, "log");
     let log = File::create(&log_path).map_err(|e| format!("{}: {e}", log_path.display()))?;
     let err = log.try_clone().map_err(|e| format!("{}: {e}", log_path.display()))?;
-    let status = command
+    let mut child = command
         .stdin(Stdio::null())
         .stdout(log)
         .stderr(err)
-        .status()
+        .spawn()
         .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
+    let mut forwarded = false;
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) => {}
+            Err(e) => return Err(format!("waiting for point {}: {e}", point.index)),
+        }
+        if stop.load(Ordering::Relaxed) && !forwarded {
+            let pid = rustix::process::Pid::from_child(&child);
+            // A run that has just ended cannot be signalled: try_wait reports it next.
+            let _ = rustix::process::kill_process(pid, rustix::process::Signal::INT);
+            forwarded = true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
     let outcome = match (status.code(), found(&run_dir)) {
         (Some(0 | 3), Found::Finished(stopped)) => finished(stopped),
+        (Some(3), Found::Interrupted) => {
+            Outcome::Stopped("interrupted (its checkpoint is kept: the same sweep command resumes it)".into())
+        }
         (code, _) => {
             let text = fs::read_to_string(&log_path).unwrap_or_default();
             Outcome::Failed(code, text.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("").to_string())
@@ -227,7 +252,7 @@ pub fn run_all(
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some(point) = points.get(k) else { break };
                     let started = std::time::Instant::now();
-                    match run_point(exe, layout, point, limits) {
+                    match run_point(exe, layout, point, limits, stop) {
                         Ok((outcome, ran)) => {
                             done(point, &outcome, ran, started.elapsed().as_secs_f64());
                             outcomes.lock().expect("no worker panics")[k] = Some(outcome);

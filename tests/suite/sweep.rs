@@ -120,3 +120,30 @@ fn slurm_scripts_name_every_point_and_a_point_runs_alone() {
     let beyond = vibrobed(&dir, &["sweep", "tiny.ron", "--out", "s", "--point", "6"]);
     assert_eq!(beyond.status.code(), Some(2));
 }
+
+#[test]
+fn an_interrupted_sweep_interrupts_its_runs_and_resumes_them() {
+    let dir = common::cli::scratch("sweep", "interrupt");
+    let sweep = r#"Sweep(name: "long", grids: [Grid(set: ["run.transient_cycles=0", "run.cycles=4"], axes: [Values(path: "seed", values: [1])])])"#;
+    std::fs::write(dir.join("long.ron"), sweep).unwrap();
+    let mut child = std::process::Command::new(common::cli::BIN)
+        .args(["sweep", "long.ron", "--out", "s"])
+        .current_dir(&dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // SIGINT to the sweep alone (not its process group): it must pass it on to the run.
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let killed = std::process::Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    let status = std::fs::read_to_string(dir.join("s/logs/0000.status")).unwrap();
+    assert!(status.starts_with("stopped early: interrupted"), "{status}");
+    assert!(dir.join("s/points/0000/checkpoint.bin").is_file());
+    let resumed = vibrobed(&dir, &["sweep", "long.ron", "--out", "s"]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    assert_eq!(std::fs::read_to_string(dir.join("s/logs/0000.status")).unwrap(), "completed\n");
+    assert!(std::fs::read_to_string(dir.join("s/logs/0000.log")).unwrap().contains("completed after"));
+}
