@@ -126,7 +126,7 @@ fn an_interrupted_sweep_interrupts_its_runs_and_resumes_them() {
     let dir = common::cli::scratch("sweep", "interrupt");
     let sweep = r#"Sweep(name: "long", grids: [Grid(set: ["run.transient_cycles=0", "run.cycles=4"], axes: [Values(path: "seed", values: [1])])])"#;
     std::fs::write(dir.join("long.ron"), sweep).unwrap();
-    let mut child = std::process::Command::new(common::cli::BIN)
+    let child = std::process::Command::new(common::cli::BIN)
         .args(["sweep", "long.ron", "--out", "s"])
         .current_dir(&dir)
         .stdout(std::process::Stdio::null())
