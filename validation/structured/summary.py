@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""The table of validation/structured/README.md from the structured-bottom sweep
+(`vibrobed sweep scenarios/sweeps/structured-bottom.ron`): per variant, over its seeds that completed, the mean
+(range) of λ from C_xx, from the surface spectrum and from the C_xx of the disks above the
+bumps, λ in bottom periods, and the surface amplitude: σ of the surface height over the columns
+(onset.csv `modulation_d`), averaged over the sampling periods of the second half of the run.
+Usage: summary.py SWEEP_DIR"""
+import csv
+import json
+import statistics
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+PERIOD = {"p10": 10, "p20": 20, "p30": 30, "p40": 40}
+
+
+def spread(values, digits=1):
+    present = [v for v in values if v is not None]
+    if not present:
+        return "none"
+    text = f"{statistics.mean(present):.{digits}f}"
+    if len(present) > 1:
+        text += f" ({min(present):.{digits}f}–{max(present):.{digits}f})"
+    if len(present) < len(values):
+        text += f" [{len(values) - len(present)} none]"
+    return text
+
+
+def main(root):
+    root = Path(root)
+    runs, left_out = defaultdict(list), []
+    for row in csv.DictReader(open(root / "points.csv")):
+        run = root / row["dir"]
+        if not (run / "summary.json").exists():
+            left_out.append(f"{row['variant']} seed {row['seed']}: not run")
+            continue
+        stopped = json.load(open(run / "summary.json"))["stopped"]
+        if stopped == "completed":
+            runs[row["variant"]].append(run)
+        else:
+            left_out.append(f"{row['variant']} seed {row['seed']}: {stopped}")
+    print("| variant | Δh (d) | period (d) | seeds | λ C_xx (d) | λ spectrum (d) | λ above the bumps (d) "
+          "| λ above / period | σ surface (d) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for variant, dirs in runs.items():
+        summaries = [json.load(open(d / "summary.json")) for d in dirs]
+        sigma = []
+        for d in dirs:
+            rows = list(csv.DictReader(open(d / "onset.csv")))
+            late = rows[len(rows) // 2:]
+            sigma.append(statistics.mean(float(r["modulation_d"]) for r in late) if late else None)
+        height, period = variant.split("-")
+        p = PERIOD.get(period)
+        above = [s.get("wavelength_above_d") for s in summaries]
+        ratio = [a / p if a is not None and p else None for a in above]
+        print(f"| {variant} | {height[1:]} | {p or '–'} | {len(dirs)} "
+              f"| {spread([s['wavelength_d'] for s in summaries])} "
+              f"| {spread([s['wavelength_fft_d'] for s in summaries])} "
+              f"| {spread(above) if p else '–'} | {spread(ratio, 2) if p else '–'} | {spread(sigma, 2)} |")
+    for line in left_out:
+        print(f"\nLeft out: {line}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
