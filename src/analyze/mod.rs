@@ -85,6 +85,12 @@ pub fn analyze<E: From<TrajectoryError>>(
         let at = |message: String| reader.error_at(stamp.line, message);
         let (t, source) = time_of(&stamp, options, &schedule);
         match tally.time_from {
+            None if source == TimeSource::FrameIndex && options.time_origin != 0.0 => {
+                return Err(at("--time-origin needs the frames' times (`ITEM: TIME` or --timestep); this dump has \
+                               only TIMESTEP, which vibrobed counts from the end of the transient"
+                    .into())
+                .into());
+            }
             None => tally.time_from = Some(source),
             Some(first) if first != source => {
                 return Err(
@@ -92,12 +98,6 @@ pub fn analyze<E: From<TrajectoryError>>(
                 );
             }
             Some(_) => {}
-        }
-        if source == TimeSource::FrameIndex && options.time_origin != 0.0 {
-            return Err(at("--time-origin needs the frames' times (`ITEM: TIME` or --timestep); this dump has only \
-                           TIMESTEP, which vibrobed counts from the end of the transient"
-                .into())
-            .into());
         }
         if let Some(before) = previous.filter(|&before| t <= before) {
             return Err(at(format!("t = {t} s is not after the previous frame's t = {before} s")).into());

@@ -83,19 +83,18 @@ pub fn sweep(args: &SweepArgs) -> Result<(), CliError> {
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(format!("sweep-{}", sweep.name)));
     let layout = Layout::new(&out, points.len());
     prepare(&layout, &text, &points).map_err(CliError::Input)?;
-    let passed = vec!["--max-memory".to_string(), share.to_string(), "--max-output".into(), limits.output.to_string()];
+    // The limits each run is given: its memory (a worker's share here, a whole node's on Slurm)
+    // and the output limit.
+    let limit_args =
+        |memory: u64| vec!["--max-memory".into(), memory.to_string(), "--max-output".into(), limits.output.to_string()];
+    let passed: Vec<String> = limit_args(share);
     let exe = std::env::current_exe().map_err(|e| CliError::Other(anyhow::anyhow!("cannot find this program: {e}")))?;
     if args.slurm {
         let absolute =
             |p: &Path| p.canonicalize().map_err(|e| CliError::Other(anyhow::anyhow!("{}: {e}", p.display())));
         let paths = Paths { exe, sweep: absolute(&args.sweep)?, dir: absolute(&out)? };
-        let passed = vec![
-            "--max-memory".to_string(),
-            limits.memory.to_string(),
-            "--max-output".into(),
-            limits.output.to_string(),
-        ];
-        let folder = write_scripts(&paths, &sweep.name, points.len(), &passed).map_err(CliError::Input)?;
+        let folder =
+            write_scripts(&paths, &sweep.name, points.len(), &limit_args(limits.memory)).map_err(CliError::Input)?;
         say(format!(
             "wrote {} ({} array tasks and the gather job): submit with {}/submit.sh",
             folder.display(),

@@ -7,7 +7,6 @@ use crate::output::tables::csv_cell;
 use anyhow::Context;
 use serde::de::{DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use std::collections::{HashMap, HashSet};
-use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
 /// Failure of `vibrobed collect`.
@@ -106,12 +105,8 @@ fn bad(path: &Path, line: usize, message: impl std::fmt::Display) -> CollectErro
 
 fn read_text(path: &Path, max_bytes: u64) -> Result<String, CollectError> {
     let cannot = |e: std::io::Error| CollectError::Input(format!("{}: {e}", path.display()));
-    let mut text = String::new();
-    std::fs::File::open(path).map_err(cannot)?.take(max_bytes + 1).read_to_string(&mut text).map_err(cannot)?;
-    if text.len() as u64 > max_bytes {
-        return Err(CollectError::Input(format!("{}: larger than {max_bytes} bytes", path.display())));
-    }
-    Ok(text)
+    let text = crate::output::read_at_most(std::fs::File::open(path).map_err(cannot)?, max_bytes).map_err(cannot)?;
+    text.ok_or_else(|| CollectError::Input(format!("{}: larger than {max_bytes} bytes", path.display())))
 }
 
 /// A CSV file's header and rows (with their line numbers), each row as many fields as the header

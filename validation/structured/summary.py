@@ -12,19 +12,11 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
+# The mean (range) [n none] format of the sensitivity tables.
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "paper"))
+from sensitivity import spread  # noqa: E402
+
 PERIOD = {"p10": 10, "p20": 20, "p30": 30, "p40": 40}
-
-
-def spread(values, digits=1):
-    present = [v for v in values if v is not None]
-    if not present:
-        return "none"
-    text = f"{statistics.mean(present):.{digits}f}"
-    if len(present) > 1:
-        text += f" ({min(present):.{digits}f}–{max(present):.{digits}f})"
-    if len(present) < len(values):
-        text += f" [{len(values) - len(present)} none]"
-    return text
 
 
 def main(root):

@@ -32,7 +32,6 @@ use crate::stats::fields::CellField;
 use crate::stats::grid::{CellSize, Grid};
 use crate::stats::shocks::{Crossing, first_rise};
 use lines::{Lines, at, input, open};
-use std::io::Read;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -143,13 +142,8 @@ impl FieldWindow {
 }
 
 fn read_text(path: &Path, max_bytes: u64) -> Result<String, PlotError> {
-    let file = open(path)?;
-    let mut text = String::new();
-    file.take(max_bytes + 1).read_to_string(&mut text).map_err(|e| input(path, e))?;
-    if text.len() as u64 > max_bytes {
-        return Err(input(path, format!("larger than {max_bytes} bytes: not a file `vibrobed run` writes")));
-    }
-    Ok(text)
+    let text = crate::output::read_at_most(open(path)?, max_bytes).map_err(|e| input(path, e))?;
+    text.ok_or_else(|| input(path, format!("larger than {max_bytes} bytes: not a file `vibrobed run` writes")))
 }
 
 /// The line (1-based) of the first occurrence of `"key"` in JSON `text` (1 if absent).
