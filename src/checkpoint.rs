@@ -25,7 +25,7 @@ pub const FILE_NAME: &str = "checkpoint.bin";
 /// The first bytes of a checkpoint file.
 const MAGIC: &[u8; 8] = b"vibrobed";
 /// The format version this program writes and reads; any change of a saved type bumps it.
-pub const VERSION: u32 = 14;
+pub const VERSION: u32 = 15;
 
 /// Which scheme runs, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -1,5 +1,5 @@
-//! `vibrobed plot DIR... [--out FIGDIR] [--column C] [--wavelength-d L]`: the paper's Figs. 1–3 from run
-//! directories written by `vibrobed run` (see `output::plot`).
+//! `vibrobed plot DIR... [--out FIGDIR] [--column C] [--wavelength-d L] [--figure N]...`: the paper's
+//! Figs. 1–3 and Fig. 4 (T_x, T_z) from run directories written by `vibrobed run` (see `output::plot`).
 
 use super::CliError;
 use crate::output::plot::{PlotError, PlotOptions, plot};
@@ -23,6 +23,9 @@ pub struct PlotArgs {
     /// Width of Fig. 1's window in d (default: the run's λ from C_xx, else 46 d).
     #[arg(long, value_name = "L")]
     pub wavelength_d: Option<f64>,
+    /// Draw only Fig. N (1–4; repeat for several; default: all).
+    #[arg(long = "figure", value_name = "N", value_parser = clap::value_parser!(u8).range(1..=4))]
+    pub figures: Vec<u8>,
 }
 
 /// Draws the figures.
@@ -37,7 +40,8 @@ pub fn plot_command(args: &PlotArgs) -> Result<(), CliError> {
     {
         return Err(CliError::Input(format!("--wavelength-d: must be a positive length in d, not {l}")));
     }
-    let options = PlotOptions { start_column: args.column, wavelength_d: args.wavelength_d };
+    let options =
+        PlotOptions { start_column: args.column, wavelength_d: args.wavelength_d, figures: args.figures.clone() };
     let written = plot(&args.dirs, &out, &options).map_err(|e| match e {
         PlotError::Input(message) => CliError::Input(message),
         PlotError::Other(error) => CliError::Other(error),

@@ -19,7 +19,13 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 /// Header of `fields.csv`; units in the names (SI), ν and Ma dimensionless.
-pub const FIELDS_HEADER: &str = "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_z_m_s,T_m2_s2,c_m_s,Ma,jammed";
+/// T_x and T_z come last, so that readers of the twelve columns before them still read the file.
+pub const FIELDS_HEADER: &str =
+    "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_z_m_s,T_m2_s2,c_m_s,Ma,jammed,T_x_m2_s2,T_z_m2_s2";
+
+/// Header of `fields.csv` as versions before T_x and T_z wrote it (`plot` still reads it).
+pub const FIELDS_HEADER_WITHOUT_AXES: &str =
+    "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_z_m_s,T_m2_s2,c_m_s,Ma,jammed";
 
 /// Header of `correlation.csv`.
 pub const CORRELATION_HEADER: &str = "L_d,C_xx,C_xx_fluct";
@@ -66,7 +72,7 @@ pub fn write_fields(path: &Path, fields: &Fields) -> anyhow::Result<()> {
         for c in &fields.cells {
             writeln!(
                 out,
-                "{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 c.phase,
                 c.phase_pi,
                 c.column,
@@ -78,7 +84,9 @@ pub fn write_fields(path: &Path, fields: &Fields) -> anyhow::Result<()> {
                 maybe(c.temperature_m2_s2),
                 maybe(c.sound_speed_m_s),
                 maybe(c.mach),
-                u8::from(c.jammed)
+                u8::from(c.jammed),
+                maybe(c.axis_temperature_m2_s2.map(|t| t.x)),
+                maybe(c.axis_temperature_m2_s2.map(|t| t.y))
             )?;
         }
         Ok(())

@@ -33,9 +33,9 @@ pub const BASELINE_BYTES: f64 = 16.0 * 1024.0 * 1024.0;
 /// The fraction of the machine's physical memory (`MemTotal`) a run may use by default.
 pub const DEFAULT_MEMORY_FRACTION: f64 = 0.5;
 
-/// Typical bytes of a row of `fields.csv` for an occupied cell (12 columns, most of them
-/// full-precision floats).
-pub const FIELDS_ROW_BYTES: f64 = 120.0;
+/// Typical bytes of a row of `fields.csv` for an occupied cell (14 columns, most of them
+/// full-precision floats; 166 B on average in the paper's run).
+pub const FIELDS_ROW_BYTES: f64 = 170.0;
 
 /// The limits a scene's estimate is checked against.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -502,7 +502,7 @@ mod tests {
     fn the_paper_scene_is_small() {
         let e = check(&paper(), &limits()).unwrap();
         assert!(e.memory_bytes() < 200e6, "{e}");
-        // fields.csv and the VTK fields: 50 phases × 100 columns × 100 layers of ~120 B each.
+        // fields.csv and the VTK fields: 50 phases × 100 columns × 100 layers of ~170 B each.
         assert!(e.output_bytes() > 100e6 && e.output_bytes() < 200e6, "{e}");
     }
 

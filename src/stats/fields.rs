@@ -1,5 +1,6 @@
 //! Phase-resolved fields per cell: density, area fraction, mean velocity, temperature, sound
-//! speed and Mach number (eqs. 7–10), built from the pooled moments.
+//! speed and Mach number (eqs. 7–10), and the horizontal and vertical temperatures T_x, T_z,
+//! built from the pooled moments.
 
 use super::grid::{CellSize, Grid};
 use super::moments::Moments;
@@ -26,8 +27,11 @@ pub struct CellField {
     pub area_fraction: f64,
     /// Mean velocity v_b in m/s (None for a cell that was always empty).
     pub velocity_m_s: Option<Vec2>,
-    /// Temperature T in m²/s² (None for an always empty cell).
+    /// Temperature T in m²/s² (None for an always empty cell): the mean of T_x and T_z.
     pub temperature_m2_s2: Option<f64>,
+    /// (T_x, T_z) in m²/s², the variances of v_x and v_z by the same estimator as T (None for an
+    /// always empty cell): how the agitation divides between horizontal and vertical motion.
+    pub axis_temperature_m2_s2: Option<Vec2>,
     /// Sound speed c in m/s, finite and ≥ 0 (None for an always empty cell).
     pub sound_speed_m_s: Option<f64>,
     /// Mach number |v_bz − v_p| / c (None where c is unknown or 0, or the count is below
@@ -77,10 +81,11 @@ impl Fields {
                     let m = moments.cell(phase, column * grid.layers() + layer);
                     let cell_area_d2 = grid.column_width_d(column) * grid.layer_height_d(layer);
                     let area_fraction = m.count * disk_area_d2 / cell_area_d2;
-                    let temperature = match options.temperature {
-                        TemperatureEstimate::Pooled => m.pooled_temperature,
-                        TemperatureEstimate::PerFrame => m.per_frame_temperature,
+                    let axis_temperature = match options.temperature {
+                        TemperatureEstimate::Pooled => m.pooled_axis_temperature,
+                        TemperatureEstimate::PerFrame => m.per_frame_axis_temperature,
                     };
+                    let temperature = axis_temperature.map(|t| 0.5 * (t.x + t.y));
                     let sound = temperature.map(|t| sound.sound(t, area_fraction));
                     let c = sound.map(|s| s.speed_m_s);
                     let mach = match (m.mean_velocity, c) {
@@ -98,6 +103,7 @@ impl Fields {
                         area_fraction,
                         velocity_m_s: m.mean_velocity,
                         temperature_m2_s2: temperature,
+                        axis_temperature_m2_s2: axis_temperature,
                         sound_speed_m_s: c,
                         mach,
                         jammed: sound.is_some_and(|s| s.jammed),

@@ -2,29 +2,30 @@
 //!
 //! Velocities are summed relative to a reference (the first velocity the cell ever saw at that
 //! phase), so that a uniform flow gives Σ|u|² = 0 exactly and a fast mean flow does not cancel
-//! away a small temperature.
+//! away a small temperature. The squares are kept per axis, so that the horizontal and vertical
+//! temperatures T_x, T_z (the variances of v_x and v_z) come from the same sums as T = (T_x + T_z)/2.
 
 use crate::math::Vec2;
 
-/// Σ1, Σu and Σ|u|² of velocities u = v − reference.
+/// Σ1, Σu and Σ(u_x², u_z²) of velocities u = v − reference.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Sums {
     n: f64,
     u: Vec2,
-    u2: f64,
+    u2: Vec2,
 }
 
 impl Sums {
     fn add(&mut self, u: Vec2) {
         self.n += 1.0;
         self.u += u;
-        self.u2 += u.norm_squared();
+        self.u2 += u.component_mul(&u);
     }
 
-    /// (Σ|u|²/n − |Σu/n|²)/2, never negative.
-    fn temperature(&self) -> f64 {
+    /// (T_x, T_z) = Σ(u_x², u_z²)/n − (Σu/n)², each never negative.
+    fn axis_temperature(&self) -> Vec2 {
         let mean = self.u / self.n;
-        (0.5 * (self.u2 / self.n - mean.norm_squared())).max(0.0)
+        (self.u2 / self.n - mean.component_mul(&mean)).map(|t| t.max(0.0))
     }
 }
 
@@ -35,10 +36,11 @@ pub struct CellMoments {
     pub count: f64,
     /// Pooled mean velocity v_b in m/s (None if the cell was always empty).
     pub mean_velocity: Option<Vec2>,
-    /// Temperature from the pooled moments, in m²/s².
-    pub pooled_temperature: Option<f64>,
-    /// Eq. 7 per frame (0 for a lone disk), averaged over the frames where the cell held a disk.
-    pub per_frame_temperature: Option<f64>,
+    /// (T_x, T_z) from the pooled moments, in m²/s²; eq. 7's T is their mean.
+    pub pooled_axis_temperature: Option<Vec2>,
+    /// (T_x, T_z) per frame (0 for a lone disk), averaged over the frames where the cell held a
+    /// disk; their mean is eq. 7 per frame.
+    pub per_frame_axis_temperature: Option<Vec2>,
 }
 
 /// Accumulated moments of every (phase, cell), plus the plate velocity per phase.
@@ -49,7 +51,7 @@ pub struct Moments {
     plate_velocity: Vec<f64>,
     reference: Vec<Vec2>,
     pooled: Vec<Sums>,
-    per_frame: Vec<(f64, u64)>,
+    per_frame: Vec<(Vec2, u64)>,
     scratch: Vec<Sums>,
     touched: Vec<usize>,
 }
@@ -62,7 +64,7 @@ pub struct SavedMoments {
     frames: Vec<u64>,
     plate_velocity: Vec<f64>,
     /// Entries: (index, reference, pooled sums, per-frame sums).
-    visited: Vec<(u64, Vec2, Sums, (f64, u64))>,
+    visited: Vec<(u64, Vec2, Sums, (Vec2, u64))>,
 }
 
 impl Moments {
@@ -97,7 +99,7 @@ impl Moments {
             plate_velocity: vec![0.0; phases],
             reference: vec![Vec2::zeros(); phases * cells],
             pooled: vec![Sums::default(); phases * cells],
-            per_frame: vec![(0.0, 0); phases * cells],
+            per_frame: vec![(Vec2::zeros(), 0); phases * cells],
             scratch: vec![Sums::default(); cells],
             touched: Vec::new(),
         }
@@ -122,7 +124,7 @@ impl Moments {
             pooled.n += s.n;
             pooled.u += s.u;
             pooled.u2 += s.u2;
-            per_frame.0 += s.temperature();
+            per_frame.0 += s.axis_temperature();
             per_frame.1 += 1;
         }
         self.touched.clear();
@@ -148,14 +150,19 @@ impl Moments {
         let frames = self.frames[phase];
         let count = if frames == 0 { 0.0 } else { s.n / frames as f64 };
         if s.n == 0.0 {
-            return CellMoments { count, mean_velocity: None, pooled_temperature: None, per_frame_temperature: None };
+            return CellMoments {
+                count,
+                mean_velocity: None,
+                pooled_axis_temperature: None,
+                per_frame_axis_temperature: None,
+            };
         }
         let (sum, occupied) = self.per_frame[at];
         CellMoments {
             count,
             mean_velocity: Some(self.reference[at] + s.u / s.n),
-            pooled_temperature: Some(s.temperature()),
-            per_frame_temperature: Some(sum / occupied as f64),
+            pooled_axis_temperature: Some(s.axis_temperature()),
+            per_frame_axis_temperature: Some(sum / occupied as f64),
         }
     }
 
@@ -179,10 +186,12 @@ mod tests {
         assert_eq!(c.count, 1.5);
         let vb = c.mean_velocity.unwrap();
         assert!((vb - Vec2::new(2.0, 2.0 / 3.0)).norm() < 1e-15);
-        // Σ|v|²/n = (1 + 9 + 8)/3 = 6; |v_b|² = 4 + 4/9; T = (6 − 40/9)/2 = 7/9.
-        assert!((c.pooled_temperature.unwrap() - 7.0 / 9.0).abs() < 1e-14);
-        // Per frame: A has T = ((1)² + (1)²)/(2·2) = 0.5, B (one disk) 0: mean 0.25.
-        assert!((c.per_frame_temperature.unwrap() - 0.25).abs() < 1e-15);
+        // Σv_x²/n = (1 + 9 + 4)/3 = 14/3, v_bx² = 4: T_x = 2/3; Σv_z²/n = 4/3, v_bz² = 4/9: T_z = 8/9
+        // (eq. 7's T = (6 − 40/9)/2 = 7/9 is their mean).
+        let t = c.pooled_axis_temperature.unwrap();
+        assert!((t - Vec2::new(2.0 / 3.0, 8.0 / 9.0)).norm() < 1e-14, "{t}");
+        // Per frame: A has T_x = 1, T_z = 0 (eq. 7: 0.5), B (one disk) 0: means (0.5, 0).
+        assert!((c.per_frame_axis_temperature.unwrap() - Vec2::new(0.5, 0.0)).norm() < 1e-15);
         assert_eq!(m.plate_velocity(1), 0.375);
         assert_eq!(m.cell(0, 2).mean_velocity, None);
         assert_eq!(m.cell(1, 0).count, 0.0);

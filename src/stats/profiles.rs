@@ -114,6 +114,7 @@ mod tests {
                 area_fraction: nu,
                 velocity_m_s: None,
                 temperature_m2_s2: t,
+                axis_temperature_m2_s2: t.map(|t| crate::math::Vec2::new(t, t)),
                 sound_speed_m_s: None,
                 mach: mach[layer],
                 jammed: false,

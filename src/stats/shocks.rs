@@ -134,6 +134,7 @@ mod tests {
                     area_fraction: 0.0,
                     velocity_m_s: None,
                     temperature_m2_s2: None,
+                    axis_temperature_m2_s2: None,
                     sound_speed_m_s: None,
                     mach,
                     jammed: false,

@@ -25,7 +25,7 @@ from paraview import servermanager
 from paraview.simple import OpenDataFile
 from paraview.vtk.util.numpy_support import vtk_to_numpy
 
-CSV_HEADER = "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_z_m_s,T_m2_s2,c_m_s,Ma,jammed"
+CSV_HEADER = "phase,phase_pi,column,layer,count,nu,v_x_m_s,v_z_m_s,T_m2_s2,c_m_s,Ma,jammed,T_x_m2_s2,T_z_m2_s2"
 RELATIVE = 1e-12
 SHOWN = 5
 
@@ -86,7 +86,7 @@ def read_csv(path):
             fail(f"{path}: header {header!r}")
         rows = []
         for n, row in enumerate(lines, start=2):
-            if len(row) != 12:
+            if len(row) != 14:
                 fail(f"{path}:{n}: {len(row)} fields")
             where = f"{path}:{n}"
             rows.append((int(row[0]), int(row[2]), int(row[3])) + tuple(number(x, where) for x in row[4:]) + (row[1],))
@@ -96,7 +96,7 @@ def read_csv(path):
     if len(rows) != phases * columns * layers:
         fail(f"{path}: {len(rows)} rows for {phases} × {columns} × {layers} cells")
     # Per phase, arrays in VTK order (x fastest: column + columns · layer).
-    table = numpy.full((phases, 8, columns * layers), math.nan)
+    table = numpy.full((phases, 10, columns * layers), math.nan)
     phase_pi = [None] * phases
     for phase, column, layer, *values, pi in rows:
         table[phase, :, column + columns * layer] = values
@@ -234,7 +234,8 @@ def main():
             return values if values.shape == shape else None
 
         expected = table[phase]
-        for name, row in [("count", 0), ("nu", 1), ("T_m2_s2", 4), ("c_m_s", 5), ("Ma", 6)]:
+        for name, row in [("count", 0), ("nu", 1), ("T_m2_s2", 4), ("c_m_s", 5), ("Ma", 6), ("T_x_m2_s2", 8),
+                          ("T_z_m2_s2", 9)]:
             values = array(name, 1)
             if values is not None:
                 wrong = same(values, expected[row])

@@ -55,8 +55,17 @@ fn a_tiny_run_is_plotted() {
     assert_eq!(written, load_scene(None, &overrides).unwrap());
 
     ok(&vibrobed(&dir, &["plot", "run"]));
-    let stems = ["fig1-density-velocity", "fig1-mach", "fig2-snapshot", "fig3-correlation"];
+    let stems = ["fig1-density-velocity", "fig1-mach", "fig2-snapshot", "fig3-correlation", "fig4-temperatures"];
     figures_exist(&run.join("figures"), &stems);
+    let svg = std::fs::read_to_string(run.join("figures/fig4-temperatures.svg")).unwrap();
+    assert!(svg.contains("T_x / T_z") && svg.contains("bottom third"), "Fig. 4's panels");
+    // Only the figures asked for; a figure number out of range is a usage error.
+    ok(&vibrobed(&dir, &["plot", "run", "--figure", "4", "--figure", "2", "--out", "some"]));
+    let mut some: Vec<String> =
+        std::fs::read_dir(dir.join("some")).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
+    some.sort();
+    assert_eq!(some, ["fig2-snapshot.png", "fig2-snapshot.svg", "fig4-temperatures.png", "fig4-temperatures.svg"]);
+    assert_eq!(vibrobed(&dir, &["plot", "run", "--figure", "5"]).status.code(), Some(2));
 
     // Two runs: overlaid C_xx, both snapshots, Fig. 1 per run (labels made unique by directory).
     std::fs::create_dir(dir.join("again")).unwrap();
@@ -78,6 +87,7 @@ fn a_tiny_run_is_plotted() {
             "fig1-density-velocity-huang-fig1__again_",
             "fig2-snapshot",
             "fig3-correlation",
+            "fig4-temperatures",
         ],
     );
     let _ = std::fs::remove_dir_all(&dir);

@@ -187,6 +187,49 @@ fn damaged_csv_files_are_bad_input_at_their_line() {
         &[&format!("fields.csv:{rows}:"), "longer than"],
     );
     refused(&dir, "snapshot-row", |r| truncate_lines(&r.join("snapshot.csv"), 30), &["snapshot.csv", "one per disk"]);
+    // T_x and T_z: missing where disks were, one of the two only, negative, not averaging to T.
+    let busy = occupied_line(&dir.join("run/fields.csv"));
+    let at = format!("fields.csv:{busy}:");
+    refused(&dir, "empty-axes", |r| blank_axes(&r.join("fields.csv"), busy), &[&at, "T_x_m2_s2 or T_z_m2_s2"]);
+    refused(&dir, "one-axis", |r| set_field(&r.join("fields.csv"), busy, 13, ""), &[&at, "one is empty"]);
+    refused(&dir, "negative-axis", |r| set_field(&r.join("fields.csv"), busy, 12, "-1e-9"), &[&at, "negative"]);
+    refused(&dir, "axes-mean", |r| set_field(&r.join("fields.csv"), busy, 12, "7"), &[&at, "is not the mean"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The line number (1-based) of the first `fields.csv` row of a cell that held disks.
+fn occupied_line(file: &Path) -> usize {
+    let text = std::fs::read_to_string(file).unwrap();
+    1 + text.lines().position(|l| l.split(',').nth(4).is_some_and(|c| c.parse::<f64>().is_ok_and(|c| c > 0.0))).unwrap()
+}
+
+/// Empties T_x and T_z of line `n` of `fields.csv`.
+fn blank_axes(file: &Path, n: usize) {
+    set_field(file, n, 12, "");
+    set_field(file, n, 13, "");
+}
+
+#[test]
+fn fields_of_earlier_versions_without_t_x_and_t_z_are_read() {
+    // The twelve columns `run` wrote before T_x and T_z were added.
+    let dir = with_run("twelve-columns");
+    let file = dir.join("run/fields.csv");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let old: Vec<String> = text.lines().map(|l| l.split(',').take(12).collect::<Vec<_>>().join(",")).collect();
+    assert_eq!(old[0], vibrobed::output::tables::FIELDS_HEADER_WITHOUT_AXES);
+    std::fs::write(&file, old.join("\n") + "\n").unwrap();
+    ok(&vibrobed(&dir, &["plot", "run"]));
+    assert!(dir.join("run/figures/fig1-mach.png").is_file());
+    assert!(!dir.join("run/figures/fig4-temperatures.png").exists(), "no Fig. 4 without T_x, T_z");
+    let out = vibrobed(&dir, &["plot", "run", "--figure", "4", "--out", "only4"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("--figure 4") && !dir.join("only4").exists(), "{}", stderr(&out));
+    // A thirteen-column header is neither.
+    let cut: Vec<String> = text.lines().map(|l| l.split(',').take(13).collect::<Vec<_>>().join(",")).collect();
+    std::fs::write(&file, cut.join("\n") + "\n").unwrap();
+    let out = vibrobed(&dir, &["plot", "run"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(stderr(&out).contains("fields.csv:1:"), "{}", stderr(&out));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -424,9 +467,9 @@ fn two_runs_of_one_label_get_distinct_files() {
         names
     };
     let names = figures(&figs);
-    assert_eq!(names.len(), 12, "{names:?}");
+    assert_eq!(names.len(), 14, "{names:?}");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(stdout.contains("wrote 12 files"), "{stdout}");
+    assert!(stdout.contains("wrote 14 files"), "{stdout}");
     assert_eq!(std::fs::read(figs.join("notes.txt")).unwrap(), b"keep me\n");
     assert_eq!(std::fs::read(figs.join("fig1-mach-other.png")).unwrap(), b"keep me too\n");
     // Each run's Fig. 1 names its own directory.
@@ -438,8 +481,8 @@ fn two_runs_of_one_label_get_distinct_files() {
     // The same directory twice, and a third run of the label: every file its own.
     let out = vibrobed(&dir, &["plot", "a/run", "a/run", "c/x", "--out", "figs3"]);
     ok(&out);
-    assert_eq!(figures(&dir.join("figs3")).len(), 16);
-    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 16 files"));
+    assert_eq!(figures(&dir.join("figs3")).len(), 18);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 18 files"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

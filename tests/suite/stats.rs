@@ -128,8 +128,8 @@ fn correlation_of_uniform_disks_is_flat_and_has_no_spectral_peak() {
 }
 
 /// Statistics of `frames` frames at phase 0 with `per_frame` disks in the cell (column 3, layer
-/// 2), velocities Maxwellian at temperature `t` (m²/s², each component of variance t) about `flow`.
-fn maxwellian_cell(frames: usize, per_frame: usize, t: f64, flow: Vec2, estimate: TemperatureEstimate) -> Statistics {
+/// 2), velocities Gaussian about `flow` with the variances `t` = (T_x, T_z) (m²/s²) per component.
+fn maxwellian_cell(frames: usize, per_frame: usize, t: Vec2, flow: Vec2, estimate: TemperatureEstimate) -> Statistics {
     let mut rng = Pcg64::seed_from_u64(11);
     let mut stats = Statistics::new(StatsConfig { temperature: estimate, ..config(20.0, 10.0) });
     let plate = 0.7 * D;
@@ -137,22 +137,31 @@ fn maxwellian_cell(frames: usize, per_frame: usize, t: f64, flow: Vec2, estimate
         let positions: Vec<Vec2> = (0..per_frame)
             .map(|_| Vec2::new((6.0 + 2.0 * rng.random::<f64>()) * D, plate + (2.0 + rng.random::<f64>()) * D))
             .collect();
-        let velocities: Vec<Vec2> =
-            (0..per_frame).map(|_| flow + t.sqrt() * Vec2::new(normal(&mut rng), normal(&mut rng))).collect();
+        let velocities: Vec<Vec2> = (0..per_frame)
+            .map(|_| flow + t.map(f64::sqrt).component_mul(&Vec2::new(normal(&mut rng), normal(&mut rng))))
+            .collect();
         feed(&mut stats, (50 * j) as f64 * SPACING, (plate, 0.0), &positions, &velocities);
     }
     stats
 }
 
 #[test]
-fn pooled_temperature_of_a_maxwellian() {
-    let (t, flow) = (2.5e-3, Vec2::new(0.12, -0.31));
+fn pooled_temperatures_of_an_anisotropic_maxwellian() {
+    // T_x = 4e-3, T_z = 1e-3 m²/s²: eq. 7's T is their mean, 2.5e-3.
+    let (axes, flow) = (Vec2::new(4e-3, 1e-3), Vec2::new(0.12, -0.31));
+    let t = 0.5 * (axes.x + axes.y);
     for estimate in [TemperatureEstimate::Pooled, TemperatureEstimate::PerFrame] {
-        let fields = maxwellian_cell(500, 400, t, flow, estimate).fields();
+        let fields = maxwellian_cell(500, 400, axes, flow, estimate).fields();
         let cell = fields.get(0, 3, 2).unwrap();
         assert_eq!(cell.count, 400.0);
         let measured = cell.temperature_m2_s2.unwrap();
         assert!((measured / t - 1.0).abs() < 0.01, "{estimate:?}: T = {measured}, expected {t}");
+        let measured_axes = cell.axis_temperature_m2_s2.unwrap();
+        for (m, e) in [(measured_axes.x, axes.x), (measured_axes.y, axes.y)] {
+            assert!((m / e - 1.0).abs() < 0.01, "{estimate:?}: (T_x, T_z) = {measured_axes}, expected {axes}");
+        }
+        assert_eq!(measured, 0.5 * (measured_axes.x + measured_axes.y), "T is the mean of T_x and T_z");
+        assert_eq!(fields.get(0, 3, 1).unwrap().axis_temperature_m2_s2, None);
         let v = cell.velocity_m_s.unwrap();
         assert!((v - flow).norm() < 1e-3, "v_b = {v}");
         assert_eq!(fields.get(0, 3, 1).unwrap().temperature_m2_s2, None);
@@ -164,10 +173,10 @@ fn pooled_temperature_of_a_maxwellian() {
 fn a_lone_disk_per_frame_has_temperature_only_when_pooled() {
     // Eq. 7 per frame gives 0 for one disk; pooling over frames recovers the spread.
     let t = 1e-3;
-    let pooled = maxwellian_cell(20_000, 1, t, Vec2::zeros(), TemperatureEstimate::Pooled).fields();
+    let pooled = maxwellian_cell(20_000, 1, Vec2::new(t, t), Vec2::zeros(), TemperatureEstimate::Pooled).fields();
     let measured = pooled.get(0, 3, 2).unwrap().temperature_m2_s2.unwrap();
     assert!((measured / t - 1.0).abs() < 0.03, "pooled T = {measured}");
-    let per_frame = maxwellian_cell(20_000, 1, t, Vec2::zeros(), TemperatureEstimate::PerFrame).fields();
+    let per_frame = maxwellian_cell(20_000, 1, Vec2::new(t, t), Vec2::zeros(), TemperatureEstimate::PerFrame).fields();
     assert_eq!(per_frame.get(0, 3, 2).unwrap().temperature_m2_s2, Some(0.0));
 }
 
@@ -250,6 +259,9 @@ fn mach_number_uses_the_plate_velocity_of_the_phase() {
     let c = SoundModel::new(0.75, 0.82).sound(a * a / 2.0, nu).speed_m_s;
     assert!((cell.area_fraction - nu).abs() < 1e-12);
     assert!((cell.temperature_m2_s2.unwrap() / (a * a / 2.0) - 1.0).abs() < 1e-12);
+    // All of it horizontal: T_x = a², T_z = 0 (both disks move down at w).
+    let axes = cell.axis_temperature_m2_s2.unwrap();
+    assert!((axes.x / (a * a) - 1.0).abs() < 1e-12 && axes.y == 0.0, "(T_x, T_z) = {axes}");
     assert!((cell.mach.unwrap() - (w - v_p).abs() / c).abs() < 1e-12 * cell.mach.unwrap());
     assert!((cell.phase_pi - 7.0 * 0.08).abs() < 1e-12);
 }
@@ -428,8 +440,8 @@ fn files_have_one_row_per_cell_and_bin() {
     assert_eq!(lines.len(), 1 + 50 * 5 * 3);
     // Phase 3, column 1, layer 2 holds the second disk: one disk alone has T = 0, so c = 0 and no Ma.
     let row = (3 * 5 + 1) * 3 + 2;
-    assert_eq!(lines[1 + row], format!("3,0.24,1,2,1,{},-0.1,0,0,0,,0", PI / 8.0));
-    assert_eq!(lines[1], "0,0,0,0,0,0,,,,,,0");
+    assert_eq!(lines[1 + row], format!("3,0.24,1,2,1,{},-0.1,0,0,0,,0,0,0", PI / 8.0));
+    assert_eq!(lines[1], "0,0,0,0,0,0,,,,,,0,,");
     let lines: Vec<&str> = correlation.lines().collect();
     assert_eq!(lines[0], CORRELATION_HEADER);
     assert_eq!(lines.len(), 1 + 10);

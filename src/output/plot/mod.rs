@@ -4,7 +4,9 @@
 //! - `fig1-density-velocity` and `fig1-mach` ([`fig1`]): the paper's Fig. 1, four phases over one
 //!   wavelength; with several runs, one pair per run, suffixed with the run's label;
 //! - `fig2-snapshot` ([`fig2`]): the snapshots at 1.84π, one panel per run;
-//! - `fig3-correlation` ([`fig3`]): C_xx and C_xx_fluct of all runs overlaid, λ marked.
+//! - `fig3-correlation` ([`fig3`]): C_xx and C_xx_fluct of all runs overlaid, λ marked;
+//! - `fig4-temperatures` ([`fig4`], not one of the paper's): T_x and T_z through the sampling
+//!   period, of the runs whose `fields.csv` has them (none drawn if no run has).
 //!
 //! Never destroying data:
 //!
@@ -23,12 +25,13 @@
 //!
 //! Bounded: at most [`MAX_RUNS`] runs; Fig. 1 is at most 1810 × 2526 px (its layers clipped, see
 //! [`fig1::MAX_PLOT_HEIGHT_PX`]), Fig. 2 at most 1470 × 5920 px (scaled down,
-//! [`fig2::MAX_PLOT_HEIGHT_PX`]), Fig. 3 1000 × 800 px.
+//! [`fig2::MAX_PLOT_HEIGHT_PX`]), Fig. 3 1000 × 800 px, Fig. 4 1100 × 1000 px.
 
 pub mod draw;
 pub mod fig1;
 pub mod fig2;
 pub mod fig3;
+pub mod fig4;
 pub mod input;
 pub mod panels;
 
@@ -52,11 +55,20 @@ pub struct PlotOptions {
     pub start_column: usize,
     /// Width of Fig. 1's window in d (default: each run's λ from C_xx, else 46 d).
     pub wavelength_d: Option<f64>,
+    /// The figures drawn, by number (1–4; empty: all).
+    pub figures: Vec<u8>,
+}
+
+impl PlotOptions {
+    /// True if Fig. `n` is drawn.
+    fn draws(&self, n: u8) -> bool {
+        self.figures.is_empty() || self.figures.contains(&n)
+    }
 }
 
 impl Default for PlotOptions {
     fn default() -> Self {
-        PlotOptions { start_column: 30, wavelength_d: None }
+        PlotOptions { start_column: 30, wavelength_d: None, figures: Vec::new() }
     }
 }
 
@@ -189,19 +201,31 @@ pub fn plot(dirs: &[PathBuf], out: &Path, options: &PlotOptions) -> Result<Vec<P
     }
     check_out(out)?;
     let runs = read_runs(dirs, options)?;
+    if options.figures.contains(&4) && runs.iter().all(|r| r.fields.axis_temperatures.is_none()) {
+        return Err(PlotError::Input(
+            "--figure 4: no run's fields.csv has T_x_m2_s2 and T_z_m2_s2 (written by a version before them)".into(),
+        ));
+    }
     let labels: Vec<&str> = runs.iter().map(|r| r.label.as_str()).collect();
     let suffixes = file_suffixes(&labels);
     std::fs::create_dir_all(out).map_err(|e| PlotError::Input(format!("{}: cannot create: {e}", out.display())))?;
     let staging = Staging::create(out)?;
     let mut drawn = Vec::new();
-    for (run, suffix) in runs.iter().zip(&suffixes) {
+    for (run, suffix) in runs.iter().zip(&suffixes).filter(|_| options.draws(1)) {
         for (kind, name) in [(fig1::Kind::DensityVelocity, "fig1-density-velocity"), (fig1::Kind::Mach, "fig1-mach")] {
             let figure = fig1::Fig1::new(run, kind);
             drawn.extend(draw::save(&staging.0.join(format!("{name}{suffix}")), &figure)?);
         }
     }
-    drawn.extend(draw::save(&staging.0.join("fig2-snapshot"), &fig2::Fig2::new(&runs))?);
-    drawn.extend(draw::save(&staging.0.join("fig3-correlation"), &fig3::Fig3::new(&runs))?);
+    if options.draws(2) {
+        drawn.extend(draw::save(&staging.0.join("fig2-snapshot"), &fig2::Fig2::new(&runs))?);
+    }
+    if options.draws(3) {
+        drawn.extend(draw::save(&staging.0.join("fig3-correlation"), &fig3::Fig3::new(&runs))?);
+    }
+    if let Some(figure) = fig4::Fig4::new(&runs).filter(|_| options.draws(4)) {
+        drawn.extend(draw::save(&staging.0.join("fig4-temperatures"), &figure)?);
+    }
     let targets: Vec<PathBuf> =
         drawn.iter().map(|f| out.join(f.file_name().expect("a drawn figure has a file name"))).collect();
     for target in &targets {

@@ -19,12 +19,13 @@
 //!   `Fetch(source, 0)` reads it right), so the common case avoids it.
 //! - **Arrays:** CellData, one value per cell in VTK order (x fastest: column + C · layer):
 //!   `count`, `nu`, `velocity_m_s` (v_x, v_z, 0, lab frame), `velocity_rel_plate_m_s` (v_x, v_z −
-//!   v_p, 0, v_p as the Mach numbers use it: `Statistics::plate_velocity_m_s`), `T_m2_s2`, `c_m_s`,
+//!   v_p, 0, v_p as the Mach numbers use it: `Statistics::plate_velocity_m_s`), `T_m2_s2`, `T_x_m2_s2`,
+//!   `T_z_m2_s2`, `c_m_s`,
 //!   `Ma` (Float64) and `jammed` (UInt8 0/1). FieldData: `phase` (Int64), `phase_pi`, `plate_z_d`
 //!   (the plate's height above its mean position at the phase, d) and `plate_v_m_s` (v_p). Unknown
 //!   values (fields.csv's empty fields) are NaN, which VTK's ascii parser cannot read: every array
 //!   is base64 `format="binary"`, `header_type="UInt64"`, `byte_order="LittleEndian"`, compressed.
-//! - **Size:** 89 bytes per cell and phase before compression, zlib-compressed (every array,
+//! - **Size:** 105 bytes per cell and phase before compression, zlib-compressed (every array,
 //!   one block, `compressor="vtkZLibDataCompressor"`: empty cells are NaN runs) and base64;
 //!   `estimated_bytes` bounds it by the uncompressed size. `fields/` gets its own marker
 //!   (`target::write_marker`), as every folder of a run directory must for `--force`.
@@ -102,11 +103,11 @@ fn write_file(path: &Path, contents: impl FnOnce(&mut BufWriter<File>) -> io::Re
     contents(&mut out).and_then(|()| out.flush()).with_context(|| format!("cannot write {}", path.display()))
 }
 
-/// Bytes of one cell in all cell arrays: five Float64 scalars, two Float64 3-vectors, one UInt8.
-const CELL_BYTES: f64 = 5.0 * 8.0 + 2.0 * 3.0 * 8.0 + 1.0;
+/// Bytes of one cell in all cell arrays: seven Float64 scalars, two Float64 3-vectors, one UInt8.
+const CELL_BYTES: f64 = 7.0 * 8.0 + 2.0 * 3.0 * 8.0 + 1.0;
 
-/// Most arrays of one file: 8 cell arrays, 4 field data arrays, 3 coordinate arrays.
-const ARRAYS: f64 = 15.0;
+/// Most arrays of one file: 10 cell arrays, 4 field data arrays, 3 coordinate arrays.
+const ARRAYS: f64 = 17.0;
 
 /// A bound on the XML text of one file around the arrays' payloads.
 const FILE_TEXT_BYTES: f64 = 4096.0;

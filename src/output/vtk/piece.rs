@@ -145,6 +145,8 @@ fn cell_arrays(fields: &Fields, phase: usize, plate_velocity_m_s: f64) -> Vec<(&
         ("velocity_m_s", 3, vector(&|c| c.velocity_m_s.map(|v| [v.x, v.y]))),
         ("velocity_rel_plate_m_s", 3, vector(&|c| c.velocity_m_s.map(|v| [v.x, v.y - plate_velocity_m_s]))),
         ("T_m2_s2", 1, scalar(|c| known(c.temperature_m2_s2))),
+        ("T_x_m2_s2", 1, scalar(|c| known(c.axis_temperature_m2_s2.map(|t| t.x)))),
+        ("T_z_m2_s2", 1, scalar(|c| known(c.axis_temperature_m2_s2.map(|t| t.y)))),
         ("c_m_s", 1, scalar(|c| known(c.sound_speed_m_s))),
         ("Ma", 1, scalar(|c| known(c.mach))),
         ("jammed", 1, Data::UInt8(cells().map(|c| u8::from(c.jammed)).collect())),

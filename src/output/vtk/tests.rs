@@ -27,6 +27,7 @@ fn table(phases: usize, columns: usize, layers: usize) -> Fields {
                     area_fraction: id / 1000.0,
                     velocity_m_s: seen.then(|| Vec2::new(id + 0.25, -id)),
                     temperature_m2_s2: seen.then_some(id + 0.5),
+                    axis_temperature_m2_s2: seen.then(|| Vec2::new(id + 0.25, id + 0.75)),
                     sound_speed_m_s: seen.then_some(id + 0.75),
                     mach: (seen && layer == 0).then_some(id / 7.0),
                     jammed: column == 1,
@@ -91,6 +92,9 @@ fn nan_round_trips_through_base64() {
     // VTK order: (column 0, layer 0), (1, 0), (0, 1), (1, 1); (0, 1) was always empty.
     assert_eq!(t[0], 0.5);
     assert_eq!(t[2].to_bits(), f64::NAN.to_bits());
+    let (tx, tz) = (floats(&xml, "T_x_m2_s2"), floats(&xml, "T_z_m2_s2"));
+    assert_eq!((tx[1], tz[1]), (10.25, 10.75));
+    assert!(tx[2].is_nan() && tz[2].is_nan());
     assert!(floats(&xml, "Ma")[2..].iter().all(|m| m.is_nan()), "no Mach above layer 0");
     let v = floats(&xml, "velocity_rel_plate_m_s");
     assert!(v[6].is_nan() && v[7].is_nan() && v[8] == 0.0);

@@ -82,20 +82,30 @@ impl Row<'_> {
 
 impl<'a> Lines<'a> {
     pub(super) fn open(path: &'a Path, header: &'a str) -> Result<Lines<'a>, PlotError> {
-        let mut lines = Lines {
-            path,
-            reader: BufReader::new(open(path)?),
-            buffer: String::new(),
-            line: 0,
-            names: header.split(',').collect(),
-        };
+        Self::open_any(path, &[header])
+    }
+
+    /// Opens a CSV whose header is one of `headers` (the current one first, then those of
+    /// earlier versions still read); [`Lines::columns`] tells which.
+    pub(super) fn open_any(path: &'a Path, headers: &[&'a str]) -> Result<Lines<'a>, PlotError> {
+        let mut lines =
+            Lines { path, reader: BufReader::new(open(path)?), buffer: String::new(), line: 0, names: Vec::new() };
         if !lines.advance()? {
             return Err(input(path, "empty (no header)"));
         }
-        match lines.text() {
-            h if h == header => Ok(lines),
-            h => Err(at(path, 1, format!("the header is {h:?}, not {header:?}"))),
+        let text = lines.text();
+        match headers.iter().find(|&&h| h == text) {
+            Some(header) => {
+                lines.names = header.split(',').collect();
+                Ok(lines)
+            }
+            None => Err(at(path, 1, format!("the header is {text:?}, not {:?}", headers[0]))),
         }
+    }
+
+    /// The number of columns of the header read.
+    pub(super) fn columns(&self) -> usize {
+        self.names.len()
     }
 
     /// Reads the next line; false at the end of the file.

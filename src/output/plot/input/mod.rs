@@ -7,9 +7,11 @@
 //! - `scene.ron` is a valid scene, and its grid (columns of `statistics.cell_width_d` over
 //!   `container.width_d`, layers of `cell_height_d`, `sampling.frames_per_period` phases) is the
 //!   grid of `fields.csv`;
-//! - every CSV has exactly the header `vibrobed run` writes, every line has all its fields and
-//!   ends with a newline; numbers are finite; counts, ν, T, c and Ma are not negative; a field is
-//!   empty only where README says it may be (v, T and c of an always empty cell, Ma);
+//! - every CSV has exactly the header `vibrobed run` writes (`fields.csv` also the header before
+//!   T_x and T_z were added, without them), every line has all its fields and ends with a newline;
+//!   numbers are finite; counts, ν, T, T_x, T_z, c and Ma are not negative, and T is the mean of
+//!   T_x and T_z; a field is empty only where README says it may be (v, T, T_x, T_z and c of an
+//!   always empty cell, Ma);
 //! - `fields.csv` has exactly one row per (phase, column, layer) in the order `run` writes them
 //!   (phase, then column, then layer), its `phase_pi` is the scene's phase and its ν is
 //!   count · π/4 / cell area of the scene's cells;
@@ -22,10 +24,13 @@
 //! request of [`FieldRequest`]), so a legitimately huge `fields.csv` is read in bounded memory.
 
 mod lines;
+mod temperatures;
+
+pub use temperatures::{AxisTemperatures, BANDS};
 
 use super::PlotError;
 use crate::math::Vec2;
-use crate::output::tables::{CORRELATION_HEADER, FIELDS_HEADER, SNAPSHOT_HEADER};
+use crate::output::tables::{CORRELATION_HEADER, FIELDS_HEADER, FIELDS_HEADER_WITHOUT_AXES, SNAPSHOT_HEADER};
 use crate::scene::load::read_scene_str;
 use crate::scene::model::{Placement, Scene};
 use crate::stats::fields::CellField;
@@ -128,6 +133,9 @@ pub struct FieldWindow {
     pub window_nu: Vec<Vec<f64>>,
     /// Per slot, the shock front.
     pub fronts: Vec<Option<Crossing>>,
+    /// T_x and T_z of every phase and layer, over all columns (None for a `fields.csv` of the
+    /// versions before them).
+    pub axis_temperatures: Option<AxisTemperatures>,
     /// The kept cells: slot-major, then window column, then layer (`kept_layers` per column).
     cells: Vec<CellField>,
 }
@@ -250,6 +258,24 @@ pub fn read_run(
     })
 }
 
+/// T_x and T_z of a `fields.csv` row (columns 12 and 13), both empty or both numbers ≥ 0 whose
+/// mean is the row's T.
+fn axis_temperature(row: &lines::Row<'_>, temperature: Option<f64>) -> Result<Option<Vec2>, PlotError> {
+    let axes = match (row.optional(12, true)?, row.optional(13, true)?) {
+        (Some(x), Some(z)) => Vec2::new(x, z),
+        (None, None) => return Ok(None),
+        _ => return Err(row.error("T_x_m2_s2 and T_z_m2_s2: one is empty, the other not")),
+    };
+    let mean = 0.5 * (axes.x + axes.y);
+    match temperature {
+        Some(t) if (t - mean).abs() <= 1e-9 * mean => Ok(Some(axes)),
+        _ => Err(row.error(format!(
+            "T_m2_s2 {} is not the mean {mean} of T_x_m2_s2 and T_z_m2_s2",
+            temperature.map_or_else(|| "(empty)".to_string(), |t| t.to_string())
+        ))),
+    }
+}
+
 /// (phase, column, layer) of a row, for messages.
 fn key_text((p, c, l): (usize, usize, usize)) -> String {
     format!("(phase {p}, column {c}, layer {l})")
@@ -258,7 +284,8 @@ fn key_text((p, c, l): (usize, usize, usize)) -> String {
 /// Reads `fields.csv` of the scene's `grid`, checked (see the module doc), keeping what
 /// `request` asks for.
 pub fn read_fields(path: &Path, scene: &Scene, grid: &Grid, request: FieldRequest) -> Result<FieldWindow, PlotError> {
-    let mut lines = Lines::open(path, FIELDS_HEADER)?;
+    let mut lines = Lines::open_any(path, &[FIELDS_HEADER, FIELDS_HEADER_WITHOUT_AXES])?;
+    let with_axes = lines.columns() == FIELDS_HEADER.split(',').count();
     let phases = scene.sampling.frames_per_period as usize;
     let period_cycles = f64::from(scene.sampling.period_cycles);
     let (columns, grid_layers) = (grid.columns(), grid.layers());
@@ -274,6 +301,7 @@ pub fn read_fields(path: &Path, scene: &Scene, grid: &Grid, request: FieldReques
         phase_pi: vec![0.0; slots],
         window_nu: vec![Vec::new(); slots],
         fronts: vec![None; slots],
+        axis_temperatures: with_axes.then(|| AxisTemperatures::new(phases)),
         cells: Vec::new(),
         request,
     };
@@ -366,11 +394,24 @@ pub fn read_fields(path: &Path, scene: &Scene, grid: &Grid, request: FieldReques
         let temperature = row.optional(8, true)?;
         let sound_speed = row.optional(9, true)?;
         let mach_number = row.optional(10, true)?;
+        let axis_temperature = if with_axes { axis_temperature(&row, temperature)? } else { None };
         let occupied = count > 0.0;
-        if occupied && (velocity.is_none() || temperature.is_none() || sound_speed.is_none()) {
-            return Err(row.error("a cell with disks (count > 0) has an empty v_x_m_s, v_z_m_s, T_m2_s2 or c_m_s"));
+        if occupied
+            && (velocity.is_none()
+                || temperature.is_none()
+                || sound_speed.is_none()
+                || (with_axes && axis_temperature.is_none()))
+        {
+            return Err(row.error(
+                "a cell with disks (count > 0) has an empty v_x_m_s, v_z_m_s, T_m2_s2, c_m_s, T_x_m2_s2 or T_z_m2_s2",
+            ));
         }
-        if !occupied && (velocity.is_some() || temperature.is_some() || sound_speed.is_some() || mach_number.is_some())
+        if !occupied
+            && (velocity.is_some()
+                || temperature.is_some()
+                || sound_speed.is_some()
+                || mach_number.is_some()
+                || axis_temperature.is_some())
         {
             return Err(row.error("an always empty cell (count 0) has values: its fields must be empty"));
         }
@@ -379,6 +420,9 @@ pub fn read_fields(path: &Path, scene: &Scene, grid: &Grid, request: FieldReques
             "1" => true,
             _ => return Err(row.bad(11, "not 0 or 1")),
         };
+        if let (Some(sums), Some(axes)) = (&mut out.axis_temperatures, axis_temperature) {
+            sums.add(phase, phase_pi, layer, count, axes);
+        }
         for slot in (0..slots).filter(|&s| out.request.phases[s] == phase) {
             out.phase_pi[slot] = phase_pi;
             let profile = &mut mach[slot];
@@ -402,6 +446,7 @@ pub fn read_fields(path: &Path, scene: &Scene, grid: &Grid, request: FieldReques
                         area_fraction,
                         velocity_m_s: velocity,
                         temperature_m2_s2: temperature,
+                        axis_temperature_m2_s2: axis_temperature,
                         sound_speed_m_s: sound_speed,
                         mach: mach_number,
                         jammed,
