@@ -2,7 +2,8 @@
 # Regenerates validation/paper: the paper's three scenes (flat Γ = 4, flat Γ = 3, structured
 # Γ = 3; 20 + 200 cycles, 2500 disks) for seeds 1–3 with the event scheme, onset runs from rest
 # (no transient, 40 cycles sampled) for seeds 1–3, the figures of seed 1, and table.md
-# (vibrobed against the paper), then the sensitivity scan (sensitivity.sh → sensitivity.md).
+# (vibrobed against the paper), temperatures.md (T_x, T_z through the cycle at Γ = 4), then the
+# sensitivity scan (sensitivity.sh → sensitivity.md).
 # Two runs at a time; about 25 min on 2 cores, plus about 50 min for the scan (resumable).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -27,6 +28,8 @@ printf '%s\n' "${jobs[@]}" | xargs -P 2 -L 1 sh -c \
 target/release/vibrobed plot "$out/huang-fig1-seed-1" --out validation/paper/figures/fig1-flat-gamma4
 target/release/vibrobed plot "$out/huang-fig2-flat-seed-1" "$out/huang-fig2-structured-seed-1" \
     --out validation/paper/figures/fig2-flat-vs-structured-gamma3
+target/release/vibrobed plot "$out/huang-fig1-seed-1" --figure 4 --out validation/paper/figures/fig4-temperatures-gamma4
 python3 validation/paper/table.py "$out" > validation/paper/table.md
-echo "wrote validation/paper/table.md and validation/paper/figures/"
+python3 validation/paper/temperatures.py "$out"/huang-fig1-seed-[123] > validation/paper/temperatures.md
+echo "wrote validation/paper/table.md, temperatures.md and validation/paper/figures/"
 validation/paper/sensitivity.sh
