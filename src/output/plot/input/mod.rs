@@ -21,7 +21,8 @@
 //!
 //! Nothing is allocated from a number read from a file before it is checked against what the file
 //! can hold: `fields.csv` is read line by line and only the cells Fig. 1 draws are kept (the
-//! request of [`FieldRequest`]), so a legitimately huge `fields.csv` is read in bounded memory.
+//! request of [`FieldRequest`]) with Fig. 4's sums per (phase, layer), one for the columns of a
+//! layer, so a legitimately huge `fields.csv` is read in bounded memory.
 
 mod lines;
 mod temperatures;
@@ -112,7 +113,8 @@ pub struct FieldRequest {
 
 /// The part of `fields.csv` Fig. 1 draws, with what it needs of the rest: per drawn phase (slot)
 /// the area fraction summed over the window per layer and the shock front of the
-/// column-averaged Ma profile (`stats::shocks`, over all columns and layers).
+/// column-averaged Ma profile (`stats::shocks`, over all columns and layers); and Fig. 4's T_x
+/// and T_z of every phase.
 #[derive(Debug, Clone)]
 pub struct FieldWindow {
     /// Size of the cells.
