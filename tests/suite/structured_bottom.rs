@@ -368,6 +368,37 @@ fn disk_sliding_slowly_along_a_top_stops_at_its_edge() {
     assert!((p.y - (HEIGHT_D + 0.5) * D).abs() < 1e-15 && v.norm() == 0.0, "{p:?} {v:?}");
 }
 
+/// Sliding off a top's end wherever the end lies. A resting disk's x is kept on a grid of
+/// powers of two (README, "Resting contact"), which could put a disk that had just left the end
+/// a few ulps back over the top: there it met the top again at once, landed, reached the end
+/// again, for ever (the sweep point h8-p10 seed 3 of validation/structured stalled so at
+/// t = 1.197 s). With the bump [20, 30] d shifted by 0.05 d steps, a disk sliding fast off its
+/// left or right end leaves it once, in free flight, and falls to the floor 8 d below.
+#[test]
+fn a_disk_leaves_a_tops_end_wherever_the_end_lies() {
+    let speed = 0.1;
+    for k in 0..40 {
+        let shift = 0.05 * k as Real;
+        for direction in [-1.0, 1.0] {
+            let mut scene = list_scene(vec![disk(25.0 + shift, HEIGHT_D + 0.5, direction * speed, 0.0)], G, 20.0);
+            scene.restitution = Restitution::Constant(0.5);
+            let Bottom::Structured { offset_d, .. } = &mut scene.bottom else { unreachable!() };
+            *offset_d = shift;
+            let budget = 100_000;
+            let (report, log) = run(scene, budget);
+            let case =
+                format!("bump shifted by {shift:.2} d, sliding {}", if direction < 0.0 { "left" } else { "right" });
+            assert!(report.scheme.counters.total < budget, "{case}: {}", report.scheme.stop.describe());
+            assert_completed(&report, budget);
+            assert_eq!(report.scheme.counters.takeoff, 1, "{case}: {:?}", report.scheme.counters);
+            let edge = 5.0 * D / speed;
+            let floor = log.collisions.iter().find(|c| c.time > edge).unwrap_or_else(|| panic!("{case}: no landing"));
+            let want = edge + (2.0 * HEIGHT_D * D / G).sqrt();
+            assert!((floor.time - want).abs() <= 1e-9 * want, "{case}: landed at {} s, expected {want} s", floor.time);
+        }
+    }
+}
+
 /// The step scheme uses the same predictors: in the gap-bounce scene every collision is
 /// isolated, so at dt = 1e-4 s it makes the same collisions and ends in the same state.
 #[test]

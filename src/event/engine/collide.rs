@@ -129,6 +129,10 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         let reach = self.setup.world.disk.radius * (self.setup.world.gravity + self.drive.max_acceleration());
         if vx * vx > reach * (1.0 + 1e-6) {
             self.set_motion(i, motion);
+            // set_motion put x on the resting disks' grid, which can be a few ulps back over the
+            // top: from there the free disk would meet the top again at once, land and reach the
+            // end again, for ever. A free disk needs no grid: it leaves from the end itself.
+            self.disks[i].position.x = edge;
             self.counters.takeoff += 1;
             self.predict(i);
             return true;
