@@ -19,7 +19,9 @@ from sensitivity import spread  # noqa: E402
 PERIOD = {"p10": 10, "p20": 20, "p30": 30, "p40": 40}
 
 
-def main(root):
+def variants(root):
+    """Per variant (in the sweep's order), its completed runs' λ C_xx, λ spectrum, λ above the
+    bumps and σ surface (lists over seeds); and the lines saying which points were left out."""
     root = Path(root)
     runs, left_out = defaultdict(list), []
     for row in csv.DictReader(open(root / "points.csv")):
@@ -32,9 +34,7 @@ def main(root):
             runs[row["variant"]].append(run)
         else:
             left_out.append(f"{row['variant']} seed {row['seed']}: {stopped}")
-    print("| variant | Δh (d) | period (d) | seeds | λ C_xx (d) | λ spectrum (d) | λ above the bumps (d) "
-          "| λ above / period | σ surface (d) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    measured = {}
     for variant, dirs in runs.items():
         summaries = [json.load(open(d / "summary.json")) for d in dirs]
         sigma = []
@@ -43,13 +43,28 @@ def main(root):
             late = rows[len(rows) // 2:]
             sigma.append(statistics.mean(float(r["modulation_d"]) for r in late) if late else None)
         height, period = variant.split("-")
-        p = PERIOD.get(period)
-        above = [s.get("wavelength_above_d") for s in summaries]
+        measured[variant] = {
+            "height_d": float(height[1:]),
+            "period_d": PERIOD.get(period),
+            "lambda_cxx": [s["wavelength_d"] for s in summaries],
+            "lambda_fft": [s["wavelength_fft_d"] for s in summaries],
+            "lambda_above": [s.get("wavelength_above_d") for s in summaries],
+            "sigma": sigma,
+        }
+    return measured, left_out
+
+
+def main(root):
+    measured, left_out = variants(root)
+    print("| variant | Δh (d) | period (d) | seeds | λ C_xx (d) | λ spectrum (d) | λ above the bumps (d) "
+          "| λ above / period | σ surface (d) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for variant, m in measured.items():
+        p, above = m["period_d"], m["lambda_above"]
         ratio = [a / p if a is not None and p else None for a in above]
-        print(f"| {variant} | {height[1:]} | {p or '–'} | {len(dirs)} "
-              f"| {spread([s['wavelength_d'] for s in summaries])} "
-              f"| {spread([s['wavelength_fft_d'] for s in summaries])} "
-              f"| {spread(above) if p else '–'} | {spread(ratio, 2) if p else '–'} | {spread(sigma, 2)} |")
+        print(f"| {variant} | {m['height_d']:g} | {p or '–'} | {len(m['sigma'])} "
+              f"| {spread(m['lambda_cxx'])} | {spread(m['lambda_fft'])} "
+              f"| {spread(above) if p else '–'} | {spread(ratio, 2) if p else '–'} | {spread(m['sigma'], 2)} |")
     for line in left_out:
         print(f"\nLeft out: {line}")
 
