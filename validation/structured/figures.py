@@ -21,7 +21,7 @@ HERE = Path(__file__).resolve().parent
 
 def series(measured, key, pick, x_of):
     """(x, values) per variant that `pick` accepts, values over seeds (None dropped)."""
-    return [(x_of(m), [v for v in m[key] if v is not None]) for m in measured.values() if pick(m)]
+    return sorted((x_of(m), [v for v in m[key] if v is not None]) for m in measured.values() if pick(m))
 
 
 def draw(ax, points, label, marker, color):
