@@ -124,19 +124,19 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
             .map(|k| faces[k].0)
             .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
             .expect("a top with an end has a face");
-        self.disks[i].position.x = edge;
         let vx = motion.velocity.x;
         let reach = self.setup.world.disk.radius * (self.setup.world.gravity + self.drive.max_acceleration());
         if vx * vx > reach * (1.0 + 1e-6) {
             self.set_motion(i, motion);
-            // set_motion put x on the resting disks' grid, which can be a few ulps back over the
-            // top: from there the free disk would meet the top again at once, land and reach the
-            // end again, for ever. A free disk needs no grid: it leaves from the end itself.
+            // After set_motion (which puts a riding disk's x on the resting disks' grid, a few ulps
+            // back over the top maybe: from there the free disk would meet the top again at once,
+            // land and reach the end again, for ever). A free disk needs no grid.
             self.disks[i].position.x = edge;
             self.counters.takeoff += 1;
             self.predict(i);
             return true;
         }
+        self.disks[i].position.x = edge;
         let stack = self.chains().stack_of(i);
         for &j in &stack {
             self.bring_to_now(j);

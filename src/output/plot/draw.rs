@@ -46,6 +46,15 @@ pub fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
         .map_err(plot_error)
 }
 
+/// (lo, hi) of the finite `values` padded by 5 % each way, or about 0 (±1) without a spread.
+pub fn padded_span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (lo, hi) = if lo < hi { (lo, hi) } else { (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0) };
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
 /// Something drawn the same way on any backend.
 pub trait Figure {
     /// Size in pixels.

@@ -2,7 +2,7 @@
 //! overlaid, for 0 < L ≤ W/2, with each run's λ (summary.json `wavelength_d`), 2λ and 3λ dashed;
 //! a structured-bottom run adds the C_xx of its disks above the bumps, in a lighter shade.
 
-use super::draw::{FONT, Figure, SERIES_COLORS, draw_legend, plot_error};
+use super::draw::{FONT, Figure, SERIES_COLORS, draw_legend, padded_span, plot_error};
 use super::input::RunData;
 use anyhow::Result;
 use plotters::coord::Shift;
@@ -73,12 +73,8 @@ impl<'a> Fig3<'a> {
             .flat_map(Self::curves)
             .flat_map(|c| Self::points(c.bins, which, max_lag))
             .map(|p| p.1)
-            .filter(|v| v.is_finite())
             .collect();
-        let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
-        let (lo, hi) = if lo < hi { (lo, hi) } else { (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0) };
-        let pad = 0.05 * (hi - lo);
-        let (lo, hi) = (lo - pad, hi + pad);
+        let (lo, hi) = padded_span(values.into_iter());
         let (title, y) = if which == 0 {
             ("C_xx(L), eq. 11 (1 for uniform disks)", "C_xx")
         } else {

@@ -5,7 +5,7 @@
 //! of the disks (darkest at the bottom), with 1 (isotropy) dashed. Runs overlaid by colour; runs
 //! whose `fields.csv` has no T_x, T_z are left out.
 
-use super::draw::{FONT, Figure, SERIES_COLORS, draw_legend, plot_error};
+use super::draw::{FONT, Figure, SERIES_COLORS, draw_legend, padded_span, plot_error};
 use super::input::{AxisTemperatures, BANDS, RunData};
 use crate::math::Vec2;
 use crate::physics::effects::plate_at;
@@ -21,15 +21,6 @@ const BAND_NAMES: [&str; BANDS] = ["bottom third", "middle third", "top third"];
 pub struct Fig4<'a> {
     runs: Vec<(&'a RunData, &'a AxisTemperatures)>,
     colors: Vec<RGBColor>,
-}
-
-/// (lo, hi) of `values` padded by 5 %, or around 0 without any.
-fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) =
-        values.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-    let (lo, hi) = if lo < hi { (lo, hi) } else { (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0) };
-    let pad = 0.05 * (hi - lo);
-    (lo - pad, hi + pad)
 }
 
 impl<'a> Fig4<'a> {
@@ -106,7 +97,7 @@ impl<'a> Fig4<'a> {
                     .collect()
             })
             .collect();
-        let range = span(curves.iter().flatten().map(|p| p.1));
+        let range = padded_span(curves.iter().flatten().map(|p| p.1));
         let mut chart = self.chart(area, "plate height", "z_p (d)", range, 0)?;
         for (curve, color) in curves.into_iter().zip(&self.colors) {
             chart.draw_series(LineSeries::new(curve, color.stroke_width(2))).map_err(plot_error)?;
@@ -120,7 +111,7 @@ impl<'a> Fig4<'a> {
             .iter()
             .map(|&(run, t)| [0, 1].map(|axis| Self::series(run, t, |k| t.bed(k).map(|v| v[axis]))))
             .collect();
-        let range = span(lines.iter().flatten().flatten().map(|p| p.1));
+        let range = padded_span(lines.iter().flatten().flatten().map(|p| p.1));
         let mut chart =
             self.chart(area, "T_x (solid) and T_z (dashed) of the bed, count-weighted", "T (m²/s²)", range, 4)?;
         for ((&(run, _), [x, z]), &color) in self.runs.iter().zip(lines).zip(&self.colors) {
@@ -152,7 +143,7 @@ impl<'a> Fig4<'a> {
                 (0..BANDS).map(|band| Self::series(run, t, |k| t.bands(k)[band].and_then(ratio))).collect()
             })
             .collect();
-        let (lo, hi) = span(lines.iter().flatten().flatten().map(|p| p.1).chain([1.0]));
+        let (lo, hi) = padded_span(lines.iter().flatten().flatten().map(|p| p.1).chain([1.0]));
         let mut chart =
             self.chart(area, "T_x / T_z by thirds of the disks, from the plate up", "T_x / T_z", (lo, hi), 1)?;
         chart
