@@ -3,14 +3,28 @@
 # slurmd, slurm-client and munge if missing, starts munged, slurmctld and slurmd with a minimal
 # slurm.conf in STATE (proctrack/linuxproc, task/none, select/cons_tres) and waits until the
 # node is idle. `cluster.sh start STATE` prints `export SLURM_CONF=...` for eval;
-# `cluster.sh stop STATE` kills the daemons by their pid files.
+# `cluster.sh stop STATE` stops the daemons by their pid files and waits until they have gone.
 set -euo pipefail
 action=$1
 state=$(mkdir -p "$2" && cd "$2" && pwd)
 
+# Sends SIGTERM and waits for each daemon to exit (slurmctld writes its state files while it
+# stops, so removing STATE before it has gone races with it); SIGKILL after 30 s.
 stop() {
-  for pid in "$state"/slurmd.pid "$state"/slurmctld.pid "$state"/munged.pid; do
-    [ -f "$pid" ] && kill $(cat "$pid") 2>/dev/null || true
+  local pids=()
+  for file in "$state"/slurmd.pid "$state"/slurmctld.pid "$state"/munged.pid; do
+    [ -f "$file" ] || continue
+    for pid in $(cat "$file"); do
+      kill "$pid" 2>/dev/null && pids+=("$pid")
+    done
+  done
+  for pid in "${pids[@]}"; do
+    for _ in $(seq 300); do
+      kill -0 "$pid" 2>/dev/null || continue 2
+      sleep 0.1
+    done
+    echo "cluster.sh: pid $pid did not stop within 30 s; killing it" >&2
+    kill -9 "$pid" 2>/dev/null || true
   done
 }
 
