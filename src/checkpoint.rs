@@ -25,7 +25,7 @@ pub const FILE_NAME: &str = "checkpoint.bin";
 /// The first bytes of a checkpoint file.
 const MAGIC: &[u8; 8] = b"vibrobed";
 /// The format version this program writes and reads; any change of a saved type bumps it.
-pub const VERSION: u32 = 15;
+pub const VERSION: u32 = 16;
 
 /// Which scheme runs, with its parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -62,6 +62,16 @@ pub struct Cadence {
     pub wall_interval_s: f64,
 }
 
+/// A change of the scene made when a run was resumed (`vibrobed resume DIR --set PATH=VALUE`):
+/// from `time_s` on the run is of the scene with these overrides.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneChange {
+    /// Simulated time of the checkpoint it was resumed from, in s.
+    pub time_s: f64,
+    /// The overrides, as given.
+    pub sets: Vec<String>,
+}
+
 /// Everything `vibrobed resume` needs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Checkpoint {
@@ -83,6 +93,8 @@ pub struct Checkpoint {
     pub statistics: SavedStatistics,
     /// How far the trajectory files reach (None: the scene writes none).
     pub trajectory: Option<SavedTrajectory>,
+    /// The changes of the scene made at resumes so far, in order (empty: it runs as started).
+    pub scene_changes: Vec<SceneChange>,
 }
 
 /// This program's name and version, as checkpoints record it.

@@ -82,7 +82,7 @@ pub fn simulate_once(
     label: &str,
     watcher: Option<&mut dyn Observer>,
 ) -> Result<(Summary, Statistics), CliError> {
-    let Outcome { summary, statistics, interrupted } =
+    let Outcome { summary, statistics, interrupted, .. } =
         session::simulate_watched(scene, plan, scheme, label, None, None, watcher)?;
     if interrupted {
         return Err(CliError::Stopped(format!(

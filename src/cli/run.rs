@@ -150,14 +150,16 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         force: args.force,
         cadence,
         results_bytes: valid.estimate.output_bytes(),
+        scene_changes: Vec::new(),
     };
     let plan = RunPlan::new(&scene, valid.initial);
     finish(directory, &scene, &plan, scheme, checkpoints, None, &target)
 }
 
-/// Simulates (from the start or from `resume`), then writes the results: into the target
-/// when the run ended, into the kept staging directory (with the checkpoint) when it was
-/// interrupted. An early stop is exit code 3.
+/// Simulates (from the start or from `resume`), then writes the results into the target, with
+/// the latest checkpoint when the run was interrupted or stopped early (a stop can be resumed
+/// from its last checkpoint with the collapse response or event budget changed). An early stop
+/// is exit code 3.
 pub fn finish(
     directory: PendingDirectory,
     scene: &Scene,
@@ -167,7 +169,8 @@ pub fn finish(
     resume: Option<Resumed>,
     shown: &Path,
 ) -> Result<(), CliError> {
-    let outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {
+    let scene_changes = checkpoints.scene_changes.clone();
+    let mut outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {
         Ok(outcome) => outcome,
         Err(error) if directory.path().join(CHECKPOINT).is_file() => {
             let kept = directory.keep();
@@ -179,6 +182,7 @@ pub fn finish(
         }
         Err(error) => return Err(error.into()),
     };
+    outcome.summary.scene_changes = scene_changes;
     let summary = &outcome.summary;
     for warning in &summary.warnings {
         eprintln!("warning: {warning}");
@@ -196,10 +200,19 @@ pub fn finish(
             shown.display()
         )));
     }
-    let written = directory.commit()?;
+    let completed = summary.stopped == "completed";
+    let kept = outcome.checkpoint_time_s.filter(|_| !completed && directory.path().join(CHECKPOINT).is_file());
+    let written = if kept.is_some() { directory.commit_interrupted()? } else { directory.commit()? };
     say(format!("wrote {}", written.display()));
-    if summary.stopped != "completed" {
-        return Err(CliError::Stopped(summary.stopped.clone()));
+    match kept {
+        _ if completed => Ok(()),
+        None => Err(CliError::Stopped(summary.stopped.clone())),
+        Some(time) => Err(CliError::Stopped(format!(
+            "{}; the results so far and the last checkpoint (t = {time:.6} s) are in {}: `vibrobed resume {} \
+             --set PATH=VALUE` continues from it with collapse.response or run.max_events changed",
+            summary.stopped,
+            written.display(),
+            shown.display()
+        ))),
     }
-    Ok(())
 }

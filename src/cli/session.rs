@@ -4,7 +4,7 @@
 //! report. Pauses change nothing, so a run with checkpoints, a run without, and a run resumed
 //! from any of its checkpoints end bit for bit alike.
 
-use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SchemeState, program};
+use crate::checkpoint::{Cadence, Checkpoint, SavedScheme, SceneChange, SchemeState, program};
 use crate::event::{self, Options};
 use crate::observer::{Observer, Tee};
 use crate::output::summary::Summary;
@@ -74,6 +74,8 @@ pub struct Checkpoints {
     /// Bytes the results will take (the scene's estimate): a run from t = 0 checks, after its
     /// first checkpoint, that the file system has room for them and two more checkpoints.
     pub results_bytes: f64,
+    /// The changes of the scene made at resumes so far (saved with every checkpoint).
+    pub scene_changes: Vec<SceneChange>,
 }
 
 /// An interrupted run to continue: its checkpoint and the directory it was read from (where
@@ -93,6 +95,9 @@ pub struct Outcome {
     pub statistics: Statistics,
     /// Whether SIGINT or SIGTERM stopped it (its checkpoint is then the latest state).
     pub interrupted: bool,
+    /// Simulated time of the latest checkpoint saved (or resumed from), in s; None when the run
+    /// keeps none.
+    pub checkpoint_time_s: Option<f64>,
 }
 
 /// Runs `scene`, planned as `plan`, with `scheme` from t = 0, or from `resume`, saving
@@ -143,12 +148,13 @@ pub fn simulate_watched(
         }
         None => None,
     };
-    let (wall_before, state) = match resume {
+    let (wall_before, saved_at, state) = match resume {
         Some(Resumed { checkpoint, .. }) => {
+            let time = checkpoint.time();
             statistics.restore(checkpoint.statistics).map_err(|e| anyhow::anyhow!("the checkpoint: {e}"))?;
-            (checkpoint.wall_time_s, Some(checkpoint.state))
+            (checkpoint.wall_time_s, Some(time), Some(checkpoint.state))
         }
-        None => (0.0, None),
+        None => (0.0, None, None),
     };
     let fresh = state.is_none();
     let mut driver = Driver {
@@ -158,6 +164,7 @@ pub fn simulate_watched(
         watcher,
         fresh,
         wall_before,
+        saved_at,
         started: Instant::now(),
         progress: &progress,
     };
@@ -186,7 +193,8 @@ pub fn simulate_watched(
     };
     summary.trajectory = driver.recorder.take().map(Recorder::finish).transpose().context("writing the trajectory")?;
     bar.finish_and_clear();
-    Ok(Outcome { summary, statistics, interrupted })
+    let checkpoint_time_s = driver.checkpoints.as_ref().and(driver.saved_at);
+    Ok(Outcome { summary, statistics, interrupted, checkpoint_time_s })
 }
 
 /// One run's loop of stretches between checkpoints.
@@ -201,6 +209,8 @@ struct Driver<'a, 'w> {
     /// known to take one before any work is done.
     fresh: bool,
     wall_before: f64,
+    /// Simulated time of the latest checkpoint saved or resumed from, in s.
+    saved_at: Option<f64>,
     started: Instant,
     progress: &'a dyn Fn(f64),
 }
@@ -231,10 +241,13 @@ impl Driver<'_, '_> {
             state: wrap(run.save()),
             statistics: statistics.save(),
             trajectory,
+            scene_changes: checkpoints.scene_changes.clone(),
         };
         checkpoint.write(&checkpoints.path).with_context(|| {
             format!("writing the checkpoint {} (the previous one, if any, is kept)", checkpoints.path.display())
-        })
+        })?;
+        self.saved_at = Some(run.now());
+        Ok(())
     }
 
     /// Refuses to start when the checkpoint's file system lacks room for the results and two

@@ -236,6 +236,12 @@ impl CollapseLog {
         &self.rules
     }
 
+    /// This log under other rules (a run resumed with another response): what it tracked of
+    /// each disk stays.
+    pub fn with_rules(self, rules: CollapseRules) -> Self {
+        CollapseLog { rules, ..self }
+    }
+
     /// Whether disk `i` is still in the TC contact of its previous collision at `now`, but not
     /// at its instant (that is `persists`'s, or the hard-disk law's).
     #[inline]

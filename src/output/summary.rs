@@ -165,6 +165,10 @@ pub struct Summary {
     pub statistics: StatisticsSummary,
     /// "completed", or why the run ended early.
     pub stopped: String,
+    /// Changes of the scene made at resumes (absent when it ran as started): scene.ron is the
+    /// scene of the last stretch.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub scene_changes: Vec<crate::checkpoint::SceneChange>,
     /// SHA-256 of the exact bits of the final positions, velocities and spins.
     pub state_sha256: String,
     /// What a user should know about the results' quality (absent when nothing).
@@ -201,6 +205,7 @@ impl Summary {
             statistics: StatisticsSummary::of(stats),
             stopped: report.scheme.stopped(),
             state_sha256: state_hash(&report.final_state),
+            scene_changes: Vec::new(),
             warnings: Vec::new(),
             trajectory: None,
         }

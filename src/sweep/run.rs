@@ -133,8 +133,9 @@ impl Outcome {
     }
 }
 
-/// What a point's directory holds: a finished run (its `stopped` reason), an interrupted run
-/// to resume (its checkpoint), or nothing usable.
+/// What a point's directory holds: a finished run (its `stopped` reason; one that stopped early
+/// keeps its checkpoint for a resume with another scene, which the sweep does not make), an
+/// interrupted run to resume (its checkpoint), or nothing usable.
 enum Found {
     Finished(String),
     Interrupted,
@@ -142,14 +143,15 @@ enum Found {
 }
 
 fn found(run_dir: &Path) -> Found {
-    if run_dir.join(CHECKPOINT).is_file() {
-        return Found::Interrupted;
-    }
     let summary = fs::read_to_string(run_dir.join("summary.json")).ok();
     let stopped = summary
         .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
         .and_then(|json| json.get("stopped").and_then(|s| s.as_str()).map(str::to_string));
-    stopped.map_or(Found::Nothing, Found::Finished)
+    match stopped {
+        Some(stopped) if stopped != "interrupted" => Found::Finished(stopped),
+        _ if run_dir.join(CHECKPOINT).is_file() => Found::Interrupted,
+        _ => Found::Nothing,
+    }
 }
 
 /// The outcome of a finished run whose summary says `stopped`.

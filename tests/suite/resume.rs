@@ -2,6 +2,7 @@
 //! mid-run and resumed, also interrupted and resumed again, ends with every output file
 //! identical byte for byte to those of the uninterrupted run, summary.json included but for its
 //! wall-clock keys. For the paper's scene (shortened), a structured bottom and the step scheme.
+//! A run that stopped early resumes from its last checkpoint with the scene changed.
 
 use crate::common;
 
@@ -10,6 +11,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
+use vibrobed::checkpoint::FILE_NAME as CHECKPOINT;
 
 /// Keys of summary.json that measure the wall clock, the only ones a resumed run may change.
 const WALL_CLOCK_KEYS: [&str; 4] = ["wall_time_s", "events_per_second", "collisions_per_second", "steps_per_second"];
@@ -289,5 +291,79 @@ fn a_run_stopped_by_timeout_is_interrupted_not_lost() {
     let out = resume(&dir, "twice");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     same_results(&dir.join("reference"), &dir.join("twice"));
+    let _ = fs::remove_dir_all(&dir);
+}
+
+/// The files of `dir` (names and bytes), to show that a refused command touched nothing.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap())
+        .filter(|e| e.path().is_file())
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), fs::read(e.path()).unwrap()))
+        .collect();
+    files.sort();
+    files
+}
+
+/// A run that stops early keeps its last checkpoint beside its partial results; `resume --set`
+/// continues it from there with the event budget lifted (ending bit for bit as the run that
+/// never had one, summary.json recording the change) or another collapse response (a collapse
+/// that stopped a run is then taken over by the Hertz contact time). Other paths are refused,
+/// touching nothing.
+#[test]
+fn a_run_stopped_early_resumes_from_its_last_checkpoint_with_the_scene_changed() {
+    let dir = scratch("resume", "changed");
+    let small = ["run.transient_cycles=0", "run.cycles=2", "disks.count=200", "container.width_d=40"];
+    let mut args: Vec<String> = small.iter().flat_map(|s| ["--set".to_string(), s.to_string()]).collect();
+    args.extend(["--checkpoint-every", "1"].map(String::from));
+    let mut reference = start(&dir, &[&args[..], &["--out".into(), "reference".into()]].concat());
+    assert_eq!(reference.wait().unwrap().code(), Some(0));
+    let budget = [&args[..], &["--set".into(), "run.max_events=20000".into(), "--out".into(), "b".into()]].concat();
+    let out = Command::new(BIN).arg("run").args(&budget).current_dir(&dir).output().unwrap();
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(stderr(&out).contains("the last checkpoint (t = 0.0499"), "{}", stderr(&out));
+    let stopped = dir.join("b");
+    assert!(stopped.join(CHECKPOINT).is_file());
+    assert!(summary_without_wall_clock(&stopped)["stopped"].as_str().unwrap().starts_with("event budget"));
+
+    let before = contents(&stopped);
+    for bad in ["disks.count=3", "run.cycles=4", "collapse.responses=Stop", "collapse.response"] {
+        let out = vibrobed(&dir, &["resume", "b", "--set", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {}", stderr(&out));
+        assert!(stderr(&out).contains(bad), "{bad}: {}", stderr(&out));
+    }
+    let out = vibrobed(&dir, &["resume", "b", "--set", "collapse.response=Soft"]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert_eq!(contents(&stopped), before, "a refused resume touches nothing");
+    assert!(!dir.join(".b.partial").exists());
+
+    let out = vibrobed(&dir, &["resume", "b", "--set", "run.max_events=null"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(!stopped.join(CHECKPOINT).exists());
+    let mut summary = summary_without_wall_clock(&stopped);
+    let changes = summary.as_object_mut().unwrap().remove("scene_changes").expect("the change is recorded");
+    assert_eq!(changes[0]["sets"], serde_json::json!(["run.max_events=null"]));
+    assert!((changes[0]["time_s"].as_f64().unwrap() - 0.05).abs() < 1e-5, "{changes}");
+    assert_eq!(summary, summary_without_wall_clock(&dir.join("reference")));
+    for name in ["scene.ron", "fields.csv", "correlation.csv", "onset.csv", "shocks.csv", "snapshot.csv"] {
+        assert!(fs::read(stopped.join(name)).unwrap() == fs::read(dir.join("reference").join(name)).unwrap(), "{name}");
+    }
+
+    // Three disks on a line below the collapse threshold: `Stop` ends the run at the collapse.
+    let three = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/collapse-three-disks.ron");
+    let three = three.to_str().unwrap();
+    let out = vibrobed(&dir, &["run", three, "--set", "restitution=Constant(0.05)", "--out", "c"]);
+    assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
+    assert!(stderr(&out).contains("inelastic collapse"), "{}", stderr(&out));
+    let hertz = "collapse.response=Hertz(young_pa: 6.3e10, poisson: 0.23)";
+    let out = vibrobed(&dir, &["resume", "c", "--set", hertz]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let summary = summary_without_wall_clock(&dir.join("c"));
+    assert_eq!(summary["stopped"], "completed");
+    assert_eq!(summary["collapse"]["response"], "hertz");
+    assert!(summary["collapse"]["tc_collisions"].as_u64().unwrap() > 0, "{summary}");
+    assert_eq!(summary["scene_changes"][0]["sets"], serde_json::json!([hertz]));
+    assert!(fs::read_to_string(dir.join("c/scene.ron")).unwrap().contains("Hertz("));
     let _ = fs::remove_dir_all(&dir);
 }

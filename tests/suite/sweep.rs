@@ -58,6 +58,8 @@ fn a_sweep_runs_every_point_resumes_and_reports_the_unfinished() {
     for k in 0..6 {
         assert!(dir.join(format!("s/points/000{k}/summary.json")).is_file(), "point {k}");
     }
+    // The stopped point keeps its checkpoint (for `vibrobed resume --set`), yet it is done.
+    assert!(dir.join("s/points/0005/checkpoint.bin").is_file());
     // Nothing runs again.
     let again = vibrobed(&dir, &["sweep", "tiny.ron", "--out", "s"]);
     assert_eq!(again.status.code(), Some(3));

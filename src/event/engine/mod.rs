@@ -333,7 +333,8 @@ impl<R: RestitutionLaw, T: Tangential, D: SurfacePredictor, C: Calendar> Engine<
         self.counters = state.counters;
         self.energy_book = state.energy_book;
         self.overlaps.deepest = state.max_overlap;
-        self.collapse = state.collapse;
+        // The rules are the scene's: `vibrobed resume --set collapse.response=…` changes them.
+        self.collapse = state.collapse.with_rules(*self.collapse.rules());
         self.progress = state.progress;
         Ok(())
     }
