@@ -1,6 +1,8 @@
 //! The figures of `vibrobed collect --plot RESULT:PATH` (DIR/plots/RESULT-vs-PATH.png and .svg):
-//! a column of the table against a numeric axis, one line per combination of the other axes but
+//! a column of the table against an axis, one line per combination of the other axes but
 //! `seed`, the points at one x averaged over the seeds, their standard deviation as error bars.
+//! An axis with a value that is not a number (a `Variants` axis, a RON value) is categorical:
+//! its values are placed side by side in the order of the sweep, named under the axis.
 
 use super::collect::{CollectError, Table, move_into_place, partial};
 use crate::output::plot::draw::{FONT, Figure, SERIES_COLORS, draw_legend, plot_error, save};
@@ -64,6 +66,8 @@ pub struct Plot {
     pub without_value: usize,
     /// Points left out: no value of the axis.
     pub without_x: usize,
+    /// The values of a categorical axis, at x = 0, 1, …; empty for a numeric axis.
+    pub categories: Vec<String>,
 }
 
 /// A finite number, if `cell` is one.
@@ -81,8 +85,7 @@ fn mean(x: f64, values: &[f64]) -> Mean {
 /// The values of one line at each x.
 type ByX = Vec<(f64, Vec<f64>)>;
 
-/// The figure `request` asks for, from `table`; an unknown column or a non-numeric axis is bad
-/// input.
+/// The figure `request` asks for, from `table`; an unknown column or axis is bad input.
 pub fn prepare(table: &Table, request: &Request) -> Result<Plot, CollectError> {
     let flag = format!("--plot {}:{}", request.result, request.path);
     let result = table.column(&request.result).ok_or_else(|| {
@@ -99,7 +102,16 @@ pub fn prepare(table: &Table, request: &Request) -> Result<Plot, CollectError> {
     let x_column = table.column(&request.path).expect("an axis is a column");
     let others: Vec<usize> =
         table.axes.iter().filter(|a| **a != request.path && *a != "seed").filter_map(|a| table.column(a)).collect();
-    let mut plot = Plot { request: request.clone(), series: Vec::new(), without_value: 0, without_x: 0 };
+    let values = || table.rows.iter().map(|row| &row.cells[x_column]).filter(|cell| !cell.is_empty());
+    let mut categories: Vec<String> = Vec::new();
+    if values().any(|cell| number(cell).is_none()) {
+        for cell in values() {
+            if !categories.contains(cell) {
+                categories.push(cell.clone());
+            }
+        }
+    }
+    let mut plot = Plot { request: request.clone(), series: Vec::new(), without_value: 0, without_x: 0, categories };
     let mut groups: Vec<(String, ByX)> = Vec::new();
     for row in &table.rows {
         let cell = &row.cells[x_column];
@@ -107,9 +119,8 @@ pub fn prepare(table: &Table, request: &Request) -> Result<Plot, CollectError> {
             plot.without_x += 1;
             continue;
         }
-        let x = number(cell).ok_or_else(|| {
-            CollectError::Input(format!("{flag}: {} of point {} is {cell:?}, not a number", request.path, row.point))
-        })?;
+        let category = plot.categories.iter().position(|c| c == cell);
+        let x = category.map_or_else(|| number(cell).expect("a numeric axis"), |k| k as f64);
         let Some(y) = number(&row.cells[result]) else {
             plot.without_value += 1;
             continue;
@@ -193,7 +204,8 @@ impl Figure for Plot {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let means = || self.series.iter().flat_map(|s| &s.means);
-        let x = padded(means().map(|m| m.x));
+        let named = self.categories.len();
+        let x = if named > 0 { -0.5..named as f64 - 0.5 } else { padded(means().map(|m| m.x)) };
         let y = padded(means().flat_map(|m| [m.y - m.sd.unwrap_or(0.0), m.y + m.sd.unwrap_or(0.0)]));
         let mut chart = ChartBuilder::on(root)
             .caption(self.title(), (FONT, 17))
@@ -202,9 +214,17 @@ impl Figure for Plot {
             .y_label_area_size(80)
             .build_cartesian_2d(x, y)
             .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .light_line_style(WHITE.mix(0.0))
+        // A categorical axis gets a tick at each whole x (the finest "nice" step fits), named.
+        let category = |x: &f64| {
+            let k = x.round();
+            let name = (k >= 0.0 && (x - k).abs() < 1e-6).then(|| self.categories.get(k as usize)).flatten();
+            name.cloned().unwrap_or_default()
+        };
+        let mut mesh = chart.configure_mesh();
+        if named > 0 {
+            mesh.x_labels(named).x_label_formatter(&category);
+        }
+        mesh.light_line_style(WHITE.mix(0.0))
             .x_desc(&self.request.path)
             .y_desc(&self.request.result)
             .label_style((FONT, 14))
@@ -305,12 +325,24 @@ mod tests {
     }
 
     #[test]
-    fn unknown_columns_and_text_axes_are_bad_input() {
-        let table = table(&[["20", "3", "1", "44"], ["fast", "3", "1", "40"]]);
+    fn unknown_columns_and_axes_are_bad_input() {
+        let table = table(&[["20", "3", "1", "44"]]);
         let error = |text: &str| prepare(&table, &request(text)).unwrap_err().to_string();
         assert!(error("nope:seed").contains("the columns are point, drive.frequency_hz"));
         assert!(error("wavelength_d:status").contains("the axes are drive.frequency_hz, drive.gamma, seed"));
-        assert!(error("wavelength_d:drive.frequency_hz").contains("of point 1 is \"fast\", not a number"));
         assert!("nothing".parse::<Request>().is_err() && ":x".parse::<Request>().is_err());
+    }
+
+    #[test]
+    fn an_axis_with_text_is_categorical_in_the_order_of_the_sweep() {
+        let rows = [["h8", "3", "1", "40"], ["2", "3", "1", "44"], ["h8", "3", "2", "42"], ["", "3", "1", "1"]];
+        let plot = prepare(&table(&rows), &request("wavelength_d:drive.frequency_hz")).unwrap();
+        assert_eq!(plot.categories, ["h8", "2"]);
+        let means = &plot.series[0].means;
+        assert_eq!((means[0].x, means[0].y, means[0].seeds), (0.0, 41.0, 2));
+        assert_eq!((means[1].x, means[1].y, means[1].seeds), (1.0, 44.0, 1));
+        assert_eq!(plot.without_x, 1);
+        let numeric = prepare(&table(&rows[1..2]), &request("wavelength_d:drive.frequency_hz")).unwrap();
+        assert!(numeric.categories.is_empty() && numeric.series[0].means[0].x == 2.0);
     }
 }
