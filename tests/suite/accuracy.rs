@@ -7,10 +7,10 @@ use crate::common;
 
 use common::cli::vibrobed;
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use vibrobed::cli::accuracy::exact::ClosedForm;
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::cli::Scratch {
     common::cli::scratch("accuracy", name)
 }
 
@@ -130,7 +130,6 @@ fn accuracy_tabulates_every_run_against_the_reference_and_draws_the_frontier() {
     assert_eq!(coarse["fields_within_floor"], "false", "dt = 2e-4 s is well above the seed noise");
     assert_figures(&dir.join("a"));
     assert!(stdout.contains("noise floor"), "{stdout}");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The closed-form scenes. Resting on the plate: the event scheme's disk rides the plate
@@ -208,7 +207,6 @@ fn bad_input_exits_2_and_writes_nothing() {
         assert!(stderr.contains(message), "{flags:?}: {stderr}");
         assert!(common::cli::entries(&dir).is_empty(), "{flags:?} wrote {:?}", common::cli::entries(&dir));
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// A run that stops early (an event budget) makes the command exit 3, after writing everything.
@@ -222,5 +220,4 @@ fn a_run_stopping_early_exits_3_after_writing() {
     assert_eq!(rows.len(), 2);
     assert_ne!(rows[0]["stopped"], "completed");
     assert_figures(&dir.join("e"));
-    let _ = std::fs::remove_dir_all(&dir);
 }

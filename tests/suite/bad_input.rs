@@ -12,7 +12,7 @@ fn scenes(kind: &str) -> Vec<PathBuf> {
     ron_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scenes").join(kind))
 }
 
-fn work_dir(name: &str) -> PathBuf {
+fn work_dir(name: &str) -> common::cli::Scratch {
     common::cli::scratch("bad-input", name)
 }
 

@@ -5,10 +5,10 @@
 use crate::common;
 
 use common::cli::vibrobed;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::cli::Scratch {
     common::cli::scratch("cli-run", name)
 }
 
@@ -47,7 +47,6 @@ fn paper_scene_runs_two_cycles_to_completion() {
     assert_eq!(s["state_sha256"].as_str().unwrap().len(), 64);
     assert!(s.get("wavelength_above_d").is_none(), "a flat bottom has no C_xx above the bumps");
     assert!(!dir.join("two/correlation_above.csv").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -62,7 +61,6 @@ fn a_structured_bottom_adds_the_correlation_above_the_bumps() {
     let text = std::fs::read_to_string(dir.join("s/correlation_above.csv")).expect("correlation_above.csv");
     assert_eq!(text.lines().next(), Some("L_d,C_xx,C_xx_fluct"));
     assert!(text.lines().count() > 100);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -81,7 +79,6 @@ fn same_seed_gives_the_same_bits_and_another_seed_does_not() {
     let c = hash("c", "seed=6");
     assert_eq!(a, b);
     assert_ne!(a, c);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -101,7 +98,6 @@ fn bad_input_exits_2_and_writes_nothing() {
     std::fs::create_dir(dir.join("taken")).unwrap();
     let out = run(&dir, &["--out", "taken", "--set", "run.cycles=0.01", "--set", "disks.count=10"]);
     assert_eq!(out.status.code(), Some(2));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The step scheme writes the same files as the event scheme, with `scheme: "step"` and its
@@ -140,7 +136,6 @@ fn step_scheme_writes_the_same_files_and_needs_a_time_step() {
         assert!(String::from_utf8_lossy(&out.stderr).contains(message), "{args:?}");
         assert!(!dir.join(args[1]).exists(), "{args:?} wrote its directory");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// `validate` runs the event scheme and the step scheme at each `--dt` from the same start
@@ -165,5 +160,4 @@ fn validate_tabulates_both_schemes() {
     for run in ["event", "event-seed-7", "step-2e-5", "step-1e-5"] {
         assert!(dir.join("v").join(run).join("summary.json").exists(), "{run}");
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,7 +5,7 @@
 //! SVG, and bad input (an unknown column, a malformed points.csv or summary.json) exits 2
 //! writing nothing.
 
-use crate::common::cli::{entries, scratch, vibrobed};
+use crate::common::cli::{Scratch, entries, scratch, vibrobed};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -37,9 +37,11 @@ fn shocks(fronts: [&str; 3]) -> String {
     text
 }
 
-/// The sweep directory: points 0–2 ran (2 without a status file), 3 failed, 4 did not run.
-fn sweep(name: &str) -> PathBuf {
-    let dir = scratch("collect", name).join("sweep");
+/// The sweep directory (in its scratch directory): points 0–2 ran (2 without a status file), 3
+/// failed, 4 did not run.
+fn sweep(name: &str) -> (Scratch, PathBuf) {
+    let scratch = scratch("collect", name);
+    let dir = scratch.join("sweep");
     std::fs::create_dir_all(dir.join("logs")).unwrap();
     std::fs::write(dir.join("points.csv"), POINTS).unwrap();
     let runs = [
@@ -61,7 +63,7 @@ fn sweep(name: &str) -> PathBuf {
         }
     }
     std::fs::write(dir.join("logs/0003.status"), "failed (exit 1): cannot place 2500 disks\n").unwrap();
-    dir
+    (scratch, dir)
 }
 
 fn collect(dir: &Path, args: &[&str]) -> Output {
@@ -91,7 +93,7 @@ fn cells(line: &str) -> Vec<String> {
 
 #[test]
 fn every_point_is_a_row_and_the_unfinished_are_named() {
-    let dir = sweep("table");
+    let (_scratch, dir) = sweep("table");
     let out = collect(&dir, &[]);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     let err = stderr(&out);
@@ -156,7 +158,7 @@ fn every_point_is_a_row_and_the_unfinished_are_named() {
 
 #[test]
 fn a_result_is_drawn_against_an_axis() {
-    let dir = sweep("plot");
+    let (_scratch, dir) = sweep("plot");
     let out = collect(&dir, &["--plot", "wavelength_d:drive.frequency_hz"]);
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     let plots = dir.join("plots");
@@ -173,7 +175,7 @@ fn a_result_is_drawn_against_an_axis() {
 
 #[test]
 fn bad_input_exits_2_and_writes_nothing() {
-    let dir = sweep("bad");
+    let (_scratch, dir) = sweep("bad");
     let refused = |args: &[&str], expected: &str| {
         let before = entries(&dir);
         let out = collect(&dir, args);

@@ -6,21 +6,22 @@
 
 use crate::common;
 
-use common::cli::{BIN, entries, scratch, vibrobed};
+use common::cli::{BIN, Scratch, entries, scratch, vibrobed};
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A tmpfs of `size` mounted at a fresh directory, unmounted when dropped.
-struct Tmpfs(PathBuf);
+/// A tmpfs of `size` mounted at a fresh directory, unmounted when dropped (and the directory
+/// then removed as any scratch directory).
+struct Tmpfs(Scratch);
 
 impl Tmpfs {
     fn mount(name: &str, size: &str) -> Option<Tmpfs> {
         let dir = scratch("full-disk", name);
         let ok = Command::new("mount")
             .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
-            .arg(&dir)
+            .arg(dir.as_os_str())
             .stderr(Stdio::null())
             .status()
             .is_ok_and(|s| s.success());
@@ -34,8 +35,7 @@ impl Tmpfs {
 
 impl Drop for Tmpfs {
     fn drop(&mut self) {
-        let _ = Command::new("umount").arg(&self.0).status();
-        let _ = fs::remove_dir_all(&self.0);
+        let _ = Command::new("umount").arg(self.0.as_os_str()).status();
     }
 }
 

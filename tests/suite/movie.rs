@@ -37,7 +37,7 @@ fn frame(k: u32, time: f64, plate: f64) -> String {
 }
 
 /// A run directory with scene.ron (of `bottom`) and, if given, trajectory.xyz.
-fn run_dir(name: &str, bottom: &str, trajectory: Option<&str>) -> (PathBuf, PathBuf) {
+fn run_dir(name: &str, bottom: &str, trajectory: Option<&str>) -> (common::cli::Scratch, PathBuf) {
     let dir = common::cli::scratch("movie", name);
     let run = dir.join("run");
     std::fs::create_dir(&run).unwrap();

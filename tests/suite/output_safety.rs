@@ -24,25 +24,31 @@ const TINY: [&str; 8] = [
 
 /// A scratch directory `work/` with canaries in it and in its parent `root/`, and a nested
 /// `work/cdir/`.
-struct Scratch {
-    root: PathBuf,
+struct Canaried {
+    root: common::cli::Scratch,
     work: PathBuf,
 }
 
-impl Scratch {
-    fn new(name: &str) -> Scratch {
+impl Canaried {
+    fn new(name: &str) -> Canaried {
         let root = scratch_in("output-safety", name);
         let work = root.join("work");
         fs::create_dir_all(work.join("cdir")).unwrap();
-        for dir in [&root, &work, &work.join("cdir")] {
+        let canaried = Canaried { root, work };
+        for dir in canaried.places() {
             fs::write(dir.join("canary.txt"), format!("canary of {}", dir.display())).unwrap();
         }
-        Scratch { root, work }
+        canaried
+    }
+
+    /// The directories holding a canary.
+    fn places(&self) -> [PathBuf; 3] {
+        [self.root.to_path_buf(), self.work.clone(), self.work.join("cdir")]
     }
 
     /// Asserts that every canary is intact.
     fn canaries_survive(&self) {
-        for dir in [&self.root, &self.work, &self.work.join("cdir")] {
+        for dir in self.places() {
             let text = fs::read_to_string(dir.join("canary.txt")).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
             assert_eq!(text, format!("canary of {}", dir.display()));
         }
@@ -50,12 +56,6 @@ impl Scratch {
 
     fn run(&self, args: &[&str]) -> Output {
         vibrobed(&self.work, args)
-    }
-}
-
-impl Drop for Scratch {
-    fn drop(&mut self) {
-        let _ = fs::remove_dir_all(&self.root);
     }
 }
 
@@ -77,7 +77,7 @@ fn run_args<'a>(extra: &[&'a str]) -> Vec<&'a str> {
 
 #[test]
 fn targets_that_are_the_current_directory_or_its_ancestors_are_refused() {
-    let s = Scratch::new("ancestors");
+    let s = Canaried::new("ancestors");
     for out in ["..", ".", "./", "cdir/..", "nonexist/..", "../work", "/"] {
         for force in [false, true] {
             let mut args = run_args(&["--out", out]);
@@ -96,7 +96,7 @@ fn targets_that_are_the_current_directory_or_its_ancestors_are_refused() {
 
 #[test]
 fn a_scene_name_is_a_label_never_a_path() {
-    let s = Scratch::new("names");
+    let s = Canaried::new("names");
     fs::create_dir_all(s.work.join("out")).unwrap();
     let earlier = s.run(&run_args(&["--set", "name=earlier"]));
     assert!(earlier.status.success(), "{}", stderr(&earlier));
@@ -125,7 +125,7 @@ fn a_scene_name_is_a_label_never_a_path() {
 
 #[test]
 fn force_replaces_only_a_directory_that_vibrobed_wrote() {
-    let s = Scratch::new("force");
+    let s = Canaried::new("force");
     // A directory of the user's own: refused with and without --force.
     fs::create_dir_all(s.work.join("mine")).unwrap();
     fs::write(s.work.join("mine/thesis.tex"), "precious").unwrap();
@@ -153,7 +153,7 @@ fn force_replaces_only_a_directory_that_vibrobed_wrote() {
 
 #[test]
 fn a_dead_runs_staging_directory_is_removed_by_the_next_run() {
-    let s = Scratch::new("staging");
+    let s = Canaried::new("staging");
     let staging = s.work.join(".x.partial");
     fs::create_dir_all(&staging).unwrap();
     fs::write(staging.join(".lock"), "").unwrap();
@@ -171,7 +171,7 @@ fn a_dead_runs_staging_directory_is_removed_by_the_next_run() {
 
 #[test]
 fn an_output_that_cannot_be_written_fails_before_the_run() {
-    let s = Scratch::new("unwritable");
+    let s = Canaried::new("unwritable");
     fs::write(s.work.join("afile"), "data").unwrap();
     // One more cycle than TINY would take long if simulated: the failure must come first.
     let out = s.run(&[&["run", "--out", "afile/sub"][..], &["--set", "run.cycles=400"][..]].concat());
@@ -182,7 +182,7 @@ fn an_output_that_cannot_be_written_fails_before_the_run() {
 
 #[test]
 fn a_closed_stdout_is_not_a_crash() {
-    let s = Scratch::new("pipe");
+    let s = Canaried::new("pipe");
     let mut child = Command::new(BIN)
         .args(run_args(&["--out", "p"]))
         .current_dir(&s.work)
@@ -199,7 +199,7 @@ fn a_closed_stdout_is_not_a_crash() {
 
 #[test]
 fn an_early_stop_is_exit_code_3_with_the_reason_on_stderr() {
-    let s = Scratch::new("early");
+    let s = Canaried::new("early");
     let out = s.run(&run_args(&["--out", "e", "--set", "run.max_events=500"]));
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     assert!(stderr(&out).contains("event budget"), "{}", stderr(&out));
@@ -210,7 +210,7 @@ fn an_early_stop_is_exit_code_3_with_the_reason_on_stderr() {
 
 #[test]
 fn step_scheme_time_steps_that_cannot_work_are_refused_and_deep_overlaps_warn() {
-    let s = Scratch::new("dt");
+    let s = Canaried::new("dt");
     for dt in ["1e-300", "5e-324", "1e-12", "0", "-1e-5", "1e9", "0.06"] {
         let flag = format!("--dt={dt}");
         refused(&s.run(&run_args(&["--out", "d", "--scheme", "step", &flag])), "--dt");
@@ -226,7 +226,7 @@ fn step_scheme_time_steps_that_cannot_work_are_refused_and_deep_overlaps_warn() 
 
 #[test]
 fn validate_refuses_repeated_steps_and_seeds_before_any_work() {
-    let s = Scratch::new("repeats");
+    let s = Canaried::new("repeats");
     for (flag, list) in [("--dt", "1e-4,1e-4"), ("--dt", "1e-4,0.0001"), ("--seeds", "2,2"), ("--seeds", "1")] {
         refused(&s.run(&[&["validate", "--out", "v", flag, list][..], &TINY[..]].concat()), flag);
     }
@@ -235,7 +235,7 @@ fn validate_refuses_repeated_steps_and_seeds_before_any_work() {
 
 #[test]
 fn a_one_cycle_run_has_no_onset() {
-    let s = Scratch::new("onset");
+    let s = Canaried::new("onset");
     let out = s.run(&run_args(&["--out", "one"]));
     assert!(out.status.success(), "{}", stderr(&out));
     let summary: serde_json::Value =

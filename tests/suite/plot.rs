@@ -6,13 +6,13 @@
 use crate::common;
 
 use common::cli::vibrobed;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Output;
 use vibrobed::scene::load::{load_scene, load_scene_str};
 
 const TINY: [&str; 6] = ["--set", "disks.count=300", "--set", "run.transient_cycles=0", "--set", "run.cycles=2"];
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::cli::Scratch {
     common::cli::scratch("plot", name)
 }
 
@@ -90,7 +90,6 @@ fn a_tiny_run_is_plotted() {
             "fig4-temperatures",
         ],
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -108,7 +107,6 @@ fn cells_of_another_size_are_plotted_in_d() {
     assert_eq!(profile.lines().nth(2).unwrap().split(',').nth(3), Some("0.75"), "layer 1's centre");
     ok(&vibrobed(&dir, &["plot", "run"]));
     figures_exist(&dir.join("run/figures"), &["fig1-density-velocity", "fig1-mach"]);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -122,7 +120,6 @@ fn a_structured_run_adds_the_correlation_above_the_bumps_to_fig3() {
     figures_exist(&dir.join("run/figures"), &["fig3-correlation", "fig2-snapshot"]);
     let svg = std::fs::read_to_string(dir.join("run/figures/fig3-correlation.svg")).unwrap();
     assert!(svg.contains("disks above the bumps"), "the second curve is in the legend");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -153,5 +150,4 @@ fn missing_or_bad_files_are_bad_input_naming_the_file() {
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("fields.csv:2: column phase_pi"), "{stderr}");
-    let _ = std::fs::remove_dir_all(&dir);
 }

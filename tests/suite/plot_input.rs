@@ -8,7 +8,7 @@
 use crate::common;
 
 use common::cli::{BIN, vibrobed};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// 60 disks in a 40 d × 30 d box for 0.3 cycles: 5 frames, fields.csv of 30 000 rows.
@@ -25,7 +25,7 @@ const TINY: [&str; 10] = [
     "run.cycles=0.3",
 ];
 
-fn scratch(name: &str) -> PathBuf {
+fn scratch(name: &str) -> common::cli::Scratch {
     common::cli::scratch("plot_input", name)
 }
 
@@ -38,7 +38,7 @@ fn ok(out: &Output) {
 }
 
 /// A scratch directory holding the run directory `run` of the tiny scene.
-fn with_run(name: &str) -> PathBuf {
+fn with_run(name: &str) -> common::cli::Scratch {
     let dir = scratch(name);
     let mut args = vec!["run", "--out", "run"];
     args.extend_from_slice(&TINY);
@@ -194,7 +194,6 @@ fn damaged_csv_files_are_bad_input_at_their_line() {
     refused(&dir, "one-axis", |r| set_field(&r.join("fields.csv"), busy, 13, ""), &[&at, "one is empty"]);
     refused(&dir, "negative-axis", |r| set_field(&r.join("fields.csv"), busy, 12, "-1e-9"), &[&at, "negative"]);
     refused(&dir, "axes-mean", |r| set_field(&r.join("fields.csv"), busy, 12, "7"), &[&at, "is not the mean"]);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// The line number (1-based) of the first `fields.csv` row of a cell that held disks.
@@ -230,7 +229,6 @@ fn fields_of_earlier_versions_without_t_x_and_t_z_are_read() {
     let out = vibrobed(&dir, &["plot", "run"]);
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("fields.csv:1:"), "{}", stderr(&out));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Keeps only the header of a CSV file.
@@ -290,7 +288,6 @@ fn a_damaged_summary_is_bad_input() {
         },
         &["summary.json:", "wavelength_d"],
     );
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -336,7 +333,6 @@ fn a_scene_that_disagrees_with_the_files_is_bad_input() {
         assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
         assert!(stderr(&out).contains("scene.ron"), "{}", stderr(&out));
     }
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Width and height of a PNG.
@@ -384,7 +380,6 @@ fn a_tall_box_gives_bounded_images() {
     assert_bounded(&figures);
     let (w, h) = png_size(&figures.join("fig2-snapshot.png"));
     assert!(h > 3000 && w >= 400, "Fig. 2 is scaled down to the largest height: {w} × {h} px");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[cfg(unix)]
@@ -442,7 +437,6 @@ fn planted_symbolic_links_are_replaced_not_written_through() {
     }
     assert_eq!(std::fs::read(target.join("fig1-mach.png")).unwrap(), b"not a figure");
     assert_eq!(std::fs::read_dir(&target).unwrap().count(), 1);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -483,7 +477,6 @@ fn two_runs_of_one_label_get_distinct_files() {
     ok(&out);
     assert_eq!(figures(&dir.join("figs3")).len(), 18);
     assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 18 files"));
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -495,7 +488,6 @@ fn bad_input_in_one_of_several_runs_writes_nothing() {
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
     assert!(stderr(&out).contains("bad/fields.csv:3:"), "{}", stderr(&out));
     assert!(!dir.join("figs").exists());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -517,14 +509,14 @@ fn a_figure_folder_that_is_a_file_root_home_or_an_ancestor_is_refused() {
     let deep = dir.join("deep/er");
     std::fs::create_dir_all(&deep).unwrap();
     let cases = [
-        (dir.as_path(), "file.png", "not a directory"),
-        (dir.as_path(), "/", "root"),
-        (dir.as_path(), home.to_str().unwrap(), "home"),
-        (dir.as_path(), ".", "current directory"),
+        (&*dir, "file.png", "not a directory"),
+        (&*dir, "/", "root"),
+        (&*dir, home.to_str().unwrap(), "home"),
+        (&*dir, ".", "current directory"),
         (deep.as_path(), "..", "current directory"),
         (deep.as_path(), "../..", "current directory"),
         (deep.as_path(), "new/../..", "current directory"),
-        (dir.as_path(), dir.to_str().unwrap(), "current directory"),
+        (&*dir, dir.to_str().unwrap(), "current directory"),
     ];
     for (cwd, out, why) in cases {
         let result = plot(cwd, out);
@@ -537,5 +529,4 @@ fn a_figure_folder_that_is_a_file_root_home_or_an_ancestor_is_refused() {
     assert!(!deep.join("new").exists(), "nothing was created");
     // A folder below the current directory is fine.
     ok(&plot(&dir, "figs/new"));
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -8,7 +8,7 @@ use crate::common;
 
 use common::cli::{BIN, scratch, vibrobed};
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 use vibrobed::checkpoint::FILE_NAME as CHECKPOINT;
@@ -117,7 +117,7 @@ fn resume(dir: &Path, out: &str) -> Output {
 
 /// Runs `args` uninterrupted into `reference`, and again into `killed` with a SIGKILL after
 /// the first periodic checkpoint, resumes it, and compares.
-fn killed_and_resumed_matches(name: &str, args: &[String]) -> PathBuf {
+fn killed_and_resumed_matches(name: &str, args: &[String]) -> common::cli::Scratch {
     let dir = scratch("resume", name);
     let mut reference = start(&dir, &[args, &["--out".into(), "reference".into()]].concat());
     let done = reference.wait().unwrap();
@@ -184,7 +184,6 @@ fn the_paper_scene_killed_interrupted_and_resumed_ends_as_if_never_stopped() {
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     same_results(&dir.join("reference"), &dir.join("int"));
     assert!(fs::metadata(dir.join("int/trajectory.xyz")).unwrap().len() > 1_000_000, "the trajectory was written");
-    let _ = fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -192,16 +191,14 @@ fn a_structured_bottom_killed_and_resumed_ends_as_if_never_stopped() {
     let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/huang-fig2-structured.ron");
     let mut args = vec![scene.to_string()];
     args.extend(paper(3));
-    let dir = killed_and_resumed_matches("structured", &args);
-    let _ = fs::remove_dir_all(&dir);
+    killed_and_resumed_matches("structured", &args);
 }
 
 #[test]
 fn the_step_scheme_killed_and_resumed_ends_as_if_never_stopped() {
     let mut args = paper(2);
     args.extend(["--scheme", "step", "--dt", "2e-5", "--set", "disks.count=500"].map(String::from));
-    let dir = killed_and_resumed_matches("step", &args);
-    let _ = fs::remove_dir_all(&dir);
+    killed_and_resumed_matches("step", &args);
 }
 
 #[test]
@@ -231,7 +228,6 @@ fn a_checkpoint_of_another_format_version_or_damaged_is_refused() {
     assert!(stderr(&out).contains("vibrobed resume"), "{}", stderr(&out));
     let out = resume(&dir, "nothing-here");
     assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
-    let _ = fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -256,7 +252,6 @@ fn validate_interrupted_writes_nothing_and_exits_3() {
     assert_eq!(out.status.code(), Some(3), "{}", stderr(&out));
     assert!(stderr(&out).contains("validate keeps no checkpoints"), "{}", stderr(&out));
     assert_eq!(fs::read_dir(&dir).unwrap().count(), 0, "nothing written");
-    let _ = fs::remove_dir_all(&dir);
 }
 
 /// `timeout` sends SIGTERM to the run and again to its process group: the run must still stop
@@ -291,7 +286,6 @@ fn a_run_stopped_by_timeout_is_interrupted_not_lost() {
     let out = resume(&dir, "twice");
     assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
     same_results(&dir.join("reference"), &dir.join("twice"));
-    let _ = fs::remove_dir_all(&dir);
 }
 
 /// The files of `dir` (names and bytes), to show that a refused command touched nothing.
@@ -365,5 +359,4 @@ fn a_run_stopped_early_resumes_from_its_last_checkpoint_with_the_scene_changed()
     assert!(summary["collapse"]["tc_collisions"].as_u64().unwrap() > 0, "{summary}");
     assert_eq!(summary["scene_changes"][0]["sets"], serde_json::json!([hertz]));
     assert!(fs::read_to_string(dir.join("c/scene.ron")).unwrap().contains("Hertz("));
-    let _ = fs::remove_dir_all(&dir);
 }

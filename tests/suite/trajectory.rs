@@ -75,7 +75,6 @@ fn every_frame_with_walls_reads_back_in_ase_ovito_mdanalysis_and_paraview() {
     let run = short_run(&dir, "walls", &["--set", "output.trajectory_every=1", "--set", "output.lammps_dump=true"]);
     passes(&readers.python, "check_trajectory.py", &run);
     passes(&readers.pvbatch, "check_fields.py", &run);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -92,7 +91,6 @@ fn chosen_phases_with_periodic_sides_read_back() {
         serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["trajectory"]["frames"], 4, "two phases in each of two sampling periods: {summary}");
     passes(&readers.python, "check_trajectory.py", &run);
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -113,7 +111,6 @@ fn a_trajectory_window_holds_only_its_frames() {
     assert_eq!(times.len(), 26, "{times:?}");
     assert!(times.iter().all(|&t| (0.1 - 1e-12..=0.15 + 1e-12).contains(&t)), "{times:?}");
     assert!(!run.join("trajectory.lammpstrj").exists(), "no dump unless asked for");
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -135,5 +132,4 @@ fn bad_trajectory_settings_and_an_oversized_trajectory_are_bad_input() {
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("trajectory.xyz") && stderr.contains("--max-output"), "{stderr}");
     assert!(!dir.join("x").exists() && std::fs::read_dir(&dir).unwrap().next().is_none(), "nothing written");
-    let _ = std::fs::remove_dir_all(&dir);
 }
