@@ -4,7 +4,7 @@
 # (no transient, 40 cycles sampled) for seeds 1–3, the figures of seed 1, and table.md
 # (vibrobed against the paper), temperatures.md (T_x, T_z through the cycle at Γ = 4), then the
 # sensitivity scan (sensitivity.sh → sensitivity.md).
-# Two runs at a time; about 25 min on 2 cores, plus about 50 min for the scan (resumable).
+# Two runs at a time; 13 min on 2 cores, plus 67.5 min for the scan (resumable; both on 2026-12-24).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet
