@@ -169,8 +169,7 @@ pub fn finish(
     resume: Option<Resumed>,
     shown: &Path,
 ) -> Result<(), CliError> {
-    let scene_changes = checkpoints.scene_changes.clone();
-    let mut outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {
+    let outcome = match session::simulate(scene, plan, scheme, &scene.name, Some(checkpoints), resume) {
         Ok(outcome) => outcome,
         Err(error) if directory.path().join(CHECKPOINT).is_file() => {
             let kept = directory.keep();
@@ -182,7 +181,6 @@ pub fn finish(
         }
         Err(error) => return Err(error.into()),
     };
-    outcome.summary.scene_changes = scene_changes;
     let summary = &outcome.summary;
     for warning in &summary.warnings {
         eprintln!("warning: {warning}");

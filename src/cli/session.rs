@@ -74,7 +74,8 @@ pub struct Checkpoints {
     /// Bytes the results will take (the scene's estimate): a run from t = 0 checks, after its
     /// first checkpoint, that the file system has room for them and two more checkpoints.
     pub results_bytes: f64,
-    /// The changes of the scene made at resumes so far (saved with every checkpoint).
+    /// The changes of the scene made at resumes so far (saved with every checkpoint, listed in
+    /// the summary).
     pub scene_changes: Vec<SceneChange>,
 }
 
@@ -192,6 +193,7 @@ pub fn simulate_watched(
         }
     };
     summary.trajectory = driver.recorder.take().map(Recorder::finish).transpose().context("writing the trajectory")?;
+    summary.scene_changes = driver.checkpoints.as_ref().map_or_else(Vec::new, |c| c.scene_changes.clone());
     bar.finish_and_clear();
     let checkpoint_time_s = driver.checkpoints.as_ref().and(driver.saved_at);
     Ok(Outcome { summary, statistics, interrupted, checkpoint_time_s })
